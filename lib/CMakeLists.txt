@@ -1,0 +1,9 @@
+# One library with everything that computes. No ImGui, GLFW or GL here: the headless commands,
+# the tests and the viewer all use this same code. Each folder is a concept (see README).
+file(GLOB_RECURSE SHADELAB_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(shadelab_core STATIC ${SHADELAB_LIB_SOURCES})
+target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(shadelab_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CXX17)
+target_link_libraries(shadelab_core
+  PUBLIC glm::glm Threads::Threads
+  PRIVATE shadelab_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB)

@@ -1,0 +1,50 @@
+#include "render/render.h"
+
+#include <thread>
+
+#include "core/error.h"
+#include "raster/rasterizer.h"
+#include "ray/ray_tracer.h"
+
+namespace shadelab {
+
+namespace {
+constexpr std::string_view kShadingNames[] = {"flat",       "gouraud",  "phong",
+                                              "fast-phong", "raytrace", "reference"};
+}
+
+std::string_view ShadingName(Shading s) { return kShadingNames[size_t(s)]; }
+
+std::optional<Shading> ShadingFromName(std::string_view name) {
+    for (size_t i = 0; i < std::size(kShadingNames); ++i)
+        if (kShadingNames[i] == name) return Shading(i);
+    return std::nullopt;
+}
+
+RenderOptions ResolveOptions(const Scene& scene, RenderOptions o, const std::string& what) {
+    if (o.width == 0) o.width = scene.width;
+    if (o.height == 0) o.height = scene.height;
+    CheckImageSize(o.width, o.height, what);
+    if (o.threads == 0) o.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    if (o.threads < 0 || o.threads > 256)
+        throw InputError(what, "--threads " + std::to_string(o.threads) + " is out of range (0..256)");
+    if (o.supersample < 1 || o.supersample > 16)
+        throw InputError(what, "supersample " + std::to_string(o.supersample) + " is out of range (1..16)");
+    if (!(o.fast_phong_tolerance > 0.0f) || o.fast_phong_tolerance > 1.0f)
+        throw InputError(what, "fast-phong tolerance must be in (0, 1]");
+    return o;
+}
+
+RenderResult Render(const Scene& scene, const RenderOptions& options) {
+    RenderOptions o = ResolveOptions(scene, options, scene.source);
+    return IsScanline(o.shading) ? RasterRender(scene, o) : RayRender(scene, o);
+}
+
+Trace RenderTrace(const Scene& scene, const RenderOptions& options, const Selection& selection,
+                  RenderResult* result) {
+    RenderOptions o = ResolveOptions(scene, options, scene.source);
+    return IsScanline(o.shading) ? RasterTrace(scene, o, selection, result)
+                                 : RayTraceRecord(scene, o, selection, result);
+}
+
+}  // namespace shadelab

@@ -1,0 +1,74 @@
+// One entry point for every shading method, so commands, the viewer, lessons and the benchmark
+// render the same way. Scanline methods go to raster/, raytrace and reference to ray/.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "image/image.h"
+#include "scene/scene.h"
+#include "trace/trace.h"
+
+namespace shadelab {
+
+enum class Shading { Flat, Gouraud, Phong, FastPhong, Raytrace, Reference };
+std::string_view ShadingName(Shading s);                     // "flat", "fast-phong", ...
+std::optional<Shading> ShadingFromName(std::string_view name);
+inline bool IsScanline(Shading s) { return s != Shading::Raytrace && s != Shading::Reference; }
+
+enum class Interpolation { Screen, Perspective };  // textbook screen-space, or perspective-correct
+enum class SpanEval { Direct, Incremental };       // Eq 14-39 evaluated directly, or Eq 14-41 style
+// Where fast Phong's second-order expansion (Eq 14-48) is made:
+enum class FastPhongForm {
+    Vertex,     // the textbook: Taylor series about a vertex of the triangle
+    Centroid,   // Taylor series about the triangle's centroid
+    Quadratic   // the quadratic through six exact samples (vertices and edge midpoints)
+};
+
+struct RenderOptions {
+    Shading shading = Shading::Gouraud;
+    int width = 0, height = 0;     // 0: the scene's size
+    int threads = 1;               // 0: all cores
+    Interpolation interpolation = Interpolation::Screen;
+    SpanEval span_eval = SpanEval::Direct;
+    FastPhongForm fast_phong = FastPhongForm::Quadratic;
+    float fast_phong_tolerance = 1.0f / 255.0f;  // guard: subdivide / fall back above this
+    std::optional<bool> cull_backfaces;          // default: on for closed meshes
+    bool coverage_count = false;   // raster: count hits per pixel into the colour's red channel
+    int supersample = 1;           // ray: n x n samples per pixel
+    bool progress = false;         // a progress bar on stderr for long renders
+};
+
+struct RenderStats {
+    std::string shading;
+    int width = 0, height = 0, threads = 1;
+    size_t triangles = 0, polygons = 0;
+    size_t pixels_shaded = 0;          // pixels written (after the depth test)
+    size_t pixels_tested = 0;          // samples that reached the depth test
+    double ms = 0.0;                   // the render alone: clear, set-up, rasterization
+    // Rasterizer
+    size_t polygons_culled = 0, polygons_outside = 0, polygons_clipped = 0, degenerate_skipped = 0;
+    size_t fast_phong_accepted = 0, fast_phong_subdivided = 0, fast_phong_fallback = 0;
+    // Ray tracer
+    double bvh_build_ms = 0.0;
+    size_t primary_rays = 0, shadow_rays = 0, secondary_rays = 0, shadow_rays_skipped = 0;
+};
+
+struct RenderResult {
+    Framebuffer framebuffer;
+    RenderStats stats;
+};
+
+// Renders `scene` with options.shading. Throws InputError on unusable options.
+RenderResult Render(const Scene& scene, const RenderOptions& options);
+
+// Renders while recording what `selection` asks for; the image is the same as Render's
+// (bit-identical). `result` receives the render when not null.
+Trace RenderTrace(const Scene& scene, const RenderOptions& options, const Selection& selection,
+                  RenderResult* result = nullptr);
+
+// Resolves width/height/threads defaults and checks ranges (InputError naming `what`).
+RenderOptions ResolveOptions(const Scene& scene, RenderOptions options, const std::string& what);
+
+}  // namespace shadelab

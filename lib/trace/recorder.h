@@ -1,0 +1,46 @@
+// Recorders: the policy the rasterizer and the ray tracer are templated on.
+//
+// NullRecorder is the default: kEnabled is false, so every `if constexpr (Rec::kEnabled)` in
+// the hot loops compiles to nothing. TraceRecorder records only what its Selection asks for;
+// the renderers ask it once per polygon and once per span (never per pixel) whether to take the
+// recording path, so the rest of the frame runs the plain loop.
+#pragma once
+
+#include <utility>
+
+#include "trace/trace.h"
+
+namespace shadelab {
+
+struct NullRecorder {
+    static constexpr bool kEnabled = false;
+    bool WantsPolygon(int32_t) const { return false; }
+    bool WantsScanline(int) const { return false; }
+    bool WantsPixel(int, int) const { return false; }
+    void Add(Event&&) {}
+    void AddPolygon(TracePolygon&&) {}
+    void AddRayTree(RayTree&&) {}
+};
+
+class TraceRecorder {
+public:
+    static constexpr bool kEnabled = true;
+
+    explicit TraceRecorder(Selection selection) { trace_.selection = std::move(selection); }
+
+    bool WantsPolygon(int32_t id) const { return trace_.selection.WantsPolygon(id); }
+    bool WantsScanline(int y) const { return trace_.selection.WantsScanline(y); }
+    bool WantsPixel(int x, int y) const { return trace_.selection.WantsPixel(x, y); }
+
+    void Add(Event&& e) { trace_.events.push_back(std::move(e)); }
+    void AddPolygon(TracePolygon&& p) { trace_.polygons.push_back(std::move(p)); }
+    void AddRayTree(RayTree&& t) { trace_.rays.push_back(std::move(t)); }
+
+    Trace& trace() { return trace_; }
+    Trace Take() { return std::move(trace_); }
+
+private:
+    Trace trace_;
+};
+
+}  // namespace shadelab

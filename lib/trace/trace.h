@@ -1,0 +1,175 @@
+// The event model shared by the rasterizer, the ray tracer, the viewer, the lessons and `diff`.
+//
+// A Trace is what a recorder captured of one render: a header, the polygons touched (their
+// screen-space vertices, for overlays), a flat list of Events in the order they were computed,
+// and for ray-traced pixels their RayTrees. Every Event names the equation it evaluates, its
+// operands (by the lecture's symbols: "y4", "y1", "I1", ...) and its result, so the viewer can
+// print "I4 = (y4 - y2)/(y1 - y2)*I1 + (y1 - y4)/(y1 - y2)*I2 = 0.4125" and a test can
+// recompute every equation from its operands.
+//
+// lib/ knows nothing of playback: the viewer owns the replay cursor over `events`.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/math.h"
+
+namespace shadelab {
+
+// The equations of ../shared/seed/shading-models.md, plus the steps around them.
+enum class Eq : uint8_t {
+    None,
+    Eq14_37,  // vertex normal: normalized sum of adjacent face normals
+    Eq14_38,  // edge intensity at a scanline from I1, I2
+    Eq14_39,  // span intensity at x from I4, I5
+    Eq14_40,  // edge intensity at y (general form)
+    Eq14_41,  // incremental step to the next scanline
+    Eq14_42,  // normal interpolation along an edge
+    Eq14_43,  // N = Ax + By + C over a triangle
+    Eq14_44,  // the three vertex conditions that give A, B, C
+    Eq14_45,  // diffuse from the interpolated normal
+    Eq14_46,  // (ax + by + c) / sqrt(dx^2 + exy + fy^2 + gx + hy + i)
+    Eq14_47,  // a = L.A/|L| and the other dot products
+    Eq14_48,  // T5 x^2 + T4 xy + T3 y^2 + T2 x + T1 y + T0
+    Illumination,  // I = k_a I_a + sum f(d) I_l (k_d N.L + k_s spec)
+    DepthTest,     // z < zbuffer(x, y)
+    FillRule,      // pixel-centre sample and the top-left rule
+    Count
+};
+// "14-38", "illumination", ... (stable strings used in the JSON files).
+std::string_view EqName(Eq eq);
+Eq EqFromName(std::string_view name);  // Eq::Count when unknown
+
+enum class EventKind : uint8_t {
+    PolygonBegin,    // a polygon starts: its id, vertex count
+    VertexShade,     // Gouraud: illumination at a vertex (Eq 14-37 normal, then the model)
+    EdgeSetup,       // an edge enters the edge table: end points, values, increments
+    EdgeStep,        // an active edge at scanline y: x, its value (incremental and direct)
+    SpanSetup,       // a span on scanline y: x4, x5, I4/I5 or N4/N5, increments
+    Pixel,           // a pixel: x, y, interpolated value, colour, depth, depth-test outcome
+    FastPhongSetup,  // A, B, C, a..i, T0..T5, the frame origin, the guard's estimate
+    FastPhongStep,   // a forward-difference step: f, delta, exact value beside it
+    GuardDecision,   // fast Phong: accepted, subdivided or fell back to exact Phong
+    PolygonEnd,      // a polygon is done (pixels written, skipped as degenerate, culled)
+    Count
+};
+std::string_view EventKindName(EventKind kind);
+EventKind EventKindFromName(std::string_view name);  // EventKind::Count when unknown
+
+// A scalar or an RGB / xyz triple.
+struct Value {
+    std::array<double, 3> v{0.0, 0.0, 0.0};
+    uint8_t dim = 1;  // 1 or 3
+
+    Value() = default;
+    Value(double s) : v{s, 0.0, 0.0}, dim(1) {}  // NOLINT: implicit on purpose
+    Value(const Vec3& c) : v{c.x, c.y, c.z}, dim(3) {}  // NOLINT
+    Value(const DVec3& c) : v{c.x, c.y, c.z}, dim(3) {}  // NOLINT
+    double operator[](int i) const { return v[i]; }
+    Vec3 vec3() const { return Vec3(float(v[0]), float(v[1]), float(v[2])); }
+};
+
+struct Operand {
+    std::string name;  // the lecture's symbol: "y4", "I1", "x5", "dIdx", "N1", "T0" ...
+    Value value;
+};
+
+struct Event {
+    EventKind kind = EventKind::Pixel;
+    Eq eq = Eq::None;
+    int32_t polygon = -1;  // global polygon id (see Trace::polygons)
+    int32_t edge = -1;     // edge id within the polygon, where it applies
+    int32_t x = -1, y = -1;  // pixel column / scanline, where they apply
+    std::string label;     // what the result is: "I4", "Ip", "x4", "N", "pixel" ...
+    std::vector<Operand> operands;
+    Value result;
+    // Incremental steps also carry the direct formula's value, so their difference shows.
+    bool has_direct = false;
+    Value direct;
+    std::string note;      // short free text: "depth test failed", "subdivided: spread 31 deg"
+
+    const Operand* Find(std::string_view name) const {
+        for (const Operand& o : operands)
+            if (o.name == name) return &o;
+        return nullptr;
+    }
+};
+
+// A polygon as the rasterizer saw it after transform, clipping and viewport mapping.
+struct TracePolygon {
+    int32_t id = -1;          // global polygon id: faces of all objects numbered in order
+    int32_t object = -1;
+    int32_t face = -1;        // face index within the object's mesh
+    std::vector<Vec3> screen; // (x, y, z) per vertex, pixels, y as in Trace::y_down
+    std::vector<Vec3> values; // per vertex: intensity (Gouraud) or normal (Phong), if any
+};
+
+// Ray tracing: the tree of rays behind one pixel.
+enum class RayKind : uint8_t { Primary, Shadow, Reflection, Refraction };
+std::string_view RayKindName(RayKind kind);
+
+struct RayNode {
+    int32_t id = 0, parent = -1;
+    RayKind kind = RayKind::Primary;
+    int32_t depth = 0;
+    Vec3 origin{0.0f}, direction{0.0f};
+    bool hit = false;
+    float t = 0.0f;
+    int32_t object = -1, primitive = -1;  // object index, and polygon / shape within it
+    Vec3 point{0.0f}, normal{0.0f};
+    int32_t light = -1;          // shadow rays: which light (and sample)
+    int32_t light_sample = -1;
+    float visibility = 1.0f;     // shadow rays: 1 reached the light, 0 blocked
+    Color weight{1.0f};          // throughput from the eye to this ray
+    Color contribution{0.0f};    // what this node adds to the pixel (already times weight)
+    std::string note;            // "ambient + 2 lights", "total internal reflection" ...
+};
+
+struct RayTree {
+    int32_t x = -1, y = -1;
+    Color pixel{0.0f};           // the rendered value: the sum of the contributions
+    std::vector<RayNode> nodes;  // nodes[0] is the primary ray (or the first of the subsamples)
+};
+
+// What a recorder selects. Empty selection means nothing; the fields combine with AND.
+struct Selection {
+    int scanline_min = 0, scanline_max = -1;   // inclusive range; empty when max < min
+    int rect_x0 = 0, rect_y0 = 0, rect_x1 = -1, rect_y1 = -1;  // inclusive pixel rectangle
+    std::vector<int32_t> polygons;             // empty = all polygons
+
+    static Selection Scanline(int y) { Selection s; s.scanline_min = s.scanline_max = y; return s; }
+    static Selection Pixel(int x, int y) { return Rect(x, y, x, y); }
+    static Selection Rect(int x0, int y0, int x1, int y1) {
+        Selection s;
+        s.scanline_min = y0; s.scanline_max = y1;
+        s.rect_x0 = x0; s.rect_y0 = y0; s.rect_x1 = x1; s.rect_y1 = y1;
+        return s;
+    }
+    bool HasRect() const { return rect_x1 >= rect_x0; }
+    bool WantsScanline(int y) const { return y >= scanline_min && y <= scanline_max; }
+    bool WantsPixel(int x, int y) const {
+        return WantsScanline(y) && (!HasRect() || (x >= rect_x0 && x <= rect_x1));
+    }
+    bool WantsPolygon(int32_t id) const;
+};
+
+struct Trace {
+    // Header
+    int format_version = 1;
+    std::string scene;        // scene name or file
+    std::string shading;      // "gouraud", "raytrace", ...
+    int width = 0, height = 0;
+    bool y_down = true;       // y = 0 is the top row (the image files' convention)
+    std::string interpolation = "screen";  // "screen" or "perspective"
+    Selection selection;
+    // Body
+    std::vector<TracePolygon> polygons;
+    std::vector<Event> events;
+    std::vector<RayTree> rays;
+};
+
+}  // namespace shadelab
