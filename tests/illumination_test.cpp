@@ -61,7 +61,7 @@ TEST(Illumination, LightBehindSurfaceGivesAmbientOnly) {
 TEST(Illumination, HandComputedPhongSpecular) {
     // N = z, L at 45 deg in the xz plane: L = (1,0,1)/sqrt2, R = 2(N.L)N - L = (-1,0,1)/sqrt2.
     // V at 45 deg on the other side, 15 deg off R: V = (-sin 30, 0, cos 30).
-    // V.R = cos(15 deg) = 0.965926; spec = 0.965926^8 = 0.757772 (by hand: 0.965926^2 = 0.933013,
+    // V.R = cos(15 deg) = 0.965926; spec = 0.965926^8 (by hand: 0.965926^2 = 0.933013,
     // ^4 = 0.870513, ^8 = 0.757792). I = k_d N.L + k_s spec = 0.5*0.707107 + 0.4*0.757792.
     Scene s = OneLight(Vec3(1, 0, 1) * 100.0f);
     Material m = Diffuse(0.0f, 0.5f);
@@ -74,7 +74,7 @@ TEST(Illumination, HandComputedPhongSpecular) {
 
 TEST(Illumination, HandComputedBlinnSpecular) {
     // Same geometry with Blinn: H = (L + V)/|L + V|; L at +45 deg, V at -30 deg, so H is at
-    // +7.5 deg from N and N.H = cos 7.5 deg = 0.991445; ^8 = 0.933617.
+    // +7.5 deg from N and N.H = cos 7.5 deg = 0.991445; ^8 = exp(8 ln 0.991445) = exp(-0.068735) = 0.933574.
     Scene s = OneLight(Vec3(1, 0, 1) * 100.0f);
     s.specular = SpecularModel::Blinn;
     Material m = Diffuse(0.0f, 0.0f);
@@ -83,7 +83,7 @@ TEST(Illumination, HandComputedBlinnSpecular) {
     Vec3 V(-std::sin(glm::radians(30.0f)), 0, std::cos(glm::radians(30.0f)));
     Color I = Illuminate(s, m, Vec3(0), Vec3(0, 0, 1), V);
     EXPECT_NEAR(I.b, std::pow(std::cos(glm::radians(7.5)), 8.0), 2e-5);
-    EXPECT_NEAR(I.b, 0.933617, 2e-5);
+    EXPECT_NEAR(I.b, 0.933574, 2e-5);
 }
 
 TEST(Illumination, Attenuation) {
