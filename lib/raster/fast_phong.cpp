@@ -1,0 +1,527 @@
+#include "raster/fast_phong.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "shade/illumination.h"
+
+namespace shadelab {
+namespace {
+
+// A polynomial c0 + c1 dy + c2 dx + c3 dy^2 + c4 dx dy + c5 dx^2 (the T0..T5 order of Eq 14-48).
+using Poly = double[6];
+
+// (alpha + beta dx + gamma dy) for a barycentric coordinate as a function of the screen point.
+struct Linear {
+    double alpha, beta, gamma;
+};
+
+// Product of two linear forms as a quadratic in T order.
+void LinearProduct(const Linear& p, const Linear& q, double scale, Poly out) {
+    out[0] += scale * p.alpha * q.alpha;
+    out[1] += scale * (p.alpha * q.gamma + p.gamma * q.alpha);
+    out[2] += scale * (p.alpha * q.beta + p.beta * q.alpha);
+    out[3] += scale * p.gamma * q.gamma;
+    out[4] += scale * (p.beta * q.gamma + p.gamma * q.beta);
+    out[5] += scale * p.beta * q.beta;
+}
+
+// Second-order truncation of the product of two quadratics (both in T order about one origin).
+void TruncatedProduct(const double p[6], const double q[6], double out[6]) {
+    out[0] = p[0] * q[0];
+    out[1] = p[0] * q[1] + p[1] * q[0];
+    out[2] = p[0] * q[2] + p[2] * q[0];
+    out[3] = p[0] * q[3] + p[3] * q[0] + p[1] * q[1];
+    out[4] = p[0] * q[4] + p[4] * q[0] + p[1] * q[2] + p[2] * q[1];
+    out[5] = p[0] * q[5] + p[5] * q[0] + p[2] * q[2];
+}
+
+// Second-order Taylor polynomial of g(s(x, y)) from g(s0), g'(s0), g''(s0) and s's polynomial.
+void Compose(const double s[6], double g0, double g1, double g2, double out[6]) {
+    out[0] = g0;
+    out[1] = g1 * s[1];
+    out[2] = g1 * s[2];
+    out[3] = g1 * s[3] + 0.5 * g2 * s[1] * s[1];
+    out[4] = g1 * s[4] + g2 * s[1] * s[2];
+    out[5] = g1 * s[5] + 0.5 * g2 * s[2] * s[2];
+}
+
+bool Finite(const FastPhongVertex& v) {
+    return IsFinite(v.p.x) && IsFinite(v.p.y) && IsFinite(v.N) && IsFinite(v.P);
+}
+
+// Integer powers by squaring (n = 32: five multiplications), else std::pow; s >= 0.
+double PowN(double s, float n) {
+    if (n == 0.0f) return 1.0;
+    const int k = int(n);
+    if (float(k) == n && k > 0 && k <= 256) {
+        double r = 1.0, b = s;
+        for (int e = k; e; e >>= 1) {
+            if (e & 1) r *= b;
+            b *= b;
+        }
+        return r;
+    }
+    return std::pow(s, double(n));
+}
+
+// The screen triangle's barycentric frame: l_k as linear functions of (dx, dy) about (ox, oy).
+struct Barycentric {
+    Linear l[3];
+    bool ok = false;
+};
+Barycentric MakeBarycentric(const FastPhongVertex v[3], double ox, double oy) {
+    Barycentric b;
+    const double e1x = double(v[1].p.x) - v[0].p.x, e1y = double(v[1].p.y) - v[0].p.y;
+    const double e2x = double(v[2].p.x) - v[0].p.x, e2y = double(v[2].p.y) - v[0].p.y;
+    const double det = e1x * e2y - e2x * e1y;
+    const double scale = std::max(e1x * e1x + e1y * e1y, e2x * e2x + e2y * e2y);
+    if (!(std::abs(det) > 1e-12 * scale) || !std::isfinite(det)) return b;
+    const double qx = ox - v[0].p.x, qy = oy - v[0].p.y;
+    // l1 = (q x e2) / det, l2 = (e1 x q) / det, l0 = 1 - l1 - l2 with q = p - p0.
+    b.l[1] = {(qx * e2y - qy * e2x) / det, e2y / det, -e2x / det};
+    b.l[2] = {(e1x * qy - e1y * qx) / det, -e1y / det, e1x / det};
+    b.l[0] = {1.0 - b.l[1].alpha - b.l[2].alpha, -b.l[1].beta - b.l[2].beta,
+              -b.l[1].gamma - b.l[2].gamma};
+    b.ok = true;
+    return b;
+}
+
+// The exact function at barycentric (l0, l1, l2): the heart of ExactPhongAt and of the guard.
+Color ExactAtBary(const FastPhongVertex v[3], const Scene& scene, const Material& m, float l0,
+                  float l1, float l2) {
+    Vec3 N = l0 * v[0].N + l1 * v[1].N + l2 * v[2].N;
+    const float len = glm::length(N);
+    N = len > 0.0f ? N / len : Vec3(0.0f, 0.0f, 1.0f);
+    const Vec3 P = l0 * v[0].P + l1 * v[1].P + l2 * v[2].P;
+    return Illuminate(scene, m, P, N, scene.camera.ToEye(P));
+}
+
+double MaxAbsDiff(const Color& a, const Color& b) {
+    return std::max({std::abs(double(a.r) - b.r), std::abs(double(a.g) - b.g),
+                     std::abs(double(a.b) - b.b)});
+}
+
+double SpreadDegrees(const FastPhongVertex v[3]) {
+    double min_cos = 1.0;
+    for (int k = 0; k < 3; ++k) {
+        const DVec3 a(v[k].N), b(v[(k + 1) % 3].N);
+        const double denom = std::sqrt(glm::dot(a, a) * glm::dot(b, b));
+        if (denom > 0.0) min_cos = std::min(min_cos, glm::dot(a, b) / denom);
+    }
+    return glm::degrees(std::acos(std::clamp(min_cos, -1.0, 1.0)));
+}
+
+void SetQuadratic(Quadratic& q, const double T[6], double ox, double oy) {
+    std::copy(T, T + 6, q.T);
+    q.ox = ox;
+    q.oy = oy;
+}
+
+// Folds scale * s^n into I by the Taylor polynomial of s^n about the origin (s's own polynomial
+// S). Nothing when s <= 0 at the origin (the highlight is negligible there).
+void FoldSpecular(const double S[6], const Color& scale, float n, double I[3][6]) {
+    if (!(S[0] > 0.0)) return;
+    double F[6];
+    Compose(S, PowN(S[0], n), n * PowN(S[0], n - 1.0f), n * (n - 1.0) * PowN(S[0], n - 2.0f), F);
+    for (int c = 0; c < 3; ++c)
+        for (int j = 0; j < 6; ++j) I[c][j] += double(scale[c]) * F[j];
+}
+
+// Vertex and Centroid forms: per light, Eq 14-46 expanded by Eq 14-48 about the origin.
+void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material& m,
+                 FastPhongTriangle& t) {
+    FastPhongSetupInfo& info = t.info;
+    const double ox = info.origin.x, oy = info.origin.y;
+    const Vec3 Pc = (v[0].P + v[1].P + v[2].P) / 3.0f;  // L and V are taken at the centroid
+    const DVec3& A = info.A;
+    const DVec3& B = info.B;
+    const DVec3& C = info.C;
+
+    double I[3][6] = {};
+    const Color ambient = AmbientTerm(m, scene.ambient);
+    for (int c = 0; c < 3; ++c) I[c][0] = ambient[c];
+
+    const bool specular = m.k_s != 0.0f;
+    const DVec3 V(scene.camera.ToEye(Pc));
+    info.V = V;
+    int best_spec = -1;
+    double best_spec_weight = -1.0;
+    double spec_S[6] = {};
+    Color spec_scale(0.0f);
+
+    info.lights = int(scene.lights.size());
+    for (size_t li = 0; li < scene.lights.size(); ++li) {
+        const LightSample s = SampleLight(scene.lights[li], Pc);
+        const DVec3 L(s.L);
+        FastPhongLightInfo dummy;
+        FastPhongLightInfo& rec = li < size_t(kFastPhongInfoLights) ? info.light[li] : dummy;
+        rec.L = L;
+        // A light behind all three vertex normals contributes nothing anywhere on the triangle.
+        if (!(glm::dot(DVec3(v[0].N), L) > 0.0 || glm::dot(DVec3(v[1].N), L) > 0.0 ||
+              glm::dot(DVec3(v[2].N), L) > 0.0))
+            continue;
+        const RationalCoeffs k = DotProducts(L, A, B, C);  // [Eq 14-47]
+        rec.a = k.a;
+        rec.b = k.b;
+        rec.c = k.c;
+        TaylorCoefficients(k, rec.T);  // [Eq 14-48] N.L/|N|
+        if (li == 0) {
+            info.a = k.a, info.b = k.b, info.c = k.c, info.d = k.d, info.e = k.e;
+            info.f = k.f, info.g = k.g, info.h = k.h, info.i = k.i;
+            std::copy(rec.T, rec.T + 6, info.T);
+        }
+        rec.diffuse_scale = s.I_l * m.k_d * m.color;
+        for (int c = 0; c < 3; ++c)
+            for (int j = 0; j < 6; ++j) I[c][j] += double(rec.diffuse_scale[c]) * rec.T[j];
+
+        if (!specular) continue;
+        // The specular base "by the same approach" (the lecture): its Taylor polynomial.
+        double S[6];
+        if (scene.specular == SpecularModel::Blinn) {
+            const DVec3 H = glm::normalize(L + V);
+            TaylorCoefficients(DotProducts(H, A, B, C), S);  // N.H/|N|
+        } else {
+            // V.R = 2 (N.L)(N.V)/|N|^2 - L.V: the product of two Eq 14-48 polynomials.
+            double nv[6];
+            TaylorCoefficients(DotProducts(V, A, B, C), nv);
+            TruncatedProduct(rec.T, nv, S);
+            for (double& x : S) x *= 2.0;
+            S[0] -= glm::dot(L, V);
+        }
+        rec.has_spec = true;
+        std::copy(S, S + 6, rec.S);
+        rec.spec_scale = s.I_l * m.k_s * m.specular_color;
+        const double weight = double(rec.spec_scale.r + rec.spec_scale.g + rec.spec_scale.b) *
+                              PowN(std::max(S[0], 0.0), m.n);
+        if (weight > best_spec_weight) {
+            // Keep the brightest for the per-pixel pow; the previous one is folded into I.
+            if (best_spec >= 0) FoldSpecular(spec_S, spec_scale, m.n, I);
+            best_spec = int(li);
+            best_spec_weight = weight;
+            std::copy(S, S + 6, spec_S);
+            spec_scale = rec.spec_scale;
+        } else {
+            FoldSpecular(S, rec.spec_scale, m.n, I);
+        }
+    }
+    for (int c = 0; c < 3; ++c) SetQuadratic(t.I[c], I[c], ox, oy);
+    if (best_spec >= 0) {
+        t.has_spec = true;
+        SetQuadratic(t.spec_base, spec_S, ox, oy);
+        t.spec_scale = spec_scale;
+        if (best_spec < kFastPhongInfoLights) info.light[best_spec].spec_per_pixel = true;
+    }
+}
+
+// Quadratic form: the P2 interpolant through the six exact samples, per channel.
+void SetupSixSample(const FastPhongVertex v[3], const Color* vertex_I, const Scene& scene,
+                    const Material& m, const Barycentric& bary, FastPhongTriangle& t) {
+    FastPhongSetupInfo& info = t.info;
+    // Samples: vertices 0, 1, 2, then edge midpoints 01, 12, 20.
+    static constexpr float kBary[6][3] = {{1, 0, 0},     {0, 1, 0},     {0, 0, 1},
+                                          {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
+    for (int s = 0; s < 6; ++s) {
+        const float* w = kBary[s];
+        info.sample_p[s] = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+        info.sample_I[s] = vertex_I && s < 3 ? vertex_I[s] : ExactAtBary(v, scene, m, w[0], w[1], w[2]);
+    }
+    // P2 basis: vertex k: l_k (2 l_k - 1); midpoint jk: 4 l_j l_k.
+    const Linear* l = bary.l;
+    double basis[6][6] = {};
+    for (int k = 0; k < 3; ++k) {
+        LinearProduct(l[k], l[k], 2.0, basis[k]);
+        basis[k][0] -= l[k].alpha;
+        basis[k][1] -= l[k].gamma;
+        basis[k][2] -= l[k].beta;
+    }
+    LinearProduct(l[0], l[1], 4.0, basis[3]);
+    LinearProduct(l[1], l[2], 4.0, basis[4]);
+    LinearProduct(l[2], l[0], 4.0, basis[5]);
+    for (int c = 0; c < 3; ++c) {
+        double T[6] = {};
+        for (int s = 0; s < 6; ++s)
+            for (int j = 0; j < 6; ++j) T[j] += double(info.sample_I[s][c]) * basis[s][j];
+        SetQuadratic(t.I[c], T, info.origin.x, info.origin.y);
+    }
+}
+
+}  // namespace
+
+const char* FastPhongDecisionName(FastPhongDecision d) {
+    switch (d) {
+        case FastPhongDecision::Accept: return "accept";
+        case FastPhongDecision::Subdivide: return "subdivide";
+        case FastPhongDecision::Fallback: return "fallback";
+    }
+    return "?";
+}
+
+Color FastPhongTriangle::Evaluate(double x, double y) const {
+    Color out;
+    double spec = 0.0;
+    if (has_spec) spec = std::pow(std::max(spec_base(x, y), 0.0), double(n));
+    for (int c = 0; c < 3; ++c) out[c] = float(I[c](x, y) + spec_scale[c] * spec);
+    return out;
+}
+
+bool SolveNormalPlane(const FastPhongVertex v[3], double ox, double oy, DVec3& A, DVec3& B,
+                      DVec3& C) {
+    // [Eq 14-44] relative to vertex 0: N_k - N_0 = A (x_k - x_0) + B (y_k - y_0), k = 1, 2.
+    const double e1x = double(v[1].p.x) - v[0].p.x, e1y = double(v[1].p.y) - v[0].p.y;
+    const double e2x = double(v[2].p.x) - v[0].p.x, e2y = double(v[2].p.y) - v[0].p.y;
+    const double det = e1x * e2y - e2x * e1y;
+    const double scale = std::max(e1x * e1x + e1y * e1y, e2x * e2x + e2y * e2y);
+    if (!(std::abs(det) > 1e-12 * scale) || !std::isfinite(det)) return false;
+    const DVec3 N0(v[0].N), dN1 = DVec3(v[1].N) - N0, dN2 = DVec3(v[2].N) - N0;
+    A = (dN1 * e2y - dN2 * e1y) / det;  // Cramer's rule
+    B = (dN2 * e1x - dN1 * e2x) / det;
+    C = N0 + A * (ox - v[0].p.x) + B * (oy - v[0].p.y);  // [Eq 14-43] N at the origin
+    return true;
+}
+
+RationalCoeffs DotProducts(const DVec3& L, const DVec3& A, const DVec3& B, const DVec3& C) {
+    // [Eq 14-47] with |L| = 1
+    return {glm::dot(L, A),        glm::dot(L, B),        glm::dot(L, C),
+            glm::dot(A, A),        2.0 * glm::dot(A, B),  glm::dot(B, B),
+            2.0 * glm::dot(A, C),  2.0 * glm::dot(B, C),  glm::dot(C, C)};
+}
+
+double RationalDiffuse(const RationalCoeffs& k, double x, double y) {
+    // [Eq 14-46] (ax + by + c) / sqrt(dx^2 + exy + fy^2 + gx + hy + i)
+    return (k.a * x + k.b * y + k.c) /
+           std::sqrt(k.d * x * x + k.e * x * y + k.f * y * y + k.g * x + k.h * y + k.i);
+}
+
+void TaylorCoefficients(const RationalCoeffs& k, double T[6]) {
+    // [Eq 14-48] second order about the origin (RESEARCH.md; T5 has 3cg^2, not 3ig^2).
+    const double a = k.a, b = k.b, c = k.c, d = k.d, e = k.e, f = k.f, g = k.g, h = k.h, i = k.i;
+    const double si = std::sqrt(i);
+    const double i1 = 1.0 / (2.0 * i * si), i2 = 1.0 / (8.0 * i * i * si);
+    T[0] = c / si;
+    T[1] = (2.0 * b * i - c * h) * i1;
+    T[2] = (2.0 * a * i - c * g) * i1;
+    T[3] = (3.0 * c * h * h - 4.0 * c * f * i - 4.0 * b * h * i) * i2;
+    T[4] = (3.0 * c * g * h - 2.0 * c * e * i - 2.0 * b * g * i - 2.0 * a * h * i) * 2.0 * i2;
+    T[5] = (3.0 * c * g * g - 4.0 * c * d * i - 4.0 * a * g * i) * i2;
+}
+
+ForwardDiff SpanStart(const Quadratic& q, double x0, double y) {
+    const double dx = x0 - q.ox, dy = y - q.oy;
+    ForwardDiff fd;
+    fd.f = q(x0, y);
+    // q(x+1) - q(x) = T2 + T4 dy + T5 (2 dx + 1); second difference 2 T5.
+    fd.d = q.T[2] + q.T[4] * dy + q.T[5] * (2.0 * dx + 1.0);
+    fd.dd = 2.0 * q.T[5];
+    return fd;
+}
+
+Color ExactPhongAt(const FastPhongVertex v[3], const Scene& scene, const Material& m, double x,
+                   double y) {
+    const Barycentric b = MakeBarycentric(v, x, y);
+    if (!b.ok) return ExactAtBary(v, scene, m, 1.0f, 0.0f, 0.0f);  // degenerate: vertex 0
+    return ExactAtBary(v, scene, m, float(b.l[0].alpha), float(b.l[1].alpha),
+                       float(b.l[2].alpha));
+}
+
+Color ExactPhongAtVertex(const FastPhongVertex& v, const Scene& scene, const Material& m) {
+    const FastPhongVertex tri[3] = {v, v, v};
+    return ExactAtBary(tri, scene, m, 1.0f, 0.0f, 0.0f);
+}
+
+FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene, const Material& m,
+                                 FastPhongForm form, float tolerance, int depth) {
+    return SetupFastPhong(v, nullptr, scene, m, form, tolerance, depth);
+}
+
+FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
+                                 const Scene& scene, const Material& m, FastPhongForm form,
+                                 float tolerance, int depth) {
+    FastPhongTriangle t;
+    t.n = m.n;
+    FastPhongSetupInfo& info = t.info;
+    info.form = form;
+    info.depth = depth;
+    info.tolerance = tolerance;
+    info.decision = FastPhongDecision::Fallback;
+    info.est_error = std::numeric_limits<double>::infinity();
+    if (!Finite(v[0]) || !Finite(v[1]) || !Finite(v[2])) return t;
+
+    // The expansion origin: vertex 0 (the textbook) or the centroid (also the Quadratic form's
+    // frame, for precision).
+    const Vec2 centroid = (v[0].p + v[1].p + v[2].p) / 3.0f;
+    info.origin = form == FastPhongForm::Vertex ? v[0].p : centroid;
+    const double ox = info.origin.x, oy = info.origin.y;
+    const Barycentric bary = MakeBarycentric(v, ox, oy);
+    if (!bary.ok || !SolveNormalPlane(v, ox, oy, info.A, info.B, info.C)) return t;
+    info.spread_deg = SpreadDegrees(v);
+
+    if (form == FastPhongForm::Quadratic) {
+        SetupSixSample(v, vertex_I, scene, m, bary, t);
+        // First light's Eq 14-47 / 14-48 values for the trace, as the Taylor forms record them.
+        if (!scene.lights.empty()) {
+            const Vec3 Pc = (v[0].P + v[1].P + v[2].P) / 3.0f;
+            const RationalCoeffs k =
+                DotProducts(DVec3(SampleLight(scene.lights[0], Pc).L), info.A, info.B, info.C);
+            info.a = k.a, info.b = k.b, info.c = k.c, info.d = k.d, info.e = k.e;
+            info.f = k.f, info.g = k.g, info.h = k.h, info.i = k.i;
+            TaylorCoefficients(k, info.T);
+        }
+    } else {
+        SetupTaylor(v, scene, m, t);
+    }
+
+    // Guard: the form against the exact function at points that are not fit points.
+    //  Vertex: the three vertices (L and V are held at the centroid, so vertex 0 is not exact
+    //  either) and the far edge's midpoint. Centroid: the three vertices and the centroid is the
+    //  origin, so the vertices alone.
+    //  Quadratic (exact at the six fit points): the residual of a P2 fit vanishes at the six
+    //  nodes; along an edge it is t (t - 1/2) (t - 1) (alpha + beta t) to leading orders, largest
+    //  near t = 1/2 +- 1/(2 sqrt 3): two checks per edge there, and one at the centroid. The
+    //  cubic part of the residual, c01 l0 l1 (l0 - l1) + c12 ... + cb l0 l1 l2, is then known
+    //  and its maximum over interior points is added to the estimate without further exact
+    //  evaluations.
+    static constexpr float kQ = 0.78867513f;  // 1/2 + 1/(2 sqrt 3)
+    static constexpr float kVertexChecks[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0.5f, 0.5f}};
+    static constexpr float kCentroidChecks[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    static constexpr float kQuadraticChecks[7][3] = {
+        {kQ, 1 - kQ, 0}, {0, kQ, 1 - kQ}, {1 - kQ, 0, kQ}, {1 - kQ, kQ, 0},
+        {0, 1 - kQ, kQ}, {kQ, 0, 1 - kQ}, {1.0f / 3, 1.0f / 3, 1.0f / 3}};
+    const float(*checks)[3] = kQuadraticChecks;
+    int count = 7;
+    if (form == FastPhongForm::Vertex) checks = kVertexChecks, count = 4;
+    if (form == FastPhongForm::Centroid) checks = kCentroidChecks, count = 3;
+    double worst = 0.0;
+    Color residual[7];
+    for (int k = 0; k < count; ++k) {
+        const float* w = checks[k];
+        const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+        residual[k] = t.Evaluate(p.x, p.y) - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
+        const double err = std::max({std::abs(double(residual[k].r)),
+                                     std::abs(double(residual[k].g)),
+                                     std::abs(double(residual[k].b))});
+        if (!(err <= worst)) {  // NaN counts as the worst
+            worst = err;
+            info.worst_point = p;
+        }
+    }
+    if (form == FastPhongForm::Quadratic) {
+        // Interior points (i, j, k) / 6 with i, j, k >= 1: the cubic model's values there.
+        static constexpr double kEdge = double(kQ) * (1.0 - kQ) * (2.0 * kQ - 1.0);
+        // Edge ij's cubic coefficient from the antisymmetric part of its two checks.
+        const float k2 = float(2.0 * kEdge);
+        const Color c01 = (residual[0] - residual[3]) / k2, c12 = (residual[1] - residual[4]) / k2;
+        const Color c20 = (residual[2] - residual[5]) / k2, cb = residual[6] * 27.0f;
+        for (int i = 1; i <= 4; ++i) {
+            for (int j = 1; i + j <= 5; ++j) {
+                const float l0 = i / 6.0f, l1 = j / 6.0f, l2 = 1.0f - l0 - l1;
+                const Color e = c01 * (l0 * l1 * (l0 - l1)) + c12 * (l1 * l2 * (l1 - l2)) +
+                                c20 * (l2 * l0 * (l2 - l0)) + cb * (l0 * l1 * l2);
+                const double err = std::max(
+                    {std::abs(double(e.r)), std::abs(double(e.g)), std::abs(double(e.b))});
+                if (err > worst) {
+                    worst = err;
+                    info.worst_point = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+                }
+            }
+        }
+    }
+    info.checks = count;
+    info.est_error = worst;
+    if (worst <= tolerance)
+        info.decision = FastPhongDecision::Accept;
+    else if (depth < kFastPhongMaxDepth)
+        info.decision = FastPhongDecision::Subdivide;
+    else
+        info.decision = FastPhongDecision::Fallback;
+    t.decision = info.decision;
+    return t;
+}
+
+PowTable::PowTable(float n) : n_(n), table_(kSize + 2) {
+    for (int k = 0; k <= kSize + 1; ++k) table_[k] = float(std::pow(double(k) / kSize, double(n)));
+}
+
+void MakeSpreadTriangle(double half_angle_deg, FastPhongVertex v[3], Scene& scene, Material& m,
+                        double light_tilt_deg, double light_azimuth_deg) {
+    scene = Scene();
+    scene.ambient = Color(0.0f);
+    Light light;
+    light.kind = LightKind::Directional;
+    // L = +z (the cone's axis) tilted by light_tilt_deg toward azimuth light_azimuth_deg.
+    const double tilt = glm::radians(light_tilt_deg), az = glm::radians(light_azimuth_deg);
+    light.direction = -Vec3(float(std::sin(tilt) * std::cos(az)), float(std::sin(tilt) * std::sin(az)),
+                            float(std::cos(tilt)));
+    light.intensity = Color(1.0f);
+    scene.lights = {light};
+    m = Material();
+    m.k_a = 0.0f;
+    m.k_d = 1.0f;
+    m.k_s = 0.0f;
+    m.color = Color(1.0f);
+    const double r = glm::radians(half_angle_deg);
+    for (int k = 0; k < 3; ++k) {
+        const double phi = glm::radians(90.0 + 120.0 * k);
+        // Equilateral screen triangle of circumradius 20 px about (100, 100).
+        v[k].p = Vec2(float(100.0 + 20.0 * std::cos(phi)), float(100.0 + 20.0 * std::sin(phi)));
+        v[k].N = Vec3(float(std::sin(r) * std::cos(phi)), float(std::sin(r) * std::sin(phi)),
+                      float(std::cos(r)));
+        v[k].P = Vec3(v[k].p.x / 100.0f, v[k].p.y / 100.0f, 0.0f);
+    }
+}
+
+FastPhongErrorPoint MeasureFastPhongError(double half_angle_deg, int grid, double light_tilt_deg,
+                                          double light_azimuth_deg) {
+    FastPhongVertex v[3];
+    Scene scene;
+    Material m;
+    MakeSpreadTriangle(half_angle_deg, v, scene, m, light_tilt_deg, light_azimuth_deg);
+    FastPhongErrorPoint out;
+    out.half_angle_deg = half_angle_deg;
+    out.spread_deg = SpreadDegrees(v);
+    const float big = 1e9f;  // no subdivision decisions matter here, only the estimates
+    const FastPhongTriangle tv = SetupFastPhong(v, scene, m, FastPhongForm::Vertex, big, 0);
+    const FastPhongTriangle tc = SetupFastPhong(v, scene, m, FastPhongForm::Centroid, big, 0);
+    const FastPhongTriangle tq = SetupFastPhong(v, scene, m, FastPhongForm::Quadratic, big, 0);
+    out.guard_vertex = tv.info.est_error;
+    out.guard_centroid = tc.info.est_error;
+    out.guard_quadratic = tq.info.est_error;
+    Color Iv[3];
+    for (int k = 0; k < 3; ++k) Iv[k] = ExactAtBary(v, scene, m, k == 0, k == 1, k == 2);
+    for (int i = 0; i <= grid; ++i) {
+        for (int j = 0; i + j <= grid; ++j) {
+            const float l1 = float(i) / grid, l2 = float(j) / grid, l0 = 1.0f - l1 - l2;
+            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+            const Color exact = ExactAtBary(v, scene, m, l0, l1, l2);
+            const Color gouraud = l0 * Iv[0] + l1 * Iv[1] + l2 * Iv[2];
+            out.gouraud = std::max(out.gouraud, MaxAbsDiff(gouraud, exact));
+            out.vertex = std::max(out.vertex, MaxAbsDiff(tv.Evaluate(p.x, p.y), exact));
+            out.centroid = std::max(out.centroid, MaxAbsDiff(tc.Evaluate(p.x, p.y), exact));
+            out.quadratic = std::max(out.quadratic, MaxAbsDiff(tq.Evaluate(p.x, p.y), exact));
+        }
+    }
+    return out;
+}
+
+FastPhongErrorPoint MeasureFastPhongErrorWorst(double half_angle_deg, int grid) {
+    FastPhongErrorPoint worst;
+    for (double tilt : {0.0, 20.0, 40.0, 60.0}) {
+        for (double az : {0.0, 90.0, 180.0, 270.0}) {
+            const FastPhongErrorPoint e = MeasureFastPhongError(half_angle_deg, grid, tilt, az);
+            worst.half_angle_deg = e.half_angle_deg;
+            worst.spread_deg = e.spread_deg;
+            worst.gouraud = std::max(worst.gouraud, e.gouraud);
+            worst.vertex = std::max(worst.vertex, e.vertex);
+            worst.centroid = std::max(worst.centroid, e.centroid);
+            worst.quadratic = std::max(worst.quadratic, e.quadratic);
+            worst.guard_vertex = std::max(worst.guard_vertex, e.guard_vertex);
+            worst.guard_centroid = std::max(worst.guard_centroid, e.guard_centroid);
+            worst.guard_quadratic = std::max(worst.guard_quadratic, e.guard_quadratic);
+            if (tilt == 0.0) break;  // the azimuth does not matter on the axis
+        }
+    }
+    return worst;
+}
+
+}  // namespace shadelab

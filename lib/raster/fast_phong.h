@@ -1,0 +1,192 @@
+// Fast Phong shading (Bishop & Weimer 1986; the lecture's Eqs 14-43 .. 14-48): per triangle, the
+// Phong intensity is replaced by a quadratic in screen (x, y), so a span costs two additions per
+// pixel per quadratic (forward differences).
+//
+// Three forms (FastPhongForm, render.h), documented with measured error curves in
+// docs/fast-phong.md:
+//  - Vertex:    the textbook. N = Ax + By + C (Eq 14-43/14-44), each light's diffuse as the
+//               rational Eq 14-46 with a..i from Eq 14-47, expanded to second order (Eq 14-48)
+//               about vertex 0, with L and V held constant over the triangle (taken at the
+//               centroid; directional lights exactly). Specular "by the same approach": the
+//               Taylor polynomial of the specular base (N.H/|N| for Blinn; for Phong's V.R =
+//               2 (N.L)(N.V)/|N|^2 - L.V the truncated product of two Eq 14-48 polynomials),
+//               raised to n per pixel (has_spec) for the brightest specular light; the other
+//               lights' specular terms are folded into I by the Taylor polynomial of s^n.
+//  - Centroid:  the same expanded about the centroid.
+//  - Quadratic: the quadratic through six exact samples (vertices and edge midpoints) of the
+//               whole intensity per channel (ExactPhongAt: ambient, every light's diffuse and
+//               specular with the true per-point L and V). No per-pixel pow.
+// A guard compares the chosen form against ExactPhongAt at a few points that are not fit points
+// and asks for subdivision (or, at kFastPhongMaxDepth, the exact per-pixel fallback) when the
+// estimated maximum error exceeds the tolerance.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "core/math.h"
+#include "render/render.h"
+#include "scene/scene.h"
+
+namespace shadelab {
+
+// A triangle corner as the rasterizer hands it over. N need not be unit: sub-triangles made by
+// splitting at edge midpoints should pass the plain average (N_i + N_j) / 2, so that their
+// linear normal field is exactly the parent's (every function here divides by |N|).
+struct FastPhongVertex {
+    Vec2 p;  // screen x, y in pixels
+    Vec3 N;  // vertex normal (world)
+    Vec3 P;  // world position
+};
+
+// [Eq 14-48] T5 dx^2 + T4 dx dy + T3 dy^2 + T2 dx + T1 dy + T0, dx = x - ox, dy = y - oy.
+struct Quadratic {
+    double T[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double ox = 0.0, oy = 0.0;
+    double operator()(double x, double y) const {
+        const double dx = x - ox, dy = y - oy;
+        return T[0] + T[1] * dy + T[2] * dx + T[3] * dy * dy + T[4] * dx * dy + T[5] * dx * dx;
+    }
+};
+
+enum class FastPhongDecision { Accept, Subdivide, Fallback };
+const char* FastPhongDecisionName(FastPhongDecision d);  // "accept", "subdivide", "fallback"
+
+// Depth at which the guard stops asking for subdivision and falls back to exact Phong.
+inline constexpr int kFastPhongMaxDepth = 3;
+// Per-light values kept in FastPhongSetupInfo (lights beyond this are used, not recorded).
+inline constexpr int kFastPhongInfoLights = 4;
+
+// What one light contributed to a Vertex / Centroid set-up (for the trace and the viewer).
+struct FastPhongLightInfo {
+    DVec3 L{0.0};          // unit, toward the light, held constant over the triangle
+    double a = 0, b = 0, c = 0;  // [Eq 14-47] L.A, L.B, L.C (|L| = 1)
+    double T[6] = {0, 0, 0, 0, 0, 0};  // [Eq 14-48] of N.L / |N|
+    Color diffuse_scale{0.0f};   // I_l f(d) k_d O_d: diffuse = diffuse_scale * (N.L/|N|)
+    bool has_spec = false;
+    double S[6] = {0, 0, 0, 0, 0, 0};  // Taylor polynomial of the specular base (V.R or N.H)
+    Color spec_scale{0.0f};      // I_l f(d) k_s O_s
+    bool spec_per_pixel = false; // this light's s^n is the triangle's has_spec term
+};
+
+struct FastPhongSetupInfo {
+    FastPhongForm form = FastPhongForm::Quadratic;
+    DVec3 A{0.0}, B{0.0}, C{0.0};  // [Eq 14-43] N = A dx + B dy + C about `origin`
+    // [Eq 14-47] of the first light (zero when there is none).
+    double a = 0, b = 0, c = 0, d = 0, e = 0, f = 0, g = 0, h = 0, i = 0;
+    double T[6] = {0, 0, 0, 0, 0, 0};  // [Eq 14-48] of the first light's N.L/|N|
+    Vec2 origin{0.0f};          // the expansion origin (vertex 0 or the centroid)
+    double est_error = 0.0;     // guard: max |approx - exact| over the check points, any channel
+    Vec2 worst_point{0.0f};     // where that maximum was found
+    int checks = 0;             // exact evaluations the guard made
+    double spread_deg = 0.0;    // largest angle between two vertex normals
+    FastPhongDecision decision = FastPhongDecision::Accept;
+    int depth = 0;
+    float tolerance = 0.0f;
+    // Vertex / Centroid: per light (first kFastPhongInfoLights lights).
+    int lights = 0;
+    FastPhongLightInfo light[kFastPhongInfoLights];
+    DVec3 V{0.0};               // unit, toward the eye, held constant (Vertex / Centroid)
+    // Quadratic: the six exact samples (vertices 0, 1, 2, then midpoints 01, 12, 20).
+    Vec2 sample_p[6];
+    Color sample_I[6];
+};
+
+struct FastPhongTriangle {
+    FastPhongDecision decision = FastPhongDecision::Fallback;
+    Quadratic I[3];             // per channel r, g, b
+    bool has_spec = false;
+    Quadratic spec_base;
+    Color spec_scale{0.0f};
+    float n = 1.0f;
+    FastPhongSetupInfo info;
+    // pixel(x,y)[c] = I[c](x,y) + (has_spec ? spec_scale[c] * pow(max(spec_base(x,y), 0), n) : 0)
+    Color Evaluate(double x, double y) const;
+};
+
+// Sets up one triangle (screen-space linear interpolation). Degenerate (zero-area or non-finite)
+// triangles come back as Fallback with est_error = infinity.
+FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene, const Material& m,
+                                 FastPhongForm form, float tolerance, int depth);
+
+// The same, with the exact intensities at the three vertices already known (the rasterizer shades
+// each mesh vertex once; sub-triangles reuse their parent's info.sample_I). They must be
+// ExactPhongAtVertex's values. Saves three of the Quadratic form's thirteen exact evaluations.
+FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
+                                 const Scene& scene, const Material& m, FastPhongForm form,
+                                 float tolerance, int depth);
+// ExactPhongAt at a vertex: Illuminate(P, N/|N|, camera.ToEye(P)).
+Color ExactPhongAtVertex(const FastPhongVertex& v, const Scene& scene, const Material& m);
+
+// The exact function fast Phong approximates: N and P linear in screen (x, y) over the triangle
+// (barycentric in screen space), N renormalized, Illuminate(scene, m, P, N, camera.ToEye(P)).
+Color ExactPhongAt(const FastPhongVertex v[3], const Scene& scene, const Material& m, double x,
+                   double y);
+
+// [Eq 14-44] solved relative to (ox, oy): N_k = A (x_k - ox) + B (y_k - oy) + C, k = 0, 1, 2.
+// False when the screen triangle is degenerate.
+bool SolveNormalPlane(const FastPhongVertex v[3], double ox, double oy, DVec3& A, DVec3& B,
+                      DVec3& C);
+
+// [Eq 14-47] for unit L: a = L.A, b = L.B, c = L.C, d = A.A, e = 2A.B, f = B.B, g = 2A.C,
+// h = 2B.C, i = C.C.
+struct RationalCoeffs {
+    double a, b, c, d, e, f, g, h, i;
+};
+RationalCoeffs DotProducts(const DVec3& L, const DVec3& A, const DVec3& B, const DVec3& C);
+// [Eq 14-46] (a x + b y + c) / sqrt(d x^2 + e x y + f y^2 + g x + h y + i), x, y about the origin.
+double RationalDiffuse(const RationalCoeffs& k, double x, double y);
+// [Eq 14-48] T0..T5 of Eq 14-46's second-order Taylor expansion about the origin.
+void TaylorCoefficients(const RationalCoeffs& k, double T[6]);
+
+// Forward differences along a span: start at (x0, y), then step x by 1.
+struct ForwardDiff {
+    double f, d, dd;
+    void Step() {
+        f += d;   // [Eq 14-48] by forward differences: two additions per pixel
+        d += dd;
+    }
+};
+ForwardDiff SpanStart(const Quadratic& q, double x0, double y);
+
+// x^n for x in [0, 1] by a table with linear interpolation (Bishop & Weimer's "one memory
+// reference"), for the per-pixel specular power of has_spec triangles. Absolute error below
+// n (n - 1) / (8 * kSize^2) (1.2e-4 for n = 32), exact at 0 and 1.
+class PowTable {
+public:
+    static constexpr int kSize = 1024;
+    explicit PowTable(float n);
+    float n() const { return n_; }
+    float operator()(float x) const {
+        if (!(x > 0.0f)) return 0.0f;
+        if (x >= 1.0f) return x == 1.0f ? 1.0f : std::pow(x, n_);
+        const float s = x * float(kSize);
+        const int k = int(s);
+        const float t = s - float(k);
+        return table_[k] + t * (table_[k + 1] - table_[k]);
+    }
+
+private:
+    float n_;
+    std::vector<float> table_;
+};
+
+// The error curve for docs/fast-phong.md and the tests: an equilateral screen triangle whose unit
+// vertex normals lie on a cone of half-angle r about the light (directional, I_l = 1, k_d = 1,
+// k_a = k_s = 0), so the pairwise spread is acos(cos^2 r - sin^2 r / 2). Max error of each form
+// (and of Gouraud) against ExactPhongAt over a dense barycentric grid.
+struct FastPhongErrorPoint {
+    double half_angle_deg = 0, spread_deg = 0;
+    double gouraud = 0, vertex = 0, centroid = 0, quadratic = 0;
+    double guard_vertex = 0, guard_centroid = 0, guard_quadratic = 0;  // the guard's estimates
+};
+FastPhongErrorPoint MeasureFastPhongError(double half_angle_deg, int grid = 60,
+                                          double light_tilt_deg = 0.0, double light_azimuth_deg = 0.0);
+// The maximum of each column over light directions tilted 0, 20, 40, 60 degrees from the cone's
+// axis at azimuths 0, 90, 180, 270 degrees (all lights keep N.L > 0 up to half-angle 30).
+FastPhongErrorPoint MeasureFastPhongErrorWorst(double half_angle_deg, int grid = 60);
+// The sample triangle itself (the scene has the one light and the material above).
+void MakeSpreadTriangle(double half_angle_deg, FastPhongVertex v[3], Scene& scene, Material& m,
+                        double light_tilt_deg = 0.0, double light_azimuth_deg = 0.0);
+
+}  // namespace shadelab

@@ -1,0 +1,351 @@
+// Fast Phong (Eqs 14-43 .. 14-48): coefficients against finite differences of the exact rational
+// form, the normal plane against the vertex normals, each form against the exact function where
+// it must be exact, forward differences against direct evaluation, the error curve against
+// ../shared/RESEARCH.md's measured table, and the guard's decisions.
+#include "raster/fast_phong.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "shade/illumination.h"
+
+namespace shadelab {
+namespace {
+
+// A screen triangle about 20 px across with a sphere-like patch of normals (~8 deg spread).
+void MakeTriangle(FastPhongVertex v[3]) {
+    v[0] = {Vec2(500.25f, 400.5f), glm::normalize(Vec3(0.10f, 0.20f, 1.0f)), Vec3(0.10f, 0.20f, 0.95f)};
+    v[1] = {Vec2(521.75f, 404.0f), glm::normalize(Vec3(0.22f, 0.18f, 1.0f)), Vec3(0.21f, 0.18f, 0.93f)};
+    v[2] = {Vec2(508.5f, 423.25f), glm::normalize(Vec3(0.14f, 0.05f, 1.0f)), Vec3(0.14f, 0.05f, 0.96f)};
+}
+
+Scene TwoLightScene(bool perspective, SpecularModel model) {
+    Scene s;
+    s.camera.projection = perspective ? Projection::Perspective : Projection::Orthographic;
+    s.ambient = Color(1.0f);
+    s.specular = model;
+    Light point;
+    point.position = Vec3(2.0f, 2.0f, 3.0f);
+    point.intensity = Color(1.0f, 0.9f, 0.8f);
+    Light sun;
+    sun.kind = LightKind::Directional;
+    sun.direction = glm::normalize(Vec3(0.3f, -0.2f, -1.0f));
+    sun.intensity = Color(0.3f, 0.4f, 0.5f);
+    s.lights = {point, sun};
+    return s;
+}
+
+Scene DirectionalScene(SpecularModel model) {
+    Scene s;
+    s.camera.projection = Projection::Orthographic;  // V constant: the Taylor forms' assumption
+    s.ambient = Color(1.0f);
+    s.specular = model;
+    Light sun;
+    sun.kind = LightKind::Directional;
+    sun.direction = glm::normalize(Vec3(-0.4f, -0.3f, -1.0f));
+    sun.intensity = Color(1.0f);
+    s.lights = {sun};
+    return s;
+}
+
+Material Shiny() {
+    Material m;
+    m.color = Color(0.9f, 0.6f, 0.3f);
+    m.k_a = 0.1f;
+    m.k_d = 0.7f;
+    m.k_s = 0.5f;
+    m.n = 32.0f;
+    return m;
+}
+
+double MaxDiff(const Color& a, const Color& b) {
+    return std::max({std::abs(double(a.r) - b.r), std::abs(double(a.g) - b.g),
+                     std::abs(double(a.b) - b.b)});
+}
+
+TEST(FastPhongTaylor, CoefficientsMatchFiniteDifferencesOfEq14_46) {
+    FastPhongVertex v[3];
+    MakeTriangle(v);
+    const Vec2 o = (v[0].p + v[1].p + v[2].p) / 3.0f;
+    DVec3 A, B, C;
+    ASSERT_TRUE(SolveNormalPlane(v, o.x, o.y, A, B, C));
+    for (const DVec3& Lraw : {DVec3(0.3, 0.4, 1.0), DVec3(-0.6, 0.2, 0.7), DVec3(0.9, -0.5, 0.2)}) {
+        const RationalCoeffs k = DotProducts(glm::normalize(Lraw), A, B, C);
+        double T[6];
+        TaylorCoefficients(k, T);
+        // Central differences of the exact Eq 14-46 at the origin. N turns on a scale of ~300 px,
+        // so with h = 0.02 px the truncation is ~ (h/300)^2 ~ 1e-8 relative, the rounding of the
+        // second differences ~ 1e-16 / h^2 ~ 3e-13 absolute.
+        const double h = 0.02;
+        auto f = [&](double x, double y) { return RationalDiffuse(k, x, y); };
+        const double f0 = f(0, 0);
+        const double fx = (f(h, 0) - f(-h, 0)) / (2 * h), fy = (f(0, h) - f(0, -h)) / (2 * h);
+        const double fxx = (f(h, 0) - 2 * f0 + f(-h, 0)) / (h * h);
+        const double fyy = (f(0, h) - 2 * f0 + f(0, -h)) / (h * h);
+        const double fxy = (f(h, h) - f(h, -h) - f(-h, h) + f(-h, -h)) / (4 * h * h);
+        EXPECT_NEAR(T[0], f0, 1e-15);
+        EXPECT_NEAR(T[1], fy, 1e-7 * std::abs(fy) + 1e-12) << "T1 = df/dy";
+        EXPECT_NEAR(T[2], fx, 1e-7 * std::abs(fx) + 1e-12) << "T2 = df/dx";
+        EXPECT_NEAR(T[3], fyy / 2, 1e-5 * std::abs(fyy) + 1e-11) << "T3 = f_yy / 2";
+        EXPECT_NEAR(T[4], fxy, 1e-5 * std::abs(fxy) + 1e-11) << "T4 = f_xy";
+        EXPECT_NEAR(T[5], fxx / 2, 1e-5 * std::abs(fxx) + 1e-11) << "T5 = f_xx / 2";
+    }
+}
+
+TEST(FastPhongTaylor, HandComputedCoefficients) {
+    // a = 0, b = 0, c = 1, d = 0, e = 0, f = 0, g = 2, h = 0, i = 1: f(x) = 1 / sqrt(1 + 2x)
+    // = 1 - x + 3/2 x^2 - ...: T0 = 1, T2 = -1, T5 = 3/2 (from 3cg^2/8 = 12/8), the rest 0.
+    const RationalCoeffs k{0, 0, 1, 0, 0, 0, 2, 0, 1};
+    double T[6];
+    TaylorCoefficients(k, T);
+    EXPECT_DOUBLE_EQ(T[0], 1.0);
+    EXPECT_DOUBLE_EQ(T[1], 0.0);
+    EXPECT_DOUBLE_EQ(T[2], -1.0);
+    EXPECT_DOUBLE_EQ(T[3], 0.0);
+    EXPECT_DOUBLE_EQ(T[4], 0.0);
+    EXPECT_DOUBLE_EQ(T[5], 1.5);
+    // c = 1, g = 2, i = 4: f = (4 + 2x)^(-1/2) = 1/2 (1 + x/2)^(-1/2) = 1/2 - x/8 + 3/64 x^2 ...
+    // T5 = 3 c g^2 / (8 i^2 sqrt i) = 12 / 256 = 3/64; the misprint "3 i g^2" would give 48/256.
+    TaylorCoefficients(RationalCoeffs{0, 0, 1, 0, 0, 0, 2, 0, 4}, T);
+    EXPECT_DOUBLE_EQ(T[0], 0.5);
+    EXPECT_DOUBLE_EQ(T[2], -0.125);
+    EXPECT_DOUBLE_EQ(T[5], 3.0 / 64.0);
+}
+
+TEST(FastPhongNormalPlane, ReproducesTheThreeVertexNormals) {
+    FastPhongVertex v[3];
+    MakeTriangle(v);
+    // [Eq 14-44] N_k = A (x_k - ox) + B (y_k - oy) + C, for several origins (far ones too).
+    for (const Vec2 o : {v[0].p, (v[0].p + v[1].p + v[2].p) / 3.0f, Vec2(0.0f), Vec2(4000.0f, -3000.0f)}) {
+        DVec3 A, B, C;
+        ASSERT_TRUE(SolveNormalPlane(v, o.x, o.y, A, B, C));
+        for (int k = 0; k < 3; ++k) {
+            const DVec3 N = A * (double(v[k].p.x) - o.x) + B * (double(v[k].p.y) - o.y) + C;
+            const double err = glm::length(N - DVec3(v[k].N));
+            EXPECT_LT(err, 1e-12 * (1.0 + glm::length(C))) << "vertex " << k << " origin " << o.x;
+        }
+    }
+    // Collinear screen points: no plane.
+    FastPhongVertex d[3];
+    MakeTriangle(d);
+    d[2].p = 0.5f * (d[0].p + d[1].p);
+    DVec3 A, B, C;
+    EXPECT_FALSE(SolveNormalPlane(d, 0, 0, A, B, C));
+}
+
+TEST(FastPhongForms, ValueAtTheExpansionOriginIsExact) {
+    FastPhongVertex v[3];
+    MakeTriangle(v);
+    const Material m = Shiny();
+    for (SpecularModel model : {SpecularModel::Phong, SpecularModel::Blinn}) {
+        // Vertex form: exact at vertex 0 when L and V are constant (directional light,
+        // orthographic camera), the textbook's setting.
+        const Scene dir = DirectionalScene(model);
+        const FastPhongTriangle tv = SetupFastPhong(v, dir, m, FastPhongForm::Vertex, 1.0f, 0);
+        EXPECT_EQ(tv.info.origin, v[0].p);
+        EXPECT_TRUE(tv.has_spec);
+        EXPECT_LT(MaxDiff(tv.Evaluate(v[0].p.x, v[0].p.y), ExactPhongAt(v, dir, m, v[0].p.x, v[0].p.y)), 2e-6);
+        // Centroid form: exact at the centroid even with a point light and a perspective camera
+        // (L and V are taken there).
+        const Scene two = TwoLightScene(true, model);
+        const FastPhongTriangle tc = SetupFastPhong(v, two, m, FastPhongForm::Centroid, 1.0f, 0);
+        const Vec2 c = tc.info.origin;
+        EXPECT_LT(MaxDiff(tc.Evaluate(c.x, c.y), ExactPhongAt(v, two, m, c.x, c.y)), 2e-6);
+        // And not trivially: away from the origin the form differs from the exact function.
+        EXPECT_GT(MaxDiff(tv.Evaluate(v[1].p.x, v[1].p.y), ExactPhongAt(v, dir, m, v[1].p.x, v[1].p.y)), 0.0);
+    }
+}
+
+TEST(FastPhongForms, QuadraticIsExactAtItsSixSamples) {
+    FastPhongVertex v[3];
+    MakeTriangle(v);
+    const Material m = Shiny();
+    for (bool perspective : {true, false}) {
+        const Scene s = TwoLightScene(perspective, SpecularModel::Phong);
+        const FastPhongTriangle t = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, 1.0f, 0);
+        EXPECT_FALSE(t.has_spec);  // the whole intensity is in I[c]
+        for (int k = 0; k < 6; ++k) {
+            const Vec2 p = t.info.sample_p[k];
+            const Color exact = ExactPhongAt(v, s, m, p.x, p.y);
+            EXPECT_LT(MaxDiff(t.Evaluate(p.x, p.y), exact), 2e-6) << "sample " << k;
+            EXPECT_LT(MaxDiff(t.info.sample_I[k], exact), 2e-6) << "sample " << k;
+        }
+        // Vertex intensities handed in give the same triangle.
+        Color vi[3];
+        for (int k = 0; k < 3; ++k) vi[k] = ExactPhongAtVertex(v[k], s, m);
+        const FastPhongTriangle t2 = SetupFastPhong(v, vi, s, m, FastPhongForm::Quadratic, 1.0f, 0);
+        for (int c = 0; c < 3; ++c)
+            for (int j = 0; j < 6; ++j) EXPECT_NEAR(t2.I[c].T[j], t.I[c].T[j], 1e-9);
+    }
+}
+
+TEST(FastPhongForms, ExactFunctionIsBarycentricPhong) {
+    // At a vertex ExactPhongAt is the illumination model with that vertex's normal and position.
+    FastPhongVertex v[3];
+    MakeTriangle(v);
+    const Scene s = TwoLightScene(true, SpecularModel::Phong);
+    const Material m = Shiny();
+    for (int k = 0; k < 3; ++k) {
+        const Color direct = Illuminate(s, m, v[k].P, glm::normalize(v[k].N), s.camera.ToEye(v[k].P));
+        EXPECT_LT(MaxDiff(ExactPhongAt(v, s, m, v[k].p.x, v[k].p.y), direct), 1e-6);
+    }
+}
+
+TEST(FastPhongForwardDiff, MatchesDirectEvaluationOver4096Pixels) {
+    // A quadratic that stays O(1) over a 4096 px span: T5 4096^2 ~ 2, T2 4096 ~ 1.
+    Quadratic q;
+    q.T[0] = 0.4, q.T[1] = -2e-4, q.T[2] = 2.5e-4, q.T[3] = -3e-8, q.T[4] = 5e-8, q.T[5] = -1.2e-7;
+    q.ox = 17.5, q.oy = 300.5;
+    const double y = 310.5, x0 = 0.5;
+    ForwardDiff fd = SpanStart(q, x0, y);
+    double worst = 0.0;
+    for (int k = 0; k < 4096; ++k) {
+        worst = std::max(worst, std::abs(fd.f - q(x0 + k, y)));
+        fd.Step();
+    }
+    // Bound: each step rounds f and d by ~eps |value|; the d error accumulates k eps |d| and
+    // f sums it: ~ n^2/2 eps |d| + n eps |f| ~ 8e6 * 1.1e-16 * 1e-3 + 4096 * 1.1e-16 * 2 < 1e-11.
+    EXPECT_LT(worst, 1e-11) << "forward differences drift " << worst;
+    // The first step is exactly q(x0 + 1) - q(x0) in exact arithmetic.
+    const ForwardDiff s = SpanStart(q, x0, y);
+    EXPECT_NEAR(s.f + s.d, q(x0 + 1, y), 1e-15);
+    EXPECT_DOUBLE_EQ(s.dd, 2.0 * q.T[5]);
+}
+
+TEST(FastPhongPowTable, WithinItsStatedBound) {
+    const PowTable table(32.0f);
+    double worst = 0.0;
+    for (int k = 0; k <= 100000; ++k) {
+        const double x = k / 100000.0;
+        worst = std::max(worst, std::abs(double(table(float(x))) - std::pow(x, 32.0)));
+    }
+    // n (n - 1) / (8 kSize^2) = 992 / 8388608 = 1.18e-4, plus float rounding.
+    EXPECT_LT(worst, 1.19e-4);
+    EXPECT_EQ(table(0.0f), 0.0f);
+    EXPECT_EQ(table(1.0f), 1.0f);
+    EXPECT_EQ(table(-0.5f), 0.0f);
+}
+
+// ../shared/RESEARCH.md's measured max errors at spreads 8.7, 17.3, 25.9, 34.5, 51.3 degrees.
+struct ResearchRow {
+    double half_angle, spread, gouraud, vertex, centroid, quadratic;
+};
+constexpr ResearchRow kResearch[] = {{5, 8.7, 0.0038, 0.0016, 0.0003, 0.0001},
+                                     {10, 17.3, 0.015, 0.013, 0.0025, 0.0006},
+                                     {15, 25.9, 0.034, 0.043, 0.0087, 0.0021},
+                                     {20, 34.5, 0.060, 0.099, 0.022, 0.0050},
+                                     {30, 51.3, 0.134, 0.301, 0.083, 0.017}};
+
+TEST(FastPhongErrorCurve, MonotonicAndMatchesResearchTable) {
+    // Our measurement: the worst over 13 light directions of the max error over a 60-step
+    // barycentric grid. Stated agreement with the table: within a factor 1.5 either way
+    // (the table's light directions are not documented; values of 1e-4 are rounded there,
+    // so the smallest row gets a factor 2).
+    FastPhongErrorPoint prev;
+    for (const ResearchRow& row : kResearch) {
+        const FastPhongErrorPoint e = MeasureFastPhongErrorWorst(row.half_angle);
+        EXPECT_NEAR(e.spread_deg, row.spread, 0.06);
+        const double factor = row.quadratic < 0.0002 ? 2.0 : 1.5;
+        auto within = [&](double ours, double theirs, const char* what) {
+            EXPECT_LT(ours, theirs * factor) << what << " at spread " << row.spread;
+            EXPECT_GT(ours, theirs / factor) << what << " at spread " << row.spread;
+        };
+        within(e.gouraud, row.gouraud, "gouraud");
+        within(e.vertex, row.vertex, "vertex");
+        within(e.centroid, row.centroid, "centroid");
+        within(e.quadratic, row.quadratic, "quadratic");
+        EXPECT_GT(e.gouraud, prev.gouraud);
+        EXPECT_GT(e.vertex, prev.vertex);
+        EXPECT_GT(e.centroid, prev.centroid);
+        EXPECT_GT(e.quadratic, prev.quadratic);
+        EXPECT_LT(e.quadratic, e.centroid);
+        EXPECT_LT(e.centroid, e.vertex);
+        prev = e;
+    }
+    // Where each stays under 1/255 (RESEARCH: vertex 12, centroid 20, quadratic 32 degrees).
+    EXPECT_LT(MeasureFastPhongErrorWorst(10.0).centroid, 1.0 / 255);  // 17.3 deg
+    EXPECT_GT(MeasureFastPhongErrorWorst(10.0).vertex, 1.0 / 255);
+    EXPECT_LT(MeasureFastPhongErrorWorst(18.0).quadratic, 1.0 / 255);  // 31.1 deg
+    EXPECT_GT(MeasureFastPhongErrorWorst(20.0).quadratic, 1.0 / 255);  // 34.5 deg
+}
+
+TEST(FastPhongErrorCurve, Print) {
+    // The table docs/fast-phong.md quotes (run: shadelab_tests --gtest_filter=*Print).
+    std::printf("spread_deg gouraud vertex centroid quadratic | guard: vertex centroid quadratic\n");
+    for (double r = 3.0; r <= 30.0; r += 3.0) {
+        const FastPhongErrorPoint e = MeasureFastPhongErrorWorst(r);
+        std::printf("%6.2f  %.5f %.5f %.5f %.6f | %.5f %.5f %.6f\n", e.spread_deg, e.gouraud,
+                    e.vertex, e.centroid, e.quadratic, e.guard_vertex, e.guard_centroid,
+                    e.guard_quadratic);
+        EXPECT_LE(e.guard_quadratic, e.quadratic * 1.0001);  // check points are on the grid's span
+    }
+}
+
+TEST(FastPhongGuard, SubdividesAboveToleranceAndAcceptsBelow) {
+    const float tol = 1.0f / 255.0f;
+    FastPhongVertex v[3];
+    Scene s;
+    Material m;
+    // 8.7 deg spread: every form is under 1/255 (max 0.0014, RESEARCH 0.0016).
+    MakeSpreadTriangle(5.0, v, s, m, 40.0, 270.0);
+    for (FastPhongForm form : {FastPhongForm::Vertex, FastPhongForm::Centroid, FastPhongForm::Quadratic}) {
+        const FastPhongTriangle t = SetupFastPhong(v, s, m, form, tol, 0);
+        EXPECT_EQ(t.decision, FastPhongDecision::Accept) << int(form) << " est " << t.info.est_error;
+        EXPECT_LE(t.info.est_error, tol);
+        EXPECT_EQ(t.info.decision, t.decision);
+    }
+    // 34.5 deg: vertex and centroid forms are well above (0.08, 0.019), the quadratic is at 0.0035.
+    MakeSpreadTriangle(20.0, v, s, m, 40.0, 270.0);
+    for (FastPhongForm form : {FastPhongForm::Vertex, FastPhongForm::Centroid}) {
+        const FastPhongTriangle t = SetupFastPhong(v, s, m, form, tol, 0);
+        EXPECT_EQ(t.decision, FastPhongDecision::Subdivide) << int(form);
+        EXPECT_GT(t.info.est_error, tol);
+        EXPECT_EQ(SetupFastPhong(v, s, m, form, tol, kFastPhongMaxDepth).decision,
+                  FastPhongDecision::Fallback);
+        EXPECT_EQ(SetupFastPhong(v, s, m, form, tol, kFastPhongMaxDepth - 1).decision,
+                  FastPhongDecision::Subdivide);
+    }
+    EXPECT_EQ(SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0).decision,
+              FastPhongDecision::Accept);
+    // 51.3 deg: the quadratic too; subdividing at the edge midpoints (normals averaged, not
+    // renormalized) cuts its error by about 2^3 per level.
+    MakeSpreadTriangle(30.0, v, s, m, 40.0, 270.0);
+    const FastPhongTriangle parent = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0);
+    EXPECT_EQ(parent.decision, FastPhongDecision::Subdivide);
+    auto mid = [&](int a, int b) {
+        return FastPhongVertex{0.5f * (v[a].p + v[b].p), 0.5f * (v[a].N + v[b].N), 0.5f * (v[a].P + v[b].P)};
+    };
+    const FastPhongVertex m01 = mid(0, 1), m12 = mid(1, 2), m20 = mid(2, 0);
+    const FastPhongVertex kids[4][3] = {{v[0], m01, m20}, {m01, v[1], m12}, {m20, m12, v[2]}, {m01, m12, m20}};
+    for (const auto& kid : kids) {
+        const FastPhongTriangle t = SetupFastPhong(kid, s, m, FastPhongForm::Quadratic, tol, 1);
+        EXPECT_EQ(t.decision, FastPhongDecision::Accept) << t.info.est_error;
+        EXPECT_LT(t.info.est_error, parent.info.est_error / 4);
+        // The child's exact function is the parent's (same linear N and P field).
+        const Vec2 c = (kid[0].p + kid[1].p + kid[2].p) / 3.0f;
+        EXPECT_LT(MaxDiff(ExactPhongAt(kid, s, m, c.x, c.y), ExactPhongAt(v, s, m, c.x, c.y)), 1e-6);
+    }
+}
+
+TEST(FastPhongGuard, DegenerateTrianglesFallBack) {
+    FastPhongVertex v[3];
+    MakeTriangle(v);
+    const Scene s = TwoLightScene(true, SpecularModel::Phong);
+    const Material m = Shiny();
+    FastPhongVertex d[3] = {v[0], v[1], v[2]};
+    d[2].p = d[1].p;  // zero area
+    FastPhongTriangle t = SetupFastPhong(d, s, m, FastPhongForm::Quadratic, 1.0f / 255, 0);
+    EXPECT_EQ(t.decision, FastPhongDecision::Fallback);
+    EXPECT_TRUE(std::isinf(t.info.est_error));
+    d[2] = v[2];
+    d[1].p.x = std::nanf("");
+    t = SetupFastPhong(d, s, m, FastPhongForm::Centroid, 1.0f / 255, 0);
+    EXPECT_EQ(t.decision, FastPhongDecision::Fallback);
+    EXPECT_EQ(std::string(FastPhongDecisionName(t.decision)), "fallback");
+}
+
+}  // namespace
+}  // namespace shadelab
