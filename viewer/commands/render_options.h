@@ -1,0 +1,39 @@
+// Strict parsing of the render options shared by `shadelab render` and `shadelab trace`
+// (--shading, --size, --interpolation, --span, --fast-phong). Bad values throw InputError
+// naming the option; the commands turn that into "shadelab: ..." and exit 1.
+#pragma once
+
+#include <string>
+
+#include "commands/commands.h"
+#include "core/error.h"
+#include "render/render.h"
+
+namespace shadelab::cli {
+
+inline Shading ParseShading(const std::string& text) {
+    if (auto s = ShadingFromName(text)) return *s;
+    throw InputError("--shading", "unknown shading '" + text +
+                                      "' (flat, gouraud, phong, fast-phong, raytrace, reference)");
+}
+
+inline Interpolation ParseInterpolation(const std::string& text) {
+    if (text == "screen") return Interpolation::Screen;
+    if (text == "perspective") return Interpolation::Perspective;
+    throw InputError("--interpolation", "unknown interpolation '" + text + "' (screen, perspective)");
+}
+
+inline SpanEval ParseSpanEval(const std::string& text) {
+    if (text == "direct") return SpanEval::Direct;
+    if (text == "incremental") return SpanEval::Incremental;
+    throw InputError("--span", "unknown span evaluation '" + text + "' (direct, incremental)");
+}
+
+inline FastPhongForm ParseFastPhongForm(const std::string& text) {
+    if (text == "vertex") return FastPhongForm::Vertex;
+    if (text == "centroid") return FastPhongForm::Centroid;
+    if (text == "quadratic") return FastPhongForm::Quadratic;
+    throw InputError("--fast-phong", "unknown fast-phong form '" + text + "' (vertex, centroid, quadratic)");
+}
+
+}  // namespace shadelab::cli
