@@ -7,7 +7,6 @@ namespace {
 int NotYet(const char* name) { return ReportError(std::string(name) + ": not implemented yet"); }
 }  // namespace
 int RunExport(const ExportArgs&) { return NotYet("export"); }
-int RunBench(const BenchArgs&) { return NotYet("bench"); }
 int RunMesh(const MeshArgs&) { return NotYet("mesh"); }
 int RunInfo(const InfoArgs&) { return NotYet("info"); }
 int RunDiff(const DiffArgs&) { return NotYet("diff"); }

@@ -1,0 +1,425 @@
+// The benchmark runs: scenes, timed renders, errors against the reference, the skip table.
+#include "bench/bench.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include "core/error.h"
+#include "scene/generators.h"
+#include "scene/scene_loader.h"
+
+namespace shadelab {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Light MakePointLight(Vec3 position, Color intensity, const std::string& name) {
+    Light l;
+    l.kind = LightKind::Point;
+    l.position = position;
+    l.intensity = intensity;
+    l.name = name;
+    return l;
+}
+
+bool IsRayMethod(Shading s) { return !IsScanline(s); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Scenes
+// ---------------------------------------------------------------------------------------------
+
+Scene BenchMultiLight(int slices) {
+    Scene s = BenchSphere(slices);
+    s.name = "multi-light --slices " + std::to_string(slices);
+    s.source = "multi-light";
+    s.lights[0].intensity = Color(0.5f);
+    s.lights.push_back(MakePointLight(Vec3(-3, 1.5f, 2), Color(0.8f, 0.15f, 0.1f), "red"));
+    s.lights.push_back(MakePointLight(Vec3(2.5f, -2, 2), Color(0.1f, 0.7f, 0.2f), "green"));
+    s.lights.push_back(MakePointLight(Vec3(0, 4, 0.5f), Color(0.15f, 0.2f, 0.9f), "blue"));
+    return s;
+}
+
+Scene BenchTorus(int slices, int rings) {
+    Scene s = BenchSphere(8);  // camera, light and material of bench-sphere
+    s.name = "torus " + std::to_string(slices) + "x" + std::to_string(rings);
+    s.source = "torus";
+    Object& o = s.objects[0];
+    o.name = "torus";
+    o.mesh = Torus(slices, rings, 0.75f, 0.3f, Vec3(0));
+    o.exact_sphere.reset();
+    o.trace_exact = false;
+    o.closed = true;
+    // Tilt it towards the camera so the hole and both sides of the tube show.
+    const float c = std::cos(1.0f), sn = std::sin(1.0f);  // about the x axis by 1 rad
+    for (Vec3& p : o.mesh.positions) p = Vec3(p.x, c * p.y - sn * p.z, sn * p.y + c * p.z);
+    for (Vec3& n : o.mesh.normals) n = Vec3(n.x, c * n.y - sn * n.z, sn * n.y + c * n.z);
+    for (Vec3& n : o.mesh.face_normals) n = Vec3(n.x, c * n.y - sn * n.z, sn * n.y + c * n.z);
+    return s;
+}
+
+Scene BenchLargeMesh() { return BenchTorus(400, 128); }
+
+std::vector<BenchCase> DefaultBenchCases(bool quick, const std::string& large_mesh) {
+    std::vector<BenchCase> cases;
+    const std::vector<int> slices =
+        quick ? std::vector<int>{16, 64, 256} : std::vector<int>{8, 16, 32, 64, 128, 256, 512};
+    for (int n : slices) cases.push_back({"bench-sphere", n, [n] { return BenchSphere(n); }});
+    cases.push_back({"multi-light", 64, [] { return BenchMultiLight(64); }});
+    if (large_mesh.empty()) {
+        cases.push_back({"torus", 400, [] { return BenchLargeMesh(); }});
+    } else {
+        cases.push_back({large_mesh, 0, [large_mesh] {
+                             SceneOptions o;
+                             o.mesh = large_mesh;
+                             return LoadScene("bench-sphere", o);
+                         }});
+    }
+    return cases;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Timing and error
+// ---------------------------------------------------------------------------------------------
+
+Timing SummarizeTimes(std::vector<double> ms) {
+    Timing t;
+    if (ms.empty()) return t;
+    std::sort(ms.begin(), ms.end());
+    const size_t n = ms.size();
+    t.median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+    t.min = ms.front();
+    t.max = ms.back();
+    t.runs = int(n);
+    return t;
+}
+
+Timing TimeRender(const Scene& scene, const RenderOptions& options, int repeats, int warmups,
+                  RenderResult* last) {
+    for (int i = 0; i < warmups; ++i) {
+        RenderResult r = Render(scene, options);
+        if (last && repeats <= 0 && i == warmups - 1) *last = std::move(r);
+    }
+    std::vector<double> ms;
+    for (int i = 0; i < repeats; ++i) {
+        RenderResult r = Render(scene, options);
+        ms.push_back(r.stats.ms);
+        if (last && i == repeats - 1) *last = std::move(r);
+    }
+    return SummarizeTimes(std::move(ms));
+}
+
+Timing TimeRenderTrace(const Scene& scene, const RenderOptions& options, const Selection& selection,
+                       int repeats, int warmups) {
+    std::vector<double> ms;
+    for (int i = 0; i < warmups + repeats; ++i) {
+        RenderResult r;
+        RenderTrace(scene, options, selection, &r);
+        if (i >= warmups) ms.push_back(r.stats.ms);
+    }
+    return SummarizeTimes(std::move(ms));
+}
+
+ErrorStats CompareToReference(const Framebuffer& image, const Framebuffer& reference,
+                              const Color& background) {
+    const Mask a = image.CoverageMask();
+    Mask b = reference.CoverageMask();
+    if (std::none_of(b.begin(), b.end(), [](uint8_t v) { return v != 0; })) {
+        // A reference that does not record polygon ids: covered where it is not background.
+        for (size_t i = 0; i < b.size(); ++i) b[i] = reference.color.pixels[i] != background;
+    }
+    return CompareImages(image.color, reference.color, &a, &b);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The benchmark
+// ---------------------------------------------------------------------------------------------
+
+std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const BenchConfig& config,
+                                  const BenchProgress& progress) {
+    std::vector<BenchRecord> records;
+    const double units = double(cases.size() * (config.methods.size() + 1));
+    double done = 0;
+    auto report = [&](const std::string& what) {
+        if (progress) progress(done / units, what);
+    };
+
+    for (const BenchCase& bc : cases) {
+        const std::string label =
+            bc.scene + (bc.slices ? " " + std::to_string(bc.slices) : std::string());
+        report(label + ": building");
+        const Scene scene = bc.make();
+        RenderOptions base;
+        base.width = config.width;
+        base.height = config.height;
+        base.threads = config.threads;
+
+        auto make_record = [&](Shading s) {
+            BenchRecord r;
+            r.scene = bc.scene;
+            r.slices = bc.slices;
+            r.triangles = scene.TriangleCount();
+            r.method = std::string(ShadingName(s));
+            r.width = config.width;
+            r.height = config.height;
+            r.threads = config.threads;
+            r.rms_error = r.max_error = r.psnr = kNaN;
+            r.rms_vs_phong = r.max_vs_phong = kNaN;
+            return r;
+        };
+
+        // The exact reference first: one run (it is the slowest and its time is informative only).
+        report(label + ": reference");
+        std::optional<Framebuffer> reference;
+        BenchRecord ref_record = make_record(Shading::Reference);
+        try {
+            RenderOptions o = base;
+            o.shading = Shading::Reference;
+            RenderResult r;
+            ref_record.timing = TimeRender(scene, o, 1, 0, &r);
+            ref_record.available = true;
+            ref_record.stats = r.stats;
+            ref_record.pixels_shaded = r.stats.pixels_shaded;
+            ref_record.note = "the exact reference, 1 run";
+            reference = std::move(r.framebuffer);
+        } catch (const std::exception& e) {
+            ref_record.note = e.what();
+        }
+        done += 1;
+
+        std::optional<Framebuffer> phong;
+        std::optional<Framebuffer> fast_phong;
+        size_t fast_index = 0;
+        for (Shading s : config.methods) {
+            report(label + ": " + std::string(ShadingName(s)));
+            BenchRecord rec = make_record(s);
+            try {
+                RenderOptions o = base;
+                o.shading = s;
+                RenderResult last;
+                const int repeats = IsRayMethod(s) ? config.ray_repeats : config.repeats;
+                rec.timing = TimeRender(scene, o, repeats, config.warmups, &last);
+                rec.available = true;
+                rec.stats = last.stats;
+                rec.pixels_shaded = last.stats.pixels_shaded;
+                if (reference) {
+                    const ErrorStats e = CompareToReference(last.framebuffer, *reference, scene.background);
+                    rec.rms_error = e.rms;
+                    rec.max_error = e.max_abs;
+                    rec.psnr = e.psnr;
+                    rec.pixels_compared = e.pixels;
+                    rec.only_method = e.only_a;
+                    rec.only_reference = e.only_b;
+                }
+                if (s == Shading::Phong) phong = std::move(last.framebuffer);
+                if (s == Shading::FastPhong) {
+                    fast_phong = std::move(last.framebuffer);
+                    fast_index = records.size();
+                }
+            } catch (const std::exception& e) {
+                rec.note = e.what();
+            }
+            records.push_back(std::move(rec));
+            done += 1;
+        }
+        if (phong && fast_phong) {
+            const ErrorStats e = CompareToReference(*fast_phong, *phong, scene.background);
+            records[fast_index].rms_vs_phong = e.rms;
+            records[fast_index].max_vs_phong = e.max_abs;
+        }
+        records.push_back(std::move(ref_record));
+    }
+    if (progress) progress(1.0, "done");
+    return records;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Skips
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct SkipRun {
+    Scene scene;
+    RenderOptions options;
+    std::optional<Selection> selection;  // RenderTrace with this selection instead of Render
+};
+
+// Times both runs interleaved (before, after, before, after ...) so drifting clocks and other
+// processes hit both alike. `note` receives statistics of the last runs.
+void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warmups, SkipRecord& rec,
+              RenderStats* before_stats = nullptr, RenderStats* after_stats = nullptr) {
+    std::vector<double> b, a;
+    auto once = [](const SkipRun& run, RenderStats* stats) {
+        RenderResult r;
+        if (run.selection) RenderTrace(run.scene, run.options, *run.selection, &r);
+        else r = Render(run.scene, run.options);
+        if (stats) *stats = r.stats;
+        return r.stats.ms;
+    };
+    for (int i = 0; i < warmups + repeats; ++i) {
+        const double tb = once(before, before_stats);
+        const double ta = once(after, after_stats);
+        if (i >= warmups) {
+            b.push_back(tb);
+            a.push_back(ta);
+        }
+    }
+    rec.before_ms = SummarizeTimes(std::move(b));
+    rec.after_ms = SummarizeTimes(std::move(a));
+    rec.available = true;
+}
+
+std::string Count(const char* what, size_t n) { return std::string(what) + " " + std::to_string(n); }
+
+}  // namespace
+
+std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress& progress) {
+    std::vector<SkipRecord> skips;
+    const Scene sphere = BenchSphere(64);
+    RenderOptions base;
+    base.width = config.width;
+    base.height = config.height;
+    base.threads = 1;
+    auto with = [&](Shading s) {
+        RenderOptions o = base;
+        o.shading = s;
+        return o;
+    };
+    const int reps = config.repeats, warm = config.warmups;
+    const int ray_reps = config.ray_repeats;
+
+    using Body = std::function<void(SkipRecord&)>;
+    struct Item {
+        std::string skip, before, after;
+        Body body;
+    };
+    std::vector<Item> items;
+
+    items.push_back({"specular (phong)", "k_s = 0.5", "k_s = 0", [&](SkipRecord& r) {
+                         Scene after = sphere;
+                         after.objects[0].material.k_s = 0.0f;
+                         TimePair({sphere, with(Shading::Phong), {}}, {after, with(Shading::Phong), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"attenuation (phong)", "on, f = 1", "off", [&](SkipRecord& r) {
+                         Scene before = sphere;
+                         before.lights[0].attenuation = Attenuation{true, 1.0f, 0.0f, 0.0f};
+                         TimePair({before, with(Shading::Phong), {}}, {sphere, with(Shading::Phong), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"light behind the object (phong)", "+ light at (0,0,-3)", "1 light",
+                     [&](SkipRecord& r) {
+                         Scene before = sphere;
+                         before.lights.push_back(MakePointLight(Vec3(0, 0, -3), Color(1.0f), "behind"));
+                         TimePair({before, with(Shading::Phong), {}}, {sphere, with(Shading::Phong), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"normal interpolation", "gouraud", "flat", [&](SkipRecord& r) {
+                         TimePair({sphere, with(Shading::Gouraud), {}}, {sphere, with(Shading::Flat), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"per-pixel illumination", "phong", "gouraud", [&](SkipRecord& r) {
+                         TimePair({sphere, with(Shading::Phong), {}}, {sphere, with(Shading::Gouraud), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"back-face culling (gouraud)", "culling off", "culling on", [&](SkipRecord& r) {
+                         RenderOptions off = with(Shading::Gouraud), on = off;
+                         off.cull_backfaces = false;
+                         on.cull_backfaces = true;
+                         RenderStats sa;
+                         TimePair({sphere, off, {}}, {sphere, on, {}}, reps, warm, r, nullptr, &sa);
+                         r.note = Count("culled", sa.polygons_culled);
+                     }});
+    items.push_back({"off-screen polygons (gouraud)", "+ 8 spheres outside the view", "sphere alone",
+                     [&](SkipRecord& r) {
+                         Scene before = sphere;
+                         for (int k = 0; k < 8; ++k) {
+                             Object o = sphere.objects[0];
+                             const float a = float(k) * 0.785398f;
+                             const Vec3 c(8.0f * std::cos(a), 8.0f * std::sin(a), 0.0f);
+                             o.mesh = UvSphere(64, 32, 1.0f, c);
+                             o.exact_sphere = Sphere{c, 1.0f};
+                             before.objects.push_back(std::move(o));
+                         }
+                         RenderStats sb;
+                         TimePair({before, with(Shading::Gouraud), {}}, {sphere, with(Shading::Gouraud), {}},
+                                  reps, warm, r, &sb);
+                         r.note = Count("rejected outside", sb.polygons_outside);
+                     }});
+    items.push_back({"recorder present, nothing selected (gouraud)", "RenderTrace, empty selection",
+                     "Render (NullRecorder)", [&](SkipRecord& r) {
+                         SkipRun before{sphere, with(Shading::Gouraud), Selection{}};
+                         TimePair(before, {sphere, with(Shading::Gouraud), {}}, reps, warm, r);
+                     }});
+    items.push_back({"one recorded scanline (gouraud)", "RenderTrace Scanline(512)", "Render (NullRecorder)",
+                     [&](SkipRecord& r) {
+                         SkipRun before{sphere, with(Shading::Gouraud), Selection::Scanline(512)};
+                         TimePair(before, {sphere, with(Shading::Gouraud), {}}, reps, warm, r);
+                     }});
+    items.push_back({"one recorded scanline (phong)", "RenderTrace Scanline(512)", "Render (NullRecorder)",
+                     [&](SkipRecord& r) {
+                         SkipRun before{sphere, with(Shading::Phong), Selection::Scanline(512)};
+                         TimePair(before, {sphere, with(Shading::Phong), {}}, reps, warm, r);
+                     }});
+    for (Shading s : {Shading::Gouraud, Shading::Phong, Shading::Raytrace}) {
+        items.push_back({"2 threads (" + std::string(ShadingName(s)) + ")", "1 thread", "2 threads",
+                         [&, s](SkipRecord& r) {
+                             RenderOptions one = with(s), two = one;
+                             two.threads = 2;
+                             TimePair({sphere, one, {}}, {sphere, two, {}},
+                                      s == Shading::Raytrace ? ray_reps : reps, warm, r);
+                         }});
+    }
+    items.push_back({"directional light (phong)", "point light", "directional light", [&](SkipRecord& r) {
+                         Scene after = sphere;
+                         after.lights[0].kind = LightKind::Directional;
+                         after.lights[0].direction = -glm::normalize(sphere.lights[0].position);
+                         TimePair({sphere, with(Shading::Phong), {}}, {after, with(Shading::Phong), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"orthographic view (phong)", "perspective", "orthographic", [&](SkipRecord& r) {
+                         Scene after = sphere;
+                         after.camera.projection = Projection::Orthographic;
+                         after.camera.ortho_height = 2.5f;
+                         TimePair({sphere, with(Shading::Phong), {}}, {after, with(Shading::Phong), {}},
+                                  reps, warm, r);
+                     }});
+    items.push_back({"shadow rays, lone convex object (raytrace)", "+ a small sphere far behind",
+                     "sphere alone", [&](SkipRecord& r) {
+                         Scene before = sphere;
+                         Object o = sphere.objects[0];
+                         o.mesh = UvSphere(16, 8, 0.1f, Vec3(0, 0, -20));
+                         o.exact_sphere = Sphere{Vec3(0, 0, -20), 0.1f};
+                         before.objects.push_back(std::move(o));
+                         RenderStats sb, sa;
+                         TimePair({before, with(Shading::Raytrace), {}}, {sphere, with(Shading::Raytrace), {}},
+                                  ray_reps, warm, r, &sb, &sa);
+                         r.note = "shadow rays " + std::to_string(sb.shadow_rays) + " -> " +
+                                  std::to_string(sa.shadow_rays) + ", skipped " +
+                                  std::to_string(sa.shadow_rays_skipped);
+                     }});
+
+    for (size_t i = 0; i < items.size(); ++i) {
+        if (progress) progress(double(i) / double(items.size()), "skips: " + items[i].skip);
+        SkipRecord r;
+        r.skip = items[i].skip;
+        r.before = items[i].before;
+        r.after = items[i].after;
+        try {
+            items[i].body(r);
+        } catch (const std::exception& e) {
+            r.available = false;
+            r.note = e.what();
+        }
+        skips.push_back(std::move(r));
+    }
+    if (progress) progress(1.0, "skips done");
+    return skips;
+}
+
+}  // namespace shadelab

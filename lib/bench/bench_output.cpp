@@ -1,0 +1,334 @@
+// The benchmark's text tables, target checks and the SVG plot of time against error.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "bench/bench.h"
+
+namespace shadelab {
+
+namespace {
+
+std::string Format(const char* fmt, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, fmt, v);
+    return buf;
+}
+
+std::string Pad(const std::string& s, size_t width, bool right = true) {
+    if (s.size() >= width) return s;
+    return right ? std::string(width - s.size(), ' ') + s : s + std::string(width - s.size(), ' ');
+}
+
+std::string Err(double v) { return std::isnan(v) ? "-" : Format("%.2e", v); }
+std::string Ms(double v) { return Format(v < 100 ? "%.2f" : "%.1f", v); }
+
+std::string SceneLabel(const BenchRecord& r) {
+    return r.slices ? r.scene + " " + std::to_string(r.slices) : r.scene;
+}
+
+// The record of `method` on the same scene as `like`, or null.
+const BenchRecord* Find(const std::vector<BenchRecord>& records, const std::string& scene, int slices,
+                        const std::string& method) {
+    for (const BenchRecord& r : records)
+        if (r.scene == scene && r.slices == slices && r.method == method && r.available) return &r;
+    return nullptr;
+}
+
+const SkipRecord* FindSkip(const std::vector<SkipRecord>& skips, const std::string& name) {
+    for (const SkipRecord& s : skips)
+        if (s.skip == name && s.available) return &s;
+    return nullptr;
+}
+
+std::string XmlEscape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Tables
+// ---------------------------------------------------------------------------------------------
+
+std::string FormatBenchTable(const std::vector<BenchRecord>& records) {
+    std::ostringstream out;
+    out << Pad("scene", 18, false) << Pad("triangles", 10) << "  " << Pad("method", 10, false)
+        << Pad("ms_med", 9) << Pad("ms_min", 9) << Pad("ms_max", 9) << Pad("runs", 5)
+        << Pad("pixels", 9) << Pad("rms_err", 10) << Pad("max_err", 10) << Pad("only m/r", 11) << "\n";
+    std::string last_scene;
+    for (const BenchRecord& r : records) {
+        const std::string scene = SceneLabel(r);
+        if (!last_scene.empty() && scene != last_scene) out << "\n";
+        last_scene = scene;
+        out << Pad(scene, 18, false) << Pad(std::to_string(r.triangles), 10) << "  "
+            << Pad(r.method, 10, false);
+        if (!r.available) {
+            out << "  unavailable: " << r.note << "\n";
+            continue;
+        }
+        out << Pad(Ms(r.timing.median), 9) << Pad(Ms(r.timing.min), 9) << Pad(Ms(r.timing.max), 9)
+            << Pad(std::to_string(r.timing.runs), 5) << Pad(std::to_string(r.pixels_shaded), 9)
+            << Pad(Err(r.rms_error), 10) << Pad(Err(r.max_error), 10)
+            << Pad(std::isnan(r.rms_error)
+                       ? std::string("-")
+                       : std::to_string(r.only_method) + "/" + std::to_string(r.only_reference),
+                   11);
+        if (!std::isnan(r.max_vs_phong))
+            out << "  vs phong: max " << Format("%.4f", r.max_vs_phong) << " ("
+                << Format("%.2f", r.max_vs_phong * 255.0) << "/255)";
+        out << "\n";
+    }
+    return out.str();
+}
+
+std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
+    const std::vector<std::string> methods = {"flat", "phong", "fast-phong", "raytrace"};
+    std::ostringstream out;
+    out << "Median time over Gouraud's, same scene, same run:\n";
+    out << Pad("scene", 18, false) << Pad("gouraud ms", 11);
+    for (const auto& m : methods) out << Pad(m, 12);
+    out << "\n";
+    std::vector<std::pair<std::string, int>> scenes;
+    for (const BenchRecord& r : records)
+        if (std::find(scenes.begin(), scenes.end(), std::make_pair(r.scene, r.slices)) == scenes.end())
+            scenes.emplace_back(r.scene, r.slices);
+    for (const auto& [scene, slices] : scenes) {
+        const BenchRecord* g = Find(records, scene, slices, "gouraud");
+        out << Pad(slices ? scene + " " + std::to_string(slices) : scene, 18, false)
+            << Pad(g ? Ms(g->timing.median) : "-", 11);
+        for (const auto& m : methods) {
+            const BenchRecord* r = Find(records, scene, slices, m);
+            out << Pad(g && r && g->timing.median > 0 ? Format("%.2fx", r->timing.median / g->timing.median)
+                                                      : "-",
+                       12);
+        }
+        out << "\n";
+    }
+    out << Pad("lecture's claim", 29, false) << Pad("-", 12) << Pad("6-7x", 12) << Pad("~2x", 12)
+        << Pad("-", 12) << "\n";
+    out << Pad("target (issue 7)", 29, false) << Pad("<= 0.8x", 12) << Pad("<= 2x", 12)
+        << Pad("<= 1.3x", 12) << Pad("-", 12) << "\n";
+    return out.str();
+}
+
+std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
+    std::ostringstream out;
+    out << "Each skip: median ms doing the work (before) and skipping it (after), same run, interleaved.\n";
+    out << Pad("skip", 46, false) << Pad("before", 30, false) << Pad("ms", 8) << "   "
+        << Pad("after", 30, false) << Pad("ms", 8) << Pad("ratio", 8) << "\n";
+    for (const SkipRecord& s : skips) {
+        out << Pad(s.skip, 46, false) << Pad(s.before, 30, false);
+        if (!s.available) {
+            out << "  unavailable: " << s.note << "\n";
+            continue;
+        }
+        out << Pad(Ms(s.before_ms.median), 8) << "   " << Pad(s.after, 30, false)
+            << Pad(Ms(s.after_ms.median), 8) << Pad(Format("%.2fx", s.ratio()), 8);
+        if (!s.note.empty()) out << "  " << s.note;
+        out << "\n";
+    }
+    return out.str();
+}
+
+std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
+                                      const std::vector<SkipRecord>& skips) {
+    std::vector<TargetCheck> checks;
+    const BenchRecord* g = Find(records, "bench-sphere", 64, "gouraud");
+    auto ratio = [&](const std::string& method, double limit, const std::string& text) {
+        const BenchRecord* r = Find(records, "bench-sphere", 64, method);
+        TargetCheck c{text + " (bench-sphere 64)", "-", std::nullopt};
+        if (g && r && g->timing.median > 0) {
+            const double x = r->timing.median / g->timing.median;
+            c.measured = Format("%.2fx", x);
+            c.met = x <= limit;
+        }
+        checks.push_back(c);
+    };
+    ratio("phong", 2.0, "phong <= 2x gouraud");
+    ratio("fast-phong", 1.3, "fast-phong <= 1.3x gouraud");
+    {
+        const BenchRecord* f = Find(records, "bench-sphere", 64, "fast-phong");
+        TargetCheck c{"fast-phong max error <= 2/255 vs exact phong (bench-sphere 64)", "-", std::nullopt};
+        if (f && !std::isnan(f->max_vs_phong)) {
+            c.measured = Format("%.2f/255", f->max_vs_phong * 255.0);
+            c.met = f->max_vs_phong <= 2.0 / 255.0;
+        }
+        checks.push_back(c);
+    }
+    ratio("flat", 0.8, "flat <= 0.8x gouraud");
+    auto skip = [&](const std::string& name, const std::string& text, auto pass, auto show) {
+        const SkipRecord* s = FindSkip(skips, name);
+        TargetCheck c{text, "-", std::nullopt};
+        if (s) {
+            c.measured = show(*s);
+            c.met = pass(*s);
+        }
+        checks.push_back(c);
+    };
+    for (const char* m : {"gouraud", "phong", "raytrace"}) {
+        skip(std::string("2 threads (") + m + ")", std::string("2 threads >= 1.7x 1 thread (") + m + ")",
+             [](const SkipRecord& s) { return s.ratio() >= 1.7; },
+             [](const SkipRecord& s) { return Format("%.2fx", s.ratio()); });
+    }
+    skip("recorder present, nothing selected (gouraud)", "recording off within 2% of compiled out",
+         [](const SkipRecord& s) { return s.ratio() <= 1.02; },
+         [](const SkipRecord& s) { return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0); });
+    for (const char* m : {"gouraud", "phong"}) {
+        skip(std::string("one recorded scanline (") + m + ")",
+             std::string("one recorded scanline <= 5% over a plain frame (") + m + ")",
+             [](const SkipRecord& s) { return s.ratio() <= 1.05; },
+             [](const SkipRecord& s) { return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0); });
+    }
+    return checks;
+}
+
+std::string FormatTargets(const std::vector<TargetCheck>& checks) {
+    std::ostringstream out;
+    out << "Targets:\n";
+    for (const TargetCheck& c : checks) {
+        out << "  " << Pad(c.met ? (*c.met ? "PASS" : "MISS") : "n/a", 4, false) << "  "
+            << Pad(c.target, 66, false) << " " << c.measured << "\n";
+    }
+    return out.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The plot
+// ---------------------------------------------------------------------------------------------
+
+std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
+    constexpr double W = 1200, H = 800, left = 130, right = 250, top = 80, bottom = 110;
+    constexpr double pw = W - left - right, ph = H - top - bottom;
+    constexpr double kFloor = 1e-6;  // errors below this sit on the axis floor
+
+    struct Point {
+        double ms, err;
+        int slices;
+    };
+    const std::vector<std::pair<std::string, std::string>> methods = {
+        {"flat", "#1f77b4"},  {"gouraud", "#ff7f0e"},  {"phong", "#2ca02c"},
+        {"fast-phong", "#d62728"}, {"raytrace", "#9467bd"}};
+    std::map<std::string, std::vector<Point>> lines;
+    double xmin = 1e300, xmax = 0, ymin = 1e300, ymax = 0;
+    for (const BenchRecord& r : records) {
+        if (r.scene != "bench-sphere" || !r.available || std::isnan(r.rms_error) || r.timing.median <= 0)
+            continue;
+        const double err = std::max(r.rms_error, kFloor);
+        lines[r.method].push_back({r.timing.median, err, r.slices});
+        xmin = std::min(xmin, r.timing.median);
+        xmax = std::max(xmax, r.timing.median);
+        ymin = std::min(ymin, err);
+        ymax = std::max(ymax, err);
+    }
+    std::ostringstream s;
+    s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+      << "\" viewBox=\"0 0 " << W << " " << H << "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << W / 2 << "\" y=\"44\" font-size=\"30\" text-anchor=\"middle\">"
+      << "Run time against error, bench-sphere 8 to 512 slices</text>\n";
+    if (lines.empty()) {
+        s << "<text x=\"" << W / 2 << "\" y=\"" << H / 2
+          << "\" font-size=\"26\" text-anchor=\"middle\">no measured records with an error yet</text>\n"
+          << "</svg>\n";
+        return s.str();
+    }
+    // Axes span whole decades around the data.
+    const double lx0 = std::floor(std::log10(xmin)), lx1 = std::max(lx0 + 1, std::ceil(std::log10(xmax)));
+    const double ly0 = std::floor(std::log10(ymin)), ly1 = std::max(ly0 + 1, std::ceil(std::log10(ymax)));
+    auto X = [&](double ms) { return left + (std::log10(ms) - lx0) / (lx1 - lx0) * pw; };
+    auto Y = [&](double e) { return top + ph - (std::log10(e) - ly0) / (ly1 - ly0) * ph; };
+    auto decade = [](double p) {
+        char buf[32];
+        if (p >= 0 && p <= 4) std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, p));
+        else if (p < 0 && p >= -3) std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, p));
+        else std::snprintf(buf, sizeof buf, "1e%d", int(p));
+        return std::string(buf);
+    };
+    // Grid: decades solid, 2 and 5 dotted.
+    for (double p = lx0; p <= lx1 + 1e-9; p += 1) {
+        for (int m : {1, 2, 5}) {
+            const double v = m * std::pow(10.0, p);
+            if (std::log10(v) > lx1 + 1e-9) break;
+            const double x = X(v);
+            s << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << top + ph
+              << "\" stroke=\"#ccc\" stroke-width=\"1\"" << (m == 1 ? "" : " stroke-dasharray=\"3,4\"")
+              << "/>\n";
+        }
+        s << "<text x=\"" << X(std::pow(10.0, p)) << "\" y=\"" << top + ph + 32
+          << "\" font-size=\"22\" text-anchor=\"middle\">" << decade(p) << "</text>\n";
+    }
+    for (double p = ly0; p <= ly1 + 1e-9; p += 1) {
+        for (int m : {1, 2, 5}) {
+            const double v = m * std::pow(10.0, p);
+            if (std::log10(v) > ly1 + 1e-9) break;
+            const double y = Y(v);
+            s << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << left + pw << "\" y2=\"" << y
+              << "\" stroke=\"#ccc\" stroke-width=\"1\"" << (m == 1 ? "" : " stroke-dasharray=\"3,4\"")
+              << "/>\n";
+        }
+        s << "<text x=\"" << left - 12 << "\" y=\"" << Y(std::pow(10.0, p)) + 8
+          << "\" font-size=\"22\" text-anchor=\"end\">" << decade(p) << "</text>\n";
+    }
+    s << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
+      << "\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
+    const BenchRecord* any = nullptr;
+    for (const BenchRecord& r : records)
+        if (r.available) {
+            any = &r;
+            break;
+        }
+    s << "<text x=\"" << left + pw / 2 << "\" y=\"" << H - 40
+      << "\" font-size=\"24\" text-anchor=\"middle\">time per frame, ms (log; "
+      << (any ? std::to_string(any->width) + "x" + std::to_string(any->height) + ", " +
+                    std::to_string(any->threads) + " thread" + (any->threads == 1 ? "" : "s")
+              : std::string())
+      << ")</text>\n";
+    s << "<text transform=\"translate(36," << top + ph / 2
+      << ") rotate(-90)\" font-size=\"24\" text-anchor=\"middle\">RMS error against the exact sphere (log)</text>\n";
+
+    // One line per method; points labelled with their slices.
+    double legend_y = top + 20;
+    for (const auto& [method, colour] : methods) {
+        auto it = lines.find(method);
+        if (it == lines.end()) continue;
+        std::vector<Point> pts = it->second;
+        std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.slices < b.slices; });
+        s << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"3\" points=\"";
+        for (const Point& p : pts) s << X(p.ms) << "," << Y(p.err) << " ";
+        s << "\"/>\n";
+        for (const Point& p : pts) {
+            s << "<circle cx=\"" << X(p.ms) << "\" cy=\"" << Y(p.err) << "\" r=\"6\" fill=\"" << colour
+              << "\"/>\n";
+            s << "<text x=\"" << X(p.ms) + 8 << "\" y=\"" << Y(p.err) - 8 << "\" font-size=\"15\" fill=\""
+              << colour << "\">" << p.slices << "</text>\n";
+        }
+        const double lx = left + pw + 24;
+        s << "<line x1=\"" << lx << "\" y1=\"" << legend_y << "\" x2=\"" << lx + 40 << "\" y2=\"" << legend_y
+          << "\" stroke=\"" << colour << "\" stroke-width=\"4\"/>\n"
+          << "<circle cx=\"" << lx + 20 << "\" cy=\"" << legend_y << "\" r=\"6\" fill=\"" << colour << "\"/>\n"
+          << "<text x=\"" << lx + 52 << "\" y=\"" << legend_y + 8 << "\" font-size=\"22\">"
+          << XmlEscape(method) << "</text>\n";
+        legend_y += 40;
+    }
+    s << "<text x=\"" << left + pw + 24 << "\" y=\"" << legend_y + 10
+      << "\" font-size=\"16\" fill=\"#444\">labels: slices</text>\n";
+    s << "</svg>\n";
+    return s.str();
+}
+
+}  // namespace shadelab

@@ -1,0 +1,112 @@
+// `shadelab bench`: run time against error for every shading method (lib/bench does the work).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "bench/bench.h"
+#include "bench/stress.h"
+#include "commands/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace shadelab::cli {
+
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// A one-line bar on stderr, redrawn in place; only when stderr is a terminal.
+class ProgressBar {
+public:
+    explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+    ~ProgressBar() { Clear(); }
+    void Update(double fraction, const std::string& what) {
+        if (!enabled_) return;
+        constexpr int kWidth = 30;
+        const int filled = int(fraction * kWidth + 0.5);
+        std::string bar(size_t(std::max(0, std::min(kWidth, filled))), '#');
+        bar.resize(kWidth, '.');
+        std::string text = what.substr(0, 48);
+        std::fprintf(stderr, "\r[%s] %3d%%  %-48s", bar.c_str(), int(fraction * 100 + 0.5), text.c_str());
+        std::fflush(stderr);
+        drawn_ = true;
+    }
+    void Clear() {
+        if (!drawn_) return;
+        std::fprintf(stderr, "\r%88s\r", "");
+        std::fflush(stderr);
+        drawn_ = false;
+    }
+
+private:
+    bool enabled_;
+    bool drawn_ = false;
+};
+
+}  // namespace
+
+int RunBench(const BenchArgs& args) {
+    if (args.threads < 1 || args.threads > 256)
+        throw InputError("--threads", std::to_string(args.threads) + " is out of range (1..256)");
+    if (args.repeats < 0 || args.repeats > 1000)
+        throw InputError("--repeats", std::to_string(args.repeats) + " is out of range (1..1000)");
+    if (!args.plot.empty() && !EndsWith(args.plot, ".svg"))
+        throw InputError("--plot", "'" + args.plot + "' must end in .svg");
+
+    if (args.stress) {
+        std::fputs(StressSummary().c_str(), stdout);
+        return 0;
+    }
+
+    BenchConfig config;
+    config.quick = args.quick;
+    config.threads = args.threads;
+    config.warmups = 1;
+    config.repeats = args.quick ? 3 : 7;
+    config.ray_repeats = args.quick ? 1 : 3;
+    if (args.repeats > 0) {
+        config.repeats = args.repeats;
+        config.ray_repeats = std::max(1, std::min(args.repeats, 3));
+    }
+    const auto cases = DefaultBenchCases(args.quick, args.mesh);
+
+    ProgressBar bar(!args.no_progress && isatty(fileno(stderr)));
+    const auto start = std::chrono::steady_clock::now();
+    std::printf("shadelab bench%s: %dx%d, %d thread%s, %d timed runs per record after %d warm-up "
+                "(raytrace %d), ms = RenderStats::ms (the render alone)\n\n",
+                args.quick ? " --quick" : "", config.width, config.height, config.threads,
+                config.threads == 1 ? "" : "s", config.repeats, config.warmups, config.ray_repeats);
+    std::fflush(stdout);
+
+    const std::vector<BenchRecord> records = RunBench(cases, config, [&](double f, const std::string& what) {
+        bar.Update(0.8 * f, what);
+    });
+    bar.Clear();
+    std::fputs(FormatBenchTable(records).c_str(), stdout);
+    std::printf("\n%s\n", FormatRatioTable(records).c_str());
+    std::fflush(stdout);
+
+    const std::vector<SkipRecord> skips =
+        RunSkips(config, [&](double f, const std::string& what) { bar.Update(0.8 + 0.2 * f, what); });
+    bar.Clear();
+    std::printf("%s\n", FormatSkipTable(skips).c_str());
+    std::printf("%s", FormatTargets(CheckTargets(records, skips)).c_str());
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("\ntotal %.1f s\n", seconds);
+
+    if (!args.json.empty()) {
+        WriteFileAtomically(args.json, BenchJson(records));
+        std::string skips_path = args.json;
+        if (EndsWith(skips_path, ".json")) skips_path.resize(skips_path.size() - 5);
+        WriteFileAtomically(skips_path + "-skips.json", SkipJson(skips));
+    }
+    if (!args.plot.empty()) WriteFileAtomically(args.plot, BenchPlotSvg(records));
+    return 0;
+}
+
+}  // namespace shadelab::cli
