@@ -239,12 +239,16 @@ void SetupSixSample(const FastPhongVertex v[3], const Color* vertex_I, const Sce
     LinearProduct(l[0], l[1], 4.0, basis[3]);
     LinearProduct(l[1], l[2], 4.0, basis[4]);
     LinearProduct(l[2], l[0], 4.0, basis[5]);
-    for (int c = 0; c < 3; ++c) {
-        double T[6] = {};
-        for (int s = 0; s < 6; ++s)
-            for (int j = 0; j < 6; ++j) T[j] += double(info.sample_I[s][c]) * basis[s][j];
-        SetQuadratic(t.I[c], T, info.origin.x, info.origin.y);
+    double T[3][6] = {};
+    for (int s = 0; s < 6; ++s) {
+        const double r = info.sample_I[s].r, g = info.sample_I[s].g, b = info.sample_I[s].b;
+        for (int j = 0; j < 6; ++j) {
+            T[0][j] += r * basis[s][j];
+            T[1][j] += g * basis[s][j];
+            T[2][j] += b * basis[s][j];
+        }
     }
+    for (int c = 0; c < 3; ++c) SetQuadratic(t.I[c], T[c], info.origin.x, info.origin.y);
 }
 
 }  // namespace
@@ -259,11 +263,25 @@ const char* FastPhongDecisionName(FastPhongDecision d) {
 }
 
 Color FastPhongTriangle::Evaluate(double x, double y) const {
-    Color out;
-    double spec = 0.0;
-    if (has_spec) spec = std::pow(std::max(spec_base(x, y), 0.0), double(n));
-    for (int c = 0; c < 3; ++c) out[c] = float(I[c](x, y) + spec_scale[c] * spec);
-    return out;
+    double v[3];
+    if (I[1].ox == I[0].ox && I[2].ox == I[0].ox && I[1].oy == I[0].oy && I[2].oy == I[0].oy) {
+        // One origin for the three channels (as SetupFastPhong makes them): shared monomials.
+        const double dx = x - I[0].ox, dy = y - I[0].oy;
+        const double m[6] = {1.0, dy, dx, dy * dy, dx * dy, dx * dx};
+        for (int c = 0; c < 3; ++c) {
+            const double* T = I[c].T;
+            v[c] = T[0] + T[1] * m[1] + T[2] * m[2] + T[3] * m[3] + T[4] * m[4] + T[5] * m[5];
+        }
+    } else {
+        for (int c = 0; c < 3; ++c) v[c] = I[c](x, y);
+    }
+    if (has_spec) {
+        const double spec = std::pow(std::max(spec_base(x, y), 0.0), double(n));
+        v[0] += spec_scale.r * spec;
+        v[1] += spec_scale.g * spec;
+        v[2] += spec_scale.b * spec;
+    }
+    return Color(float(v[0]), float(v[1]), float(v[2]));
 }
 
 bool SolveNormalPlane(const FastPhongVertex v[3], double ox, double oy, DVec3& A, DVec3& B,
