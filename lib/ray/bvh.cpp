@@ -1,0 +1,269 @@
+#include "ray/bvh.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace shadelab {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// 1 + 2 gamma(3), gamma(n) = n u / (1 - n u), u = 2^-24 (Ize 2013; pbrt 4.3.2).
+constexpr float kExitPad = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+
+struct Aabb {
+    Vec3 lo{kInf}, hi{-kInf};
+    void Grow(const Vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+    void Grow(const Aabb& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
+    float HalfArea() const {
+        if (lo.x > hi.x) return 0.0f;
+        Vec3 e = hi - lo;
+        return e.x * e.y + e.y * e.z + e.z * e.x;
+    }
+};
+
+struct BuildTask {
+    uint32_t node, begin, end, depth;
+};
+
+// Entry distance of the ray into the node's box, or infinity when it misses it within
+// [t_min, t_max]. Per axis the ray enters through the bound on the side its direction comes
+// from (near_x: the max bound when the direction is negative). NaN from 0 * inf (origin on a
+// slab plane of a zero-direction axis) drops out: every min/max keeps its first (running)
+// operand when the second is NaN.
+inline float BoxEntry(const BvhNode& n, const PreparedRay& r, float t_min, float t_max) {
+    const float tx0 = ((r.near_x ? n.bmax.x : n.bmin.x) - r.origin.x) * r.inv_dir.x;
+    const float tx1 = ((r.near_x ? n.bmin.x : n.bmax.x) - r.origin.x) * r.inv_dir.x;
+    const float ty0 = ((r.near_y ? n.bmax.y : n.bmin.y) - r.origin.y) * r.inv_dir.y;
+    const float ty1 = ((r.near_y ? n.bmin.y : n.bmax.y) - r.origin.y) * r.inv_dir.y;
+    const float tz0 = ((r.near_z ? n.bmax.z : n.bmin.z) - r.origin.z) * r.inv_dir.z;
+    const float tz1 = ((r.near_z ? n.bmin.z : n.bmax.z) - r.origin.z) * r.inv_dir.z;
+    const float t_near = std::max(std::max(std::max(t_min, tx0), ty0), tz0);
+    const float t_far = std::min(std::min(std::min(t_max, tx1), ty1), tz1);
+    return t_near <= t_far * kExitPad ? t_near : kInf;
+}
+
+}  // namespace
+
+void Bvh::Build(std::vector<BvhTriangle> input) {
+    nodes_.clear();
+    tris_.clear();
+    order_.clear();
+    stats_ = {};
+    const uint32_t n = uint32_t(input.size());
+    if (n == 0) return;
+
+    // Per-triangle bounds and centroids, and the index array the build partitions.
+    std::vector<Aabb> bounds(n);
+    std::vector<Vec3> centroid(n);
+    for (uint32_t i = 0; i < n; ++i) {
+        bounds[i].Grow(input[i].p0);
+        bounds[i].Grow(input[i].p1);
+        bounds[i].Grow(input[i].p2);
+        centroid[i] = 0.5f * (bounds[i].lo + bounds[i].hi);
+    }
+    std::vector<uint32_t> idx(n);
+    for (uint32_t i = 0; i < n; ++i) idx[i] = i;
+
+    nodes_.reserve(2 * size_t(n));
+    nodes_.push_back({});
+    std::vector<BuildTask> stack{{0, 0, n, 0}};
+    while (!stack.empty()) {
+        BuildTask task = stack.back();
+        stack.pop_back();
+        const uint32_t count = task.end - task.begin;
+        stats_.max_depth = std::max<size_t>(stats_.max_depth, task.depth);
+
+        // Bounds of the node and of its centroids.
+        Aabb box, cbox;
+        for (uint32_t i = task.begin; i < task.end; ++i) {
+            box.Grow(bounds[idx[i]]);
+            cbox.Grow(centroid[idx[i]]);
+        }
+        BvhNode& node = nodes_[task.node];
+        node.bmin = box.lo;
+        node.bmax = box.hi;
+        auto make_leaf = [&] {
+            BvhNode& leaf = nodes_[task.node];
+            leaf.first = task.begin;
+            leaf.count = count;
+            stats_.leaves++;
+            stats_.max_leaf = std::max<size_t>(stats_.max_leaf, count);
+        };
+        if (count <= 1) {
+            make_leaf();
+            continue;
+        }
+
+        // Find the best binned SAH split over the three axes.
+        uint32_t mid = task.begin;
+        const Vec3 extent = cbox.hi - cbox.lo;
+        int best_axis = -1, best_bin = -1;
+        float best_cost = kInf;
+        if (task.depth < uint32_t(kMaxSahDepth)) {
+            for (int axis = 0; axis < 3; ++axis) {
+                if (!(extent[axis] > 0.0f)) continue;
+                const float scale = float(kBins) / extent[axis];
+                Aabb bin_box[kBins];
+                uint32_t bin_count[kBins] = {};
+                for (uint32_t i = task.begin; i < task.end; ++i) {
+                    uint32_t t = idx[i];
+                    int b = std::min(kBins - 1, int((centroid[t][axis] - cbox.lo[axis]) * scale));
+                    bin_count[b]++;
+                    bin_box[b].Grow(bounds[t]);
+                }
+                // Sweep from the right, then from the left: cost of splitting after bin b.
+                float right_area[kBins];
+                uint32_t right_count[kBins];
+                Aabb acc;
+                uint32_t cnt = 0;
+                for (int b = kBins - 1; b > 0; --b) {
+                    acc.Grow(bin_box[b]);
+                    cnt += bin_count[b];
+                    right_area[b] = acc.HalfArea();
+                    right_count[b] = cnt;
+                }
+                acc = Aabb{};
+                cnt = 0;
+                for (int b = 0; b < kBins - 1; ++b) {
+                    acc.Grow(bin_box[b]);
+                    cnt += bin_count[b];
+                    if (cnt == 0 || right_count[b + 1] == 0) continue;
+                    float cost = acc.HalfArea() * float(cnt) + right_area[b + 1] * float(right_count[b + 1]);
+                    if (cost < best_cost) {
+                        best_cost = cost;
+                        best_axis = axis;
+                        best_bin = b;
+                    }
+                }
+            }
+        }
+        const float area = box.HalfArea();
+        // SAH: traversal cost 1 against the leaf cost `count` (one per triangle test).
+        const float split_cost = best_axis >= 0 && area > 0.0f ? 1.0f + best_cost / area : kInf;
+        if (best_axis >= 0 && (split_cost < float(count) || count > kMaxLeaf)) {
+            const float scale = float(kBins) / extent[best_axis];
+            const float lo = cbox.lo[best_axis];
+            auto it = std::partition(idx.begin() + task.begin, idx.begin() + task.end, [&](uint32_t t) {
+                return std::min(kBins - 1, int((centroid[t][best_axis] - lo) * scale)) <= best_bin;
+            });
+            mid = uint32_t(it - idx.begin());
+        } else if (count <= kMaxLeaf) {
+            make_leaf();
+            continue;
+        }
+        if (mid == task.begin || mid == task.end) {
+            // No useful SAH split (deep node or equal centroids): median on the widest axis.
+            int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+            mid = task.begin + count / 2;
+            std::nth_element(idx.begin() + task.begin, idx.begin() + mid, idx.begin() + task.end,
+                             [&](uint32_t a, uint32_t b) {
+                                 return centroid[a][axis] < centroid[b][axis] ||
+                                        (centroid[a][axis] == centroid[b][axis] && a < b);
+                             });
+        }
+        const uint32_t left = uint32_t(nodes_.size());
+        nodes_[task.node].first = left;
+        nodes_[task.node].count = 0;
+        nodes_.push_back({});
+        nodes_.push_back({});
+        // Push right first so the left subtree is built (and laid out) first.
+        stack.push_back({left + 1, mid, task.end, task.depth + 1});
+        stack.push_back({left, task.begin, mid, task.depth + 1});
+    }
+
+    tris_.resize(n);
+    order_ = std::move(idx);
+    for (uint32_t i = 0; i < n; ++i) tris_[i] = input[order_[i]];
+    stats_.nodes = nodes_.size();
+}
+
+bool Bvh::Closest(const Ray& ray, TriangleHit& hit, uint32_t& index) const {
+    if (nodes_.empty()) return false;
+    const PreparedRay r(ray);
+    float t_best = ray.t_max;
+    bool found = false;
+    struct Entry {
+        uint32_t node;
+        float t;
+    };
+    Entry stack[kStackSize];
+    int sp = 0;
+    if (BoxEntry(nodes_[0], r, ray.t_min, t_best) == kInf) return false;
+    uint32_t ni = 0;
+    for (;;) {
+        const BvhNode& node = nodes_[ni];
+        if (node.count > 0) {
+            // Leaf: test its triangles, shrinking t_best as hits are found.
+            TriangleHit h;
+            for (uint32_t i = node.first, e = node.first + node.count; i < e; ++i) {
+                const BvhTriangle& tri = tris_[i];
+                if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, t_best, h)) {
+                    t_best = h.t;
+                    hit = h;
+                    index = i;
+                    found = true;
+                }
+            }
+        } else {
+            // Inner node: go to the nearer child, keep the farther one for later.
+            uint32_t a = node.first, b = a + 1;
+            float ta = BoxEntry(nodes_[a], r, ray.t_min, t_best);
+            float tb = BoxEntry(nodes_[b], r, ray.t_min, t_best);
+            if (tb < ta) {
+                std::swap(a, b);
+                std::swap(ta, tb);
+            }
+            if (ta != kInf) {
+                if (tb != kInf) stack[sp++] = {b, tb};
+                ni = a;
+                continue;
+            }
+        }
+        // Pop the next node that may still hold something nearer than t_best.
+        for (;;) {
+            if (sp == 0) return found;
+            const Entry& e = stack[--sp];
+            if (e.t <= t_best * kExitPad) {
+                ni = e.node;
+                break;
+            }
+        }
+    }
+}
+
+bool Bvh::Any(const Ray& ray) const {
+    if (nodes_.empty()) return false;
+    const PreparedRay r(ray);
+    uint32_t stack[kStackSize];
+    int sp = 0;
+    if (BoxEntry(nodes_[0], r, ray.t_min, ray.t_max) == kInf) return false;
+    uint32_t ni = 0;
+    for (;;) {
+        const BvhNode& node = nodes_[ni];
+        if (node.count > 0) {
+            TriangleHit h;
+            for (uint32_t i = node.first, e = node.first + node.count; i < e; ++i) {
+                const BvhTriangle& tri = tris_[i];
+                if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, ray.t_max, h)) return true;
+            }
+        } else {
+            uint32_t a = node.first, b = a + 1;
+            bool hit_a = BoxEntry(nodes_[a], r, ray.t_min, ray.t_max) != kInf;
+            bool hit_b = BoxEntry(nodes_[b], r, ray.t_min, ray.t_max) != kInf;
+            if (hit_a) {
+                if (hit_b) stack[sp++] = b;
+                ni = a;
+                continue;
+            }
+            if (hit_b) {
+                ni = b;
+                continue;
+            }
+        }
+        if (sp == 0) return false;
+        ni = stack[--sp];
+    }
+}
+
+}  // namespace shadelab
