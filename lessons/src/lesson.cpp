@@ -123,6 +123,10 @@ public:
 
     std::string OneOf(const std::string& word, const std::string& field,
                       std::initializer_list<const char*> allowed, const char* what = "value") const {
+        return OneOf(word, field, std::vector<const char*>(allowed), what);
+    }
+    std::string OneOf(const std::string& word, const std::string& field, const std::vector<const char*>& allowed,
+                      const char* what = "value") const {
         std::string list;
         for (const char* a : allowed) {
             if (word == a) return word;
@@ -187,7 +191,7 @@ struct ParamRule {
     const char* name;
     bool numeric;
     double lo, hi;
-    std::initializer_list<const char*> words;
+    std::vector<const char*> words;
 };
 
 const std::vector<ParamRule>& ParamRules() {
@@ -197,6 +201,7 @@ const std::vector<ParamRule>& ParamRules() {
         {"ks", true, 0.0, 1.0, {}},
         {"n", true, 0.1, 10000.0, {}},
         {"ambient", true, 0.0, 10.0, {}},
+        {"color", true, 0.0, 1.0, {}},
         {"slices", true, 3.0, 1024.0, {}},
         {"light_distance", true, 0.05, 1000.0, {}},
         {"eye_distance", true, 0.05, 1000.0, {}},

@@ -45,6 +45,7 @@ struct GridAxis {
 
 // The parameters a figure can set or vary (see docs/lesson-format.md):
 //   numbers: ka, kd, ks (0..1), n (0.1..10000), ambient (0..10, the ambient intensity I_a),
+//            color (0..1: every material grey at that level, so intensities are one number),
 //            slices (3..1024), light_distance (0.05..1000, the light moved along its direction
 //            from the scene's centre), eye_distance (0.05..1000, the eye likewise),
 //            light_size (0..100, area light edge), light_samples (1..32), supersample (1..8)
