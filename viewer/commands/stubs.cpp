@@ -6,7 +6,6 @@ namespace shadelab::cli {
 namespace {
 int NotYet(const char* name) { return ReportError(std::string(name) + ": not implemented yet"); }
 }  // namespace
-int RunExport(const ExportArgs&) { return NotYet("export"); }
 int RunMesh(const MeshArgs&) { return NotYet("mesh"); }
 int RunInfo(const InfoArgs&) { return NotYet("info"); }
 int RunDiff(const DiffArgs&) { return NotYet("diff"); }
