@@ -20,6 +20,7 @@ if(SHADELAB_VIEWER)
   target_link_libraries(shadelab_app PUBLIC shadelab_core shadelab_lessons imgui_glfw_gl3
                         PRIVATE shadelab_warnings nlohmann_json::nlohmann_json)
   target_compile_definitions(shadelab_app PUBLIC SHADELAB_HAVE_VIEWER=1)
+  target_compile_definitions(shadelab_commands PRIVATE SHADELAB_HAVE_VIEWER=1)  # cmd_view.cpp calls the app
 endif()
 
 add_executable(shadelab main.cpp)

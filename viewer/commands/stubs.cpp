@@ -9,5 +9,4 @@ int NotYet(const char* name) { return ReportError(std::string(name) + ": not imp
 int RunMesh(const MeshArgs&) { return NotYet("mesh"); }
 int RunInfo(const InfoArgs&) { return NotYet("info"); }
 int RunDiff(const DiffArgs&) { return NotYet("diff"); }
-int RunView(const ViewArgs&) { return NotYet("view"); }
 }  // namespace shadelab::cli

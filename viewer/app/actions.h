@@ -1,0 +1,49 @@
+// What the viewer can be asked to do, by a panel, a keyboard shortcut or a script line. Plain
+// functions on AppState (no ImGui): each changes the state and marks what must be redone.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/app_state.h"
+
+namespace shadelab::app {
+
+// Opens a lesson (.json lesson file or lesson name), a scene file, a mesh file or a built-in
+// scene. Throws InputError naming the target when it cannot be opened.
+void OpenTarget(AppState& s, const std::string& target);
+void ApplyLessonStep(AppState& s, int step);
+
+void Pick(AppState& s, int x, int y);
+void SetScanline(AppState& s, int y);
+// Steps the replay; StepUnit::Scanline moves to another scanline (re-recorded in the background).
+void StepReplay(AppState& s, StepUnit unit, int count);
+void SeekReplay(AppState& s, int index);
+
+// A scene or render parameter by name, as the script's `set` writes it: shading, size, slices,
+// ka, kd, ks, n, color, specular, interpolation, span, weighting, light, intensity, scanline,
+// zoom, speed, tab, classroom, grid, edges, wireframe, dim, error-view, heat-scale.
+// Throws InputError("set KEY: problem") on an unknown key or a bad value.
+void SetParam(AppState& s, const std::string& key, const std::vector<std::string>& values);
+
+void AddLight(AppState& s, Vec3 position);
+void RemoveLight(AppState& s, int index);
+
+// The scene or an option changed: render again (in the background).
+void MarkSceneChanged(AppState& s);
+void SetStatus(AppState& s, const std::string& message);
+
+// Writes the framebuffer (as rendered) to a PNG.
+void ExportImagePng(const AppState& s, const std::string& path);
+
+// Called by the main loop when the worker hands back the current method's render.
+void ApplyMainResult(AppState& s, MainResult result);
+void ApplyMethodResult(AppState& s, MethodResult result);
+
+// The framebuffer's colour at the picked pixel (nullopt without a render or a pick).
+std::optional<Color> PickedRasterColor(const AppState& s);
+std::optional<Color> MethodColor(const AppState& s, Shading shading);
+// The ray tree of the picked pixel (the raytrace method's, or the main trace's).
+const RayTree* PickedRayTree(const AppState& s);
+
+}  // namespace shadelab::app

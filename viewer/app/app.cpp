@@ -1,0 +1,317 @@
+// The viewer's main loop, in the phases of the Dear ImGui examples: set-up (state, window,
+// ImGui), the loop (input, background results, panels, render, screenshot, frame cap) and
+// clean-up. The app owns its state (AppState); the panels only draw and edit it.
+#include "app/app.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <cfloat>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "app/actions.h"
+#include "app/gl_util.h"
+#include "app/panels.h"
+#include "app/script_runner.h"
+#include "app/state_dump.h"
+#include "app/view_image.h"
+#include "core/error.h"
+
+namespace shadelab::app {
+
+namespace {
+
+constexpr double kInteractiveFps = 60.0;
+constexpr double kBatchFps = 120.0;     // scripted runs: frame-count driven, so only faster
+constexpr int kMaxBatchFrames = 200000; // a scripted run that never settles ends here
+
+double MsBetween(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+void ParseWindowSize(const std::string& text, int& w, int& h) {
+    char x = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 320 || h < 240 ||
+        w > 8192 || h > 8192)
+        throw InputError("--size", "'" + text + "' is not a window size WxH between 320x240 and 8192x8192");
+}
+
+void GlfwError(int code, const char* what) {
+    // Reported once by RunView when the window cannot be made; keep GLFW quiet otherwise.
+    (void)code;
+    (void)what;
+}
+
+// Playback: `speed` events per second at 60 frames per second, counted in frames.
+void AdvancePlayback(AppState& s, bool worker_idle) {
+    if (!s.playing || s.replay.empty() || s.render_dirty || !worker_idle) return;
+    s.play_accum += s.speed / kInteractiveFps;
+    int steps = 0;
+    while (s.play_accum >= 1.0 && steps < 4096) {
+        s.play_accum -= 1.0;
+        ++steps;
+        if (s.replay.AtEnd()) {  // the scanline is done: on to the next one
+            if (s.scanline + 1 >= s.options.height) {
+                s.playing = false;
+                break;
+            }
+            StepReplay(s, StepUnit::Scanline, 1);
+            s.play_accum = 0.0;
+            break;
+        }
+        StepReplay(s, s.play_unit == StepUnit::Scanline ? StepUnit::Event : s.play_unit, 1);
+    }
+}
+
+// The fixed layout for a display of w x h.
+struct Layout {
+    PanelRect scene, raster, timeline, equation, side, status;
+};
+Layout ComputeLayout(float w, float h, float menu) {
+    Layout l;
+    const float status = 30.0f;
+    const float left = std::max(260.0f, std::round(w * 0.219f));
+    const float right = std::max(380.0f, std::round(w * 0.328f));
+    const float centre = std::max(200.0f, w - left - right);
+    const float body = h - menu - status;
+    const float timeline = 150.0f;
+    const float equation = std::round(body * 0.43f);
+    l.scene = {0, menu, left, body};
+    l.raster = {left, menu, centre, body - timeline};
+    l.timeline = {left, menu + body - timeline, centre, timeline};
+    l.equation = {left + centre, menu, w - left - centre, equation};
+    l.side = {left + centre, menu + equation, w - left - centre, body - equation};
+    l.status = {0, h - status, w, status};
+    return l;
+}
+
+}  // namespace
+
+int RunViewerWindow(const cli::ViewArgs& args) {
+    // ---- Set-up: everything that can fail on bad input comes before the window. ----
+    int win_w = 1280, win_h = 800;
+    ParseWindowSize(args.size, win_w, win_h);
+    std::optional<ScriptRunner> runner;
+    if (!args.script.empty()) runner.emplace(LoadScript(args.script));
+    const bool batch = !args.screenshot.empty() || !args.script.empty() || args.frames > 0;
+    const int min_frames = args.frames > 0 ? args.frames : (args.screenshot.empty() ? 0 : 3);
+
+    AppState s;
+    if (args.scene_options.slices) s.scene_options.slices = args.scene_options.slices;
+    if (!args.target.empty()) {
+        OpenTarget(s, args.target);  // InputError: the command reports it and exits 1
+    } else {
+        try {
+            OpenTarget(s, lessons::DefaultLessonPath());
+        } catch (const std::exception& e) {
+            OpenTarget(s, "bench-sphere");
+            SetStatus(s, std::string("default lesson unavailable (") + e.what() + "): showing bench-sphere");
+        }
+    }
+
+    glfwSetErrorCallback(GlfwError);
+    if (!glfwInit()) return kNoDisplay;
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, batch ? GL_FALSE : GL_TRUE);
+    GLFWwindow* window = glfwCreateWindow(win_w, win_h, "shadelab", nullptr, nullptr);
+    if (!window) {
+        glfwTerminate();
+        return kNoDisplay;
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(1);  // not honoured under Xvfb: the loop caps the frame rate itself
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // the layout is fixed; nothing to save (and tests stay deterministic)
+    float xscale = 1.0f, yscale = 1.0f;
+    glfwGetWindowContentScale(window, &xscale, &yscale);
+    LoadFonts(s, std::max(1.0f, xscale));
+    ApplyStyle();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+
+    auto worker = std::make_unique<RenderWorker>();
+    std::vector<uint8_t> rgba;
+    int exit_code = 0;
+    bool final_frame = false;
+    uint64_t latency_watch = 0;  // a request whose image reaches the screen this frame
+    Clock::time_point latency_start{};
+    const double frame_budget_ms = 1000.0 / (batch ? kBatchFps : kInteractiveFps);
+
+    // ---- Loop ----
+    while (!glfwWindowShouldClose(window)) {
+        const Clock::time_point t0 = Clock::now();
+        glfwPollEvents();
+
+        // Results from the background renders
+        for (WorkerOutput& out : worker->Drain()) {
+            if (out.main) {
+                const uint64_t id = out.main->id;
+                ApplyMainResult(s, std::move(*out.main));
+                if (id == s.latency_request) latency_watch = id;
+            }
+            if (out.method) ApplyMethodResult(s, std::move(*out.method));
+        }
+        const bool idle = worker->Idle();
+
+        // Script, then playback
+        if (runner && !final_frame) {
+            try {
+                runner->Tick(s, idle && !s.render_dirty);
+            } catch (const InputError& e) {
+                std::fprintf(stderr, "shadelab: %s\n", e.what());
+                exit_code = 1;
+                final_frame = true;
+            }
+        }
+        AdvancePlayback(s, idle);
+
+        // Batch runs end when everything asked for is on screen
+        if (batch && !final_frame) {
+            const bool settled = (!runner || runner->Done()) && worker->Idle() && !s.render_dirty &&
+                                 s.frame_index >= min_frames && s.frame_index - s.last_change_frame >= 3 &&
+                                 s.pending_screenshot.empty();
+            if (settled || s.quit || s.frame_index >= kMaxBatchFrames) {
+                if (s.frame_index >= kMaxBatchFrames) {
+                    std::fprintf(stderr, "shadelab: the scripted run did not settle in %d frames\n", kMaxBatchFrames);
+                    exit_code = 1;
+                }
+                final_frame = true;
+                if (!args.screenshot.empty()) s.pending_screenshot = args.screenshot;
+            }
+        } else if (!batch && s.quit) {
+            break;
+        }
+
+        // Textures
+        if (s.image_dirty) {
+            ComposeViewImage(s, rgba);
+            if (!rgba.empty())
+                UploadTexture(s.image_tex, s.frame->framebuffer->width(), s.frame->framebuffer->height(), rgba.data());
+            s.image_dirty = false;
+        }
+        if (s.heat_dirty) {
+            int hw = 0, hh = 0;
+            ComposeHeatImage(s, rgba, hw, hh);
+            if (!rgba.empty()) UploadTexture(s.heat_tex, hw, hh, rgba.data());
+            else DeleteTexture(s.heat_tex);
+            s.heat_dirty = false;
+        }
+
+        // The frame
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        if (batch) io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);  // no stray hover from the X cursor
+        if (runner) runner->InjectInput(io);
+        ImGui::NewFrame();
+        if (!final_frame) {
+            try {
+                HandleShortcuts(s);
+            } catch (const InputError& e) {
+                SetStatus(s, e.what());
+            }
+        }
+        DrawMenuBar(s);
+        const Layout l = ComputeLayout(io.DisplaySize.x, io.DisplaySize.y, ImGui::GetFrameHeight());
+        DrawScenePanel(s, l.scene);
+        DrawRasterView(s, l.raster);
+        DrawTimeline(s, l.timeline);
+        DrawEquationPanel(s, l.equation);
+        DrawSidePanel(s, l.side);
+        DrawStatusBar(s, l.status, worker->Progress(), worker->ProgressFraction());
+        DrawHelpOverlay(s);
+        ImGui::Render();
+
+        int fb_w = 0, fb_h = 0;
+        glfwGetFramebufferSize(window, &fb_w, &fb_h);
+        glViewport(0, 0, fb_w, fb_h);
+        glClearColor(0.08f, 0.09f, 0.10f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        if (!s.pending_screenshot.empty()) {
+            const std::vector<uint8_t> px = ReadBackBuffer(fb_w, fb_h);
+            try {
+                WritePngRgba8(s.pending_screenshot, fb_w, fb_h, px.data(), true);
+                s.screenshot_written = s.pending_screenshot;
+                SetStatus(s, "wrote " + s.pending_screenshot);
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "shadelab: %s\n", e.what());
+                exit_code = 1;
+            }
+            s.pending_screenshot.clear();
+        }
+        glfwSwapBuffers(window);
+        if (runner) runner->AfterFrame(io);
+
+        // The new state goes to the worker (coalesced: one request per frame at most)
+        if (s.render_dirty && s.scene) {
+            RenderRequest req;
+            req.id = s.next_request++;
+            req.scene = std::make_shared<const Scene>(*s.scene);
+            req.options = s.options;
+            req.options.threads = 1;
+            req.scanline = s.scanline;
+            req.pick_x = s.pick_x;
+            req.pick_y = s.pick_y;
+            req.methods = s.want_methods;
+            req.submitted = s.dirty_since == Clock::time_point{} ? Clock::now() : s.dirty_since;
+            s.latency_request = req.id;
+            latency_start = req.submitted;
+            worker->Submit(std::move(req));
+            s.render_dirty = false;
+            s.dirty_since = Clock::time_point{};
+        }
+
+        // Timing: the frame's work (not the cap's sleep); latency: change -> its image swapped
+        const Clock::time_point t1 = Clock::now();
+        const double ms = MsBetween(t0, t1);
+        s.timing.frames += 1;
+        s.timing.sum_ms += ms;
+        s.timing.max_ms = std::max(s.timing.max_ms, ms);
+        s.timing.recent.push_back(ms);
+        if (s.timing.recent.size() > 60) s.timing.recent.erase(s.timing.recent.begin());
+        if (latency_watch != 0) {
+            s.timing.latencies_ms.push_back(MsBetween(latency_start, t1));
+            latency_watch = 0;
+        }
+        ++s.frame_index;
+        ++s.status_frames;
+        if (final_frame) break;
+        const double left = frame_budget_ms - MsBetween(t0, Clock::now());
+        if (left > 0.5) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
+    }
+
+    // ---- Clean-up ----
+    if (!args.dump_state.empty()) {
+        try {
+            WriteStateFile(s, args.dump_state);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "shadelab: %s\n", e.what());
+            exit_code = 1;
+        }
+        std::printf("shadelab: %d frames, average UI frame %.2f ms (max %.2f ms)\n", s.timing.frames,
+                    s.timing.frames ? s.timing.sum_ms / s.timing.frames : 0.0, s.timing.max_ms);
+    }
+    worker.reset();
+    DeleteTexture(s.image_tex);
+    DeleteTexture(s.heat_tex);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return exit_code;
+}
+
+}  // namespace shadelab::app

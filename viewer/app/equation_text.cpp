@@ -1,0 +1,239 @@
+#include "app/equation_text.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string_view>
+
+namespace shadelab::app {
+
+namespace {
+
+// Templates: {name} is an operand (or {label}, the event's label). The first template of the
+// event's equation whose operands are all present is used. Written with the lecture's symbols;
+// several spellings of the same equation cover the names the recorders use.
+struct Template {
+    Eq eq;
+    const char* label;  // the event label it is for ("" any; "x*" any label starting with x)
+    const char* text;
+};
+constexpr Template kTemplates[] = {
+    // Set-up of an edge: its slope and the increments of the interpolated value
+    {Eq::None, "dxdy", "{label} = ({x2} − {x1})/({y2} − {y1})"},
+    {Eq::Eq14_41, "dIdy", "{label} = ({I2} − {I1})/({y2} − {y1})"},
+    {Eq::Eq14_42, "dNdy", "{label} = ({N2} − {N1})/({y2} − {y1})"},
+    {Eq::Eq14_41, "dNdy", "{label} = ({N2} − {N1})/({y2} − {y1})"},
+    // The scanline meets an edge: points 4 and 5
+    {Eq::None, "x*", "{label} = {x1} + ({y4} − {y1})·({x2} − {x1})/({y2} − {y1})"},
+    {Eq::Eq14_38, "", "{label} = ({y4} − {y2})/({y1} − {y2})·{I1} + ({y1} − {y4})/({y1} − {y2})·{I2}"},
+    {Eq::Eq14_38, "", "{label} = ({y} − {y2})/({y1} − {y2})·{I1} + ({y1} − {y})/({y1} − {y2})·{I2}"},
+    {Eq::Eq14_42, "P*", "{label} = ({y4} − {y2})/({y1} − {y2})·{P1} + ({y1} − {y4})/({y1} − {y2})·{P2}"},
+    {Eq::Eq14_42, "", "{label} = ({y4} − {y2})/({y1} − {y2})·{N1} + ({y1} − {y4})/({y1} − {y2})·{N2}"},
+    {Eq::Eq14_42, "", "{label} = ({y} − {y2})/({y1} − {y2})·{N1} + ({y1} − {y})/({y1} − {y2})·{N2}"},
+    {Eq::Eq14_40, "", "{label} = {I1} + ({y} − {y1})·({I2} − {I1})/({y2} − {y1})"},
+    // Incremental steps [Eq 14-41]
+    {Eq::Eq14_41, "", "{label} = {I} + ({I2} − {I1})/({y1} − {y2})"},
+    {Eq::Eq14_41, "", "{label} = {I} + {dIdy}"},
+    {Eq::Eq14_41, "", "{label} = {x} + {dxdy}"},
+    {Eq::Eq14_41, "", "{label} = {I} + {dIdx}"},
+    {Eq::Eq14_41, "", "{label} = {N} + {dNdy}"},
+    {Eq::Eq14_41, "", "{label} = {N} + {dNdx}"},
+    {Eq::Eq14_41, "", "{label} = {prev} + {delta}"},
+    // A span: its increment, then each pixel [Eq 14-39]
+    {Eq::Eq14_39, "dIdx", "{label} = ({I5} − {I4})/({x5} − {x4})"},
+    {Eq::Eq14_39, "dNdx", "{label} = ({N5} − {N4})/({x5} − {x4})"},
+    {Eq::None, "span", "pixels {x_begin} … {x_end}: the centres x + 0.5 inside [x4, x5] = [{x4}, {x5}]"},
+    {Eq::Eq14_39, "", "{label} = ({x5} − {xp})/({x5} − {x4})·{I4} + ({xp} − {x4})/({x5} − {x4})·{I5}"},
+    {Eq::Eq14_39, "", "{label} = ({x5} − {xp})/({x5} − {x4})·{N4} + ({xp} − {x4})/({x5} − {x4})·{N5}"},
+    {Eq::Eq14_39, "", "{label} = ({x5} − {x})/({x5} − {x4})·{I4} + ({x} − {x4})/({x5} − {x4})·{I5}"},
+    {Eq::Eq14_39, "", "{label} = {I4} + ({xp} − {x4})·{dIdx}"},
+    // Normals and Phong
+    {Eq::Eq14_37, "", "{label} = ΣN_k / |ΣN_k| = {sum} / {length}"},
+    {Eq::Eq14_43, "", "{label} = {A}·{x} + {B}·{y} + {C}"},
+    {Eq::Eq14_45, "", "{label} = {kd}·{Il}·({N}·{L})/|{N}|"},
+    {Eq::Eq14_46, "", "{label} = ({a}·{x} + {b}·{y} + {c}) / √({d}·{x}² + {e}·{x}{y} + {f}·{y}² + {g}·{x} + {h}·{y} + {i})"},
+    // Fast Phong [Eq 14-48]: the coefficients, then forward differences along the span
+    {Eq::Eq14_48, "T", "{T5}·x² + {T4}·xy + {T3}·y² + {T2}·x + {T1}·y + {T0}"},
+    {Eq::Eq14_48, "", "{label} = {T5}·{x}² + {T4}·{x}·{y} + {T3}·{y}² + {T2}·{x} + {T1}·{y} + {T0}"},
+    {Eq::Eq14_48, "", "{label} = f + Δ = {f} + {delta};  next Δ += 2T5: {2T5}"},
+    // The illumination model at a vertex or a pixel
+    {Eq::Illumination, "", "{label} = k_a·I_a + I_l·(k_d·N·L + k_s·spec) = {ambient} + {diffuse0} + {specular0}"},
+    {Eq::Illumination, "", "{label} = {ka}·{Ia} + {Il}·({kd}·{NdotL} + {ks}·{spec})"},
+    {Eq::Illumination, "", "{label} = {ambient} + {diffuse} + {specular}"},
+    {Eq::DepthTest, "", "z < z-buffer: {z} < {zbuffer}"},
+    {Eq::DepthTest, "", "z < z-buffer: {z} < {depth}"},
+};
+
+bool LabelMatches(const char* want, const std::string& label) {
+    const std::string_view w(want);
+    if (w.empty()) return true;
+    if (w.back() == '*') return label.compare(0, w.size() - 1, w.substr(0, w.size() - 1)) == 0;
+    return label == w;
+}
+
+const Operand* FindOp(const Event& e, std::string_view name) { return e.Find(name); }
+
+// Expands `tpl` with names (numbers = false) or values. Returns false if an operand is missing.
+bool Expand(const Event& e, const char* tpl, bool numbers, std::string& out) {
+    out.clear();
+    for (const char* p = tpl; *p;) {
+        if (*p != '{') {
+            out += *p++;
+            continue;
+        }
+        const char* close = p + 1;
+        while (*close && *close != '}') ++close;
+        if (!*close) return false;
+        std::string_view name(p + 1, size_t(close - p - 1));
+        p = close + 1;
+        if (name == "label") {
+            out += e.label.empty() ? std::string("value") : e.label;
+            continue;
+        }
+        const Operand* o = FindOp(e, name);
+        if (!o) return false;
+        out += numbers ? FormatValue(o->value) : std::string(name);
+    }
+    return true;
+}
+
+}  // namespace
+
+const char* EqTitle(Eq eq) {
+    switch (eq) {
+        case Eq::None: return "";
+        case Eq::Eq14_37: return "vertex normal: normalized sum of the face normals";
+        case Eq::Eq14_38: return "edge intersection: interpolate along the edge in y";
+        case Eq::Eq14_39: return "span: interpolate between points 4 and 5 in x";
+        case Eq::Eq14_40: return "edge value at y (general form)";
+        case Eq::Eq14_41: return "incremental step to the next scanline / pixel";
+        case Eq::Eq14_42: return "normal interpolated along an edge";
+        case Eq::Eq14_43: return "N = Ax + By + C over the triangle";
+        case Eq::Eq14_44: return "A, B, C from the three vertex normals";
+        case Eq::Eq14_45: return "diffuse from the interpolated normal";
+        case Eq::Eq14_46: return "the rational form of N.L/|N|";
+        case Eq::Eq14_47: return "a = L.A/|L| and the other dot products";
+        case Eq::Eq14_48: return "fast Phong: second-order Taylor polynomial";
+        case Eq::Illumination: return "illumination model";
+        case Eq::DepthTest: return "depth test";
+        case Eq::FillRule: return "fill rule: pixel centre and top-left rule";
+        default: return "";
+    }
+}
+
+std::string FormatNumber(double v, int digits) {
+    if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+    if (v == 0.0) return "0";
+    char buf[64];
+    const double a = std::fabs(v);
+    if (a >= 1e-4 && a < 1e7) {
+        // Fixed with `digits` significant digits, trailing zeros removed.
+        int decimals = digits - 1 - int(std::floor(std::log10(a)));
+        decimals = decimals < 0 ? 0 : (decimals > 10 ? 10 : decimals);
+        std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+        std::string s = buf;
+        if (s.find('.') != std::string::npos) {
+            while (!s.empty() && s.back() == '0') s.pop_back();
+            if (!s.empty() && s.back() == '.') s.pop_back();
+        }
+        if (s == "-0") s = "0";
+        return s;
+    }
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return buf;
+}
+
+std::string FormatValue(const Value& value, int digits) {
+    if (value.dim != 3) return FormatNumber(value[0], digits);
+    std::string out = "(";
+    for (int i = 0; i < 3; ++i) {
+        if (i) out.append(", ");
+        out.append(FormatNumber(value[i], digits));
+    }
+    out.push_back(')');
+    return out;
+}
+
+EquationText FormatEquation(const Event& e) {
+    EquationText t;
+    const std::string_view name = EqName(e.eq);
+    if (e.eq == Eq::None) {
+        t.title = EventKindName(e.kind);
+    } else {
+        if (e.eq >= Eq::Eq14_37 && e.eq <= Eq::Eq14_48) t.title = "Eq ";
+        t.title.append(name);
+        t.title.append("  ");
+        t.title.append(EqTitle(e.eq));
+    }
+    const std::string label = e.label.empty() ? std::string("value") : e.label;
+    t.result = label + " = " + FormatValue(e.result);
+    for (const Template& tpl : kTemplates) {
+        if (tpl.eq != e.eq || !LabelMatches(tpl.label, e.label)) continue;
+        std::string sym, num;
+        if (Expand(e, tpl.text, false, sym) && Expand(e, tpl.text, true, num)) {
+            t.symbolic = sym;
+            // Drop "label = " from the numeric line: it reads "= (…)·… = result".
+            const bool starts_with_label = std::string_view(tpl.text).substr(0, 7) == "{label}";
+            const size_t eq_pos = num.find(" = ");
+            t.numeric = (starts_with_label && eq_pos != std::string::npos) ? num.substr(eq_pos + 1) : num;
+            // Symbolic parts that repeat in the numeric line ("k_a·I_a + ... = ambient + ...")
+            // keep only the last "= ..." of the numeric form.
+            if (const size_t last = t.numeric.rfind(" = "); starts_with_label && last != std::string::npos &&
+                                                           last > 0)
+                t.numeric = t.numeric.substr(last + 1);
+            t.templated = true;
+            return t;
+        }
+    }
+    // Events that evaluate no equation: say what happened.
+    if (e.kind == EventKind::PolygonBegin) {
+        t.symbolic = "polygon " + std::to_string(e.polygon) + " begins";
+        if (const Operand* v = e.Find("vertices")) t.symbolic += ": " + FormatNumber(v->value[0]) + " vertices";
+        if (!e.note.empty()) t.symbolic += " (" + e.note + ")";
+        t.templated = true;
+        return t;
+    }
+    if (e.kind == EventKind::PolygonEnd) {
+        t.symbolic = "polygon " + std::to_string(e.polygon) + " done: " + FormatValue(e.result) + " " + label;
+        t.templated = true;
+        return t;
+    }
+    if (e.kind == EventKind::GuardDecision) {
+        t.symbolic = "guard: " + (e.note.empty() ? label : e.note);
+        t.templated = true;
+        return t;
+    }
+    // No template: label = f(operands).
+    t.symbolic = label;
+    t.symbolic.append(" = ");
+    t.symbolic.append(e.eq == Eq::None ? EventKindName(e.kind) : name);
+    t.symbolic.push_back('(');
+    for (size_t i = 0; i < e.operands.size(); ++i) {
+        if (i) t.symbolic.append(", ");
+        t.symbolic.append(e.operands[i].name);
+    }
+    t.symbolic.push_back(')');
+    return t;
+}
+
+std::string AsciiFallback(const std::string& text) {
+    static const std::pair<std::string_view, std::string_view> kMap[] = {
+        {"−", "-"}, {"·", "*"}, {"Σ", "sum "}, {"√", "sqrt"}, {"²", "^2"}, {"…", "..."},
+        {"Δ", "d"}, {"≤", "<="}, {"≥", ">="}, {"×", "x"}, {"→", "->"}, {"°", " deg"}};
+    std::string out;
+    out.reserve(text.size());
+    for (size_t i = 0; i < text.size();) {
+        bool replaced = false;
+        for (const auto& [from, to] : kMap) {
+            if (text.compare(i, from.size(), from) == 0) {
+                out += to;
+                i += from.size();
+                replaced = true;
+                break;
+            }
+        }
+        if (!replaced) out += text[i++];
+    }
+    return out;
+}
+
+}  // namespace shadelab::app

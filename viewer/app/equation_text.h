@@ -1,0 +1,33 @@
+// An Event's equation written out the way the lecture writes it, first with the symbols and then
+// with this step's numbers: "I4 = (y4 − y2)/(y1 − y2)·I1 + (y1 − y4)/(y1 − y2)·I2" and
+// "= (210.5 − 180)/(250 − 180)·0.31 + … = 0.4125". Plain strings: the equation panel, the
+// state dump and the tests use the same text.
+#pragma once
+
+#include <string>
+
+#include "trace/trace.h"
+
+namespace shadelab::app {
+
+struct EquationText {
+    std::string title;     // "Eq 14-38  intensity at an edge intersection"
+    std::string symbolic;  // the equation in the lecture's symbols
+    std::string numeric;   // the same with the operands' values ("" when there is no template)
+    std::string result;    // "I4 = 0.4125"
+    bool templated = false;  // a template for this equation matched the event's operands
+};
+
+EquationText FormatEquation(const Event& event);
+
+// What an equation id means, in a few words ("span intensity at x from I4, I5").
+const char* EqTitle(Eq eq);
+
+// 0.4125, -3.5, 1.25e-07; vectors as (0.1, 0.2, 0.3).
+std::string FormatValue(const Value& value, int digits = 5);
+std::string FormatNumber(double v, int digits = 5);
+
+// The same text with the few non-ASCII symbols replaced (for fonts without them).
+std::string AsciiFallback(const std::string& text);
+
+}  // namespace shadelab::app

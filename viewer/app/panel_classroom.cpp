@@ -1,0 +1,57 @@
+// Classroom mode: before a step's value is shown, the class predicts it (the next
+// x-intersection, dI/dx, the pixel's intensity); reveal shows the true value and the error.
+#include <cmath>
+
+#include "app/equation_text.h"
+#include "app/panels.h"
+
+namespace shadelab::app {
+
+// Reveals the current step and scores the guess (used by the R shortcut too).
+void RevealStep(AppState& s) {
+    ClassroomState& c = s.classroom;
+    const Event* e = s.replay.current();
+    if (!e || s.replay.cursor() <= c.revealed_upto) return;
+    c.revealed_upto = s.replay.cursor();
+    c.last_label = e->label.empty() ? std::string(EventKindName(e->kind)) : e->label;
+    c.last_truth = e->result[0];
+    c.has_last = c.has_guess;
+    if (c.has_guess) {
+        c.last_guess = c.guess;
+        c.predictions += 1;
+        c.sum_abs_error += std::fabs(c.guess - c.last_truth);
+    }
+    c.has_guess = false;
+}
+
+void DrawClassroom(AppState& s) {
+    ClassroomState& c = s.classroom;
+    if (ImGui::Checkbox("classroom mode: hide each new value until revealed (C)", &c.enabled))
+        c.revealed_upto = s.replay.cursor();
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("Step forward; the equation panel shows the operands but not the result. Ask the class for "
+                        "the value, type it in, then reveal it.");
+    ImGui::PopTextWrapPos();
+    if (!c.enabled) return;
+    const Event* e = s.replay.current();
+    if (e && s.replay.cursor() > c.revealed_upto) {
+        ImGui::Text("Predict %s (%s):", e->label.c_str(), std::string(EventKindName(e->kind)).c_str());
+        ImGui::SetNextItemWidth(160);
+        if (ImGui::InputDouble("##guess", &c.guess, 0.0, 0.0, "%.5f")) c.has_guess = true;
+        ImGui::SameLine();
+        if (ImGui::Button("Reveal (R)")) RevealStep(s);
+    } else {
+        ImGui::TextDisabled("Step forward for the next question.");
+    }
+    if (c.has_last) {
+        ImGui::Separator();
+        ImGui::PushFont(UiFonts().mono);
+        ImGui::Text("%s: guess %s, true %s, error %s", c.last_label.c_str(), FormatNumber(c.last_guess).c_str(),
+                    FormatNumber(c.last_truth).c_str(), FormatNumber(c.last_guess - c.last_truth).c_str());
+        if (c.predictions > 0)
+            ImGui::Text("%d predictions, mean |error| %s", c.predictions, FormatNumber(c.sum_abs_error / c.predictions).c_str());
+        ImGui::PopFont();
+    }
+}
+
+}  // namespace shadelab::app

@@ -1,0 +1,115 @@
+// Equation panel: the current event's equation with its symbols, then with this step's numbers
+// and its result; for incremental steps the direct value beside it with their difference; for
+// fast Phong the T0..T5 coefficients and the forward-difference state next to exact Phong.
+// In classroom mode the result stays hidden until the class's prediction is revealed.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app/equation_text.h"
+#include "app/panels.h"
+
+namespace shadelab::app {
+
+namespace {
+
+bool Hidden(const AppState& s) {
+    return s.classroom.enabled && s.replay.cursor() > s.classroom.revealed_upto;
+}
+
+void OperandTable(const Event& e, bool hide_result) {
+    if (!ImGui::BeginTable("operands", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
+                                              ImGuiTableFlags_SizingStretchProp))
+        return;
+    ImGui::TableSetupColumn("operand", ImGuiTableColumnFlags_WidthFixed, 90.0f);
+    ImGui::TableSetupColumn("value");
+    ImGui::PushFont(UiFonts().mono);
+    for (const Operand& o : e.operands) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(o.name.c_str());
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(FormatValue(o.value, 7).c_str());
+    }
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "%s", e.label.empty() ? "result" : e.label.c_str());
+    ImGui::TableNextColumn();
+    ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "%s", hide_result ? "?" : FormatValue(e.result, 7).c_str());
+    ImGui::PopFont();
+    ImGui::EndTable();
+}
+
+}  // namespace
+
+void DrawEquationPanel(AppState& s, const PanelRect& r) {
+    if (!BeginPanel("Equation", r)) {
+        ImGui::End();
+        return;
+    }
+    const Event* e = s.replay.current();
+    if (!e) {
+        ImGui::TextDisabled("No step yet: the trace of scanline %d is on its way.", s.scanline);
+        ImGui::End();
+        return;
+    }
+    const bool hide = Hidden(s);
+    const EquationText t = FormatEquation(*e);
+    ImGui::PushFont(UiFonts().big);
+    ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "%s", U(s, t.title).c_str());
+    ImGui::PopFont();
+    if (!s.equation_focus.empty() && std::string(EqName(e->eq)) == s.equation_focus) {
+        ImGui::SameLine();
+        ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "(this lesson step's equation)");
+    }
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::PushFont(UiFonts().big);
+    ImGui::TextUnformatted(U(s, t.symbolic).c_str());
+    ImGui::PopFont();
+    if (!t.numeric.empty()) {
+        ImGui::PushFont(UiFonts().mono);
+        ImGui::TextUnformatted(U(s, "  " + t.numeric).c_str());
+        ImGui::PopFont();
+    }
+    ImGui::PushFont(UiFonts().big);
+    if (hide)
+        ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s = ?   (classroom: predict, then reveal with R)",
+                           e->label.c_str());
+    else
+        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValue(e->result, 7).c_str());
+    ImGui::PopFont();
+    ImGui::PopTextWrapPos();
+
+    // Incremental against direct [Eq 14-41 vs 14-38/14-39]
+    if (e->has_direct && !hide) {
+        const double d = e->result.dim == 3
+                             ? std::max({std::fabs(e->result[0] - e->direct[0]), std::fabs(e->result[1] - e->direct[1]),
+                                         std::fabs(e->result[2] - e->direct[2])})
+                             : std::fabs(e->result[0] - e->direct[0]);
+        ImGui::PushFont(UiFonts().mono);
+        ImGui::Text("incremental %s", FormatValue(e->result, 9).c_str());
+        ImGui::Text("direct      %s", FormatValue(e->direct, 9).c_str());
+        ImGui::TextColored(d > 1e-4 ? ImVec4(1, 0.4f, 0.4f, 1) : ImVec4(0.5f, 0.9f, 0.5f, 1), "difference  %.3g",
+                           d);
+        ImGui::PopFont();
+    }
+    // Fast Phong: the exact Phong value beside the forward difference
+    if (e->kind == EventKind::FastPhongStep && !hide) {
+        for (const char* name : {"exact", "phong", "I_exact", "exact_phong"}) {
+            if (const Operand* ex = e->Find(name)) {
+                ImGui::PushFont(UiFonts().mono);
+                ImGui::Text("forward difference %s   exact Phong %s   error %.3g", FormatValue(e->result, 7).c_str(),
+                            FormatValue(ex->value, 7).c_str(), std::fabs(e->result[0] - ex->value[0]));
+                ImGui::PopFont();
+                break;
+            }
+        }
+    }
+    if (!e->note.empty()) ImGui::TextDisabled("%s", e->note.c_str());
+    ImGui::Spacing();
+    OperandTable(*e, hide);
+    ImGui::End();
+}
+
+}  // namespace shadelab::app

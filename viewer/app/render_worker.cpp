@@ -1,0 +1,137 @@
+#include "app/render_worker.h"
+
+#include <exception>
+
+namespace shadelab::app {
+
+namespace {
+double MsSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+}  // namespace
+
+const std::vector<Shading>& AllMethods() {
+    static const std::vector<Shading> kAll = {Shading::Flat,      Shading::Gouraud,
+                                              Shading::Phong,     Shading::FastPhong,
+                                              Shading::Raytrace,  Shading::Reference};
+    return kAll;
+}
+
+RenderWorker::RenderWorker() : thread_([this] { Loop(); }) {}
+
+RenderWorker::~RenderWorker() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+}
+
+void RenderWorker::Submit(RenderRequest request) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_ = std::move(request);
+    }
+    cv_.notify_all();
+}
+
+std::vector<WorkerOutput> RenderWorker::Drain() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<WorkerOutput> out;
+    out.swap(outputs_);
+    return out;
+}
+
+bool RenderWorker::Idle() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return !pending_ && !running_ && outputs_.empty();
+}
+
+std::string RenderWorker::Progress() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return progress_;
+}
+
+bool RenderWorker::Superseded() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return pending_.has_value() || quit_;
+}
+
+void RenderWorker::Loop() {
+    for (;;) {
+        RenderRequest req;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            cv_.wait(lock, [this] { return quit_ || pending_.has_value(); });
+            if (quit_) return;
+            req = std::move(*pending_);
+            pending_.reset();
+            running_ = true;
+            progress_ = "rendering " + std::string(ShadingName(req.options.shading)) + " " +
+                        std::to_string(req.options.width) + "x" + std::to_string(req.options.height);
+        }
+        progress_fraction_ = 0.0f;
+
+        // 1. The current method, recording the scanline the replay steps through.
+        MainResult main;
+        main.id = req.id;
+        main.submitted = req.submitted;
+        const Clock::time_point t0 = Clock::now();
+        try {
+            RenderResult rr;
+            Trace trace = RenderTrace(*req.scene, req.options, Selection::Scanline(req.scanline), &rr);
+            main.framebuffer = std::make_shared<Framebuffer>(std::move(rr.framebuffer));
+            main.stats = rr.stats;
+            main.trace = std::make_shared<Trace>(std::move(trace));
+        } catch (const std::exception& e) {
+            main.error = e.what();
+        }
+        main.job_ms = MsSince(t0);
+        const bool main_ok = main.error.empty();
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            outputs_.push_back(WorkerOutput{std::move(main), std::nullopt});
+        }
+
+        // 2. Every method at the picked pixel, unless a newer request is already waiting.
+        if (main_ok && req.methods && req.pick_x >= 0) {
+            const auto& methods = AllMethods();
+            for (size_t i = 0; i < methods.size(); ++i) {
+                if (Superseded()) break;
+                {
+                    std::lock_guard<std::mutex> lock(mutex_);
+                    progress_ = "every method at (" + std::to_string(req.pick_x) + ", " +
+                                std::to_string(req.pick_y) + "): " +
+                                std::string(ShadingName(methods[i])) + " (" +
+                                std::to_string(i + 1) + "/" + std::to_string(methods.size()) + ")";
+                }
+                progress_fraction_ = float(i) / float(methods.size());
+                MethodResult m;
+                m.id = req.id;
+                m.shading = methods[i];
+                try {
+                    RenderOptions o = req.options;
+                    o.shading = methods[i];
+                    RenderResult rr;
+                    Trace trace = RenderTrace(*req.scene, o, Selection::Pixel(req.pick_x, req.pick_y), &rr);
+                    m.framebuffer = std::make_shared<Framebuffer>(std::move(rr.framebuffer));
+                    m.stats = rr.stats;
+                    m.trace = std::make_shared<Trace>(std::move(trace));
+                } catch (const std::exception& e) {
+                    m.error = e.what();
+                }
+                std::lock_guard<std::mutex> lock(mutex_);
+                outputs_.push_back(WorkerOutput{std::nullopt, std::move(m)});
+            }
+        }
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            running_ = false;
+            progress_.clear();
+        }
+        progress_fraction_ = 1.0f;
+    }
+}
+
+}  // namespace shadelab::app

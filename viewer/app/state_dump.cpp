@@ -1,0 +1,92 @@
+#include "app/state_dump.h"
+
+#include <nlohmann/json.hpp>
+
+#include "app/actions.h"
+#include "app/equation_text.h"
+#include "core/atomic_file.h"
+
+namespace shadelab::app {
+
+namespace {
+using nlohmann::json;
+
+json ToJson(const Value& v) {
+    if (v.dim != 3) return v[0];
+    return json::array({v[0], v[1], v[2]});
+}
+json ToJson(const Color& c) { return json::array({c.x, c.y, c.z}); }
+}  // namespace
+
+std::string DumpState(const AppState& s) {
+    json j;
+    j["target"] = s.target;
+    j["scene"] = s.scene ? s.scene->name : "";
+    j["lesson"] = s.lesson ? s.lesson->id : "";
+    j["lesson_step"] = s.lesson_step;
+    j["shading"] = std::string(ShadingName(s.options.shading));
+    j["width"] = s.options.width;
+    j["height"] = s.options.height;
+    j["scanline"] = s.scanline;
+    j["render_error"] = s.render_error;
+
+    if (const Event* e = s.replay.current()) {
+        json st;
+        st["index"] = s.replay.cursor();
+        st["count"] = s.replay.size();
+        st["kind"] = std::string(EventKindName(e->kind));
+        st["eq"] = std::string(EqName(e->eq));
+        st["label"] = e->label;
+        st["polygon"] = e->polygon;
+        st["edge"] = e->edge;
+        st["x"] = e->x;
+        st["y"] = e->y;
+        json ops = json::array();
+        for (const Operand& o : e->operands) ops.push_back({{"name", o.name}, {"value", ToJson(o.value)}});
+        st["operands"] = ops;
+        st["result"] = ToJson(e->result);
+        st["has_direct"] = e->has_direct;
+        if (e->has_direct) st["direct"] = ToJson(e->direct);
+        st["note"] = e->note;
+        const EquationText t = FormatEquation(*e);
+        st["symbolic"] = t.symbolic;
+        st["numeric"] = t.numeric;
+        j["step"] = st;
+    } else {
+        j["step"] = nullptr;
+    }
+
+    json px;
+    px["x"] = s.pick_x;
+    px["y"] = s.pick_y;
+    if (auto c = PickedRasterColor(s)) px["raster_color"] = ToJson(*c);
+    else px["raster_color"] = nullptr;
+    if (s.frame && s.frame->framebuffer && s.pick_x >= 0 && s.pick_x < s.frame->framebuffer->width() &&
+        s.pick_y >= 0 && s.pick_y < s.frame->framebuffer->height())
+        px["polygon"] = s.frame->framebuffer->polygon[size_t(s.pick_y) * s.frame->framebuffer->width() + s.pick_x];
+    else
+        px["polygon"] = nullptr;
+    if (auto c = MethodColor(s, Shading::Raytrace)) px["ray_color"] = ToJson(*c);
+    else px["ray_color"] = nullptr;
+    json methods = json::object();
+    for (Shading m : AllMethods())
+        if (auto c = MethodColor(s, m)) methods[std::string(ShadingName(m))] = ToJson(*c);
+    px["methods"] = methods;
+    j["pixel"] = px;
+
+    json t;
+    t["frames"] = s.timing.frames;
+    t["ui_frame_ms_avg"] = s.timing.frames ? s.timing.sum_ms / s.timing.frames : 0.0;
+    t["ui_frame_ms_max"] = s.timing.max_ms;
+    t["render_ms"] = s.frame ? s.frame->stats.ms : 0.0;
+    t["render_job_ms"] = s.frame ? s.frame->job_ms : 0.0;
+    t["render_latency_ms"] = s.timing.latencies_ms;
+    j["timing"] = t;
+    return j.dump(2) + "\n";
+}
+
+void WriteStateFile(const AppState& s, const std::string& path) {
+    WriteFileAtomically(path, DumpState(s));
+}
+
+}  // namespace shadelab::app
