@@ -8,5 +8,4 @@ int NotYet(const char* name) { return ReportError(std::string(name) + ": not imp
 }  // namespace
 int RunMesh(const MeshArgs&) { return NotYet("mesh"); }
 int RunInfo(const InfoArgs&) { return NotYet("info"); }
-int RunDiff(const DiffArgs&) { return NotYet("diff"); }
 }  // namespace shadelab::cli
