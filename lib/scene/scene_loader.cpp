@@ -315,11 +315,13 @@ namespace {
 class Reader {
 public:
     Reader(const json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {
-        if (!j_.is_object()) Fail("expected an object");
+        if (!j_.is_object()) Fail(path_.empty() ? "expected a JSON object at the top level" : "expected an object");
     }
     ~Reader() = default;
 
-    [[noreturn]] void Fail(const std::string& what) const { throw InputError(file_, path_ + ": " + what); }
+    [[noreturn]] void Fail(const std::string& what) const {
+        throw InputError(file_, path_.empty() ? what : path_ + ": " + what);
+    }
     [[noreturn]] void FailKey(const std::string& key, const std::string& what) const {
         throw InputError(file_, Join(key) + ": " + what);
     }
@@ -419,7 +421,32 @@ Material ReadMaterial(const Reader& r) {
     return m;
 }
 
-Mesh ReadGenerator(const Reader& g) {
+// How much geometry a scene file may ask for, counted before it is generated, so a file cannot
+// exhaust memory (found by fuzz_scene_json: 64 tori of 1024 x 512 went past 2 GB).
+constexpr double kMaxGeneratedFaces = 2097152;  // generators, spheres, planes (2048 x 1024), whole scene
+constexpr double kMaxSceneFaces = 20e6;     // everything, mesh files included
+
+struct FaceBudget {
+    double generated = 0, total = 0;
+    void ChargeGenerated(const Reader& r, const char* key, double faces) {
+        generated += faces;
+        if (generated > kMaxGeneratedFaces)
+            r.FailKey(key, "too much generated geometry: the scene would have " + Count(generated) +
+                               " generated polygons (at most " + Count(kMaxGeneratedFaces) + ")");
+    }
+    void ChargeTotal(const Reader& r, const char* key, double faces) {
+        total += faces;
+        if (total > kMaxSceneFaces)
+            r.FailKey(key, "the scene has more than " + Count(kMaxSceneFaces) + " polygons");
+    }
+    static std::string Count(double n) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.0f", n);
+        return buf;
+    }
+};
+
+Mesh ReadGenerator(const Reader& g, FaceBudget& budget) {
     g.Known({"type", "slices", "stacks", "level", "radius", "center", "size", "height", "major_radius",
              "minor_radius", "rings", "nx", "nz", "kind"});
     std::string type = g.Choice("type", "", {"uv-sphere", "icosphere", "cube", "cylinder", "torus", "plane-grid", "polyhedron"});
@@ -427,17 +454,33 @@ Mesh ReadGenerator(const Reader& g) {
     float radius = float(g.Number("radius", 1.0, 1e-6, 1e6));
     if (type == "uv-sphere") {
         int slices = g.Int("slices", 32, 3, 8192);
-        return UvSphere(slices, g.Int("stacks", std::max(2, slices / 2), 2, 8192), radius, c);
+        int stacks = g.Int("stacks", std::max(2, slices / 2), 2, 8192);
+        budget.ChargeGenerated(g, "slices", double(slices) * stacks);
+        return UvSphere(slices, stacks, radius, c);
     }
-    if (type == "icosphere") return Icosphere(g.Int("level", 2, 0, 8), radius, c);
+    if (type == "icosphere") {
+        int level = g.Int("level", 2, 0, 8);
+        budget.ChargeGenerated(g, "level", 20.0 * std::pow(4.0, level));
+        return Icosphere(level, radius, c);
+    }
     if (type == "cube") return Cube(float(g.Number("size", 1.0, 1e-6, 1e6)), c);
-    if (type == "cylinder")
-        return Cylinder(g.Int("slices", 16, 3, 8192), radius, float(g.Number("height", 2.0, 1e-6, 1e6)), c);
-    if (type == "torus")
-        return Torus(g.Int("slices", 32, 3, 8192), g.Int("rings", 16, 3, 8192),
-                     float(g.Number("major_radius", 1.0, 1e-6, 1e6)), float(g.Number("minor_radius", 0.35, 1e-6, 1e6)), c);
-    if (type == "plane-grid")
-        return PlaneGrid(g.Int("nx", 8, 1, 4096), g.Int("nz", 8, 1, 4096), float(g.Number("size", 2.0, 1e-6, 1e6)), c);
+    if (type == "cylinder") {
+        int slices = g.Int("slices", 16, 3, 8192);
+        budget.ChargeGenerated(g, "slices", slices + 2.0);
+        return Cylinder(slices, radius, float(g.Number("height", 2.0, 1e-6, 1e6)), c);
+    }
+    if (type == "torus") {
+        int slices = g.Int("slices", 32, 3, 8192), rings = g.Int("rings", 16, 3, 8192);
+        budget.ChargeGenerated(g, "slices", double(slices) * rings);
+        return Torus(slices, rings, float(g.Number("major_radius", 1.0, 1e-6, 1e6)),
+                     float(g.Number("minor_radius", 0.35, 1e-6, 1e6)), c);
+    }
+    if (type == "plane-grid") {
+        int nx = g.Int("nx", 8, 1, 4096), nz = g.Int("nz", 8, 1, 4096);
+        budget.ChargeGenerated(g, "nx", double(nx) * nz);
+        return PlaneGrid(nx, nz, float(g.Number("size", 2.0, 1e-6, 1e6)), c);
+    }
+    budget.ChargeGenerated(g, "kind", 32);
     return Polyhedron(g.Choice("kind", "dodecahedron", {"dodecahedron", "octahedron", "icosahedron", "prism"}), radius, c);
 }
 
@@ -476,7 +519,7 @@ Light ReadLight(const Reader& r) {
 }
 
 Object ReadObject(const Reader& r, const std::string& base_dir, const std::string& file,
-                  const std::map<std::string, Material>& materials) {
+                  const std::map<std::string, Material>& materials, FaceBudget& budget) {
     r.Known({"name", "mesh", "generator", "sphere", "plane", "material", "trace_exact", "closed", "weighting",
              "translate", "scale"});
     Object o;
@@ -490,13 +533,21 @@ Object ReadObject(const Reader& r, const std::string& base_dir, const std::strin
         if (!fs::exists(p, ec)) r.FailKey("mesh", "mesh file " + p.string() + " does not exist");
         o.mesh = LoadMesh(p.string());
     } else if (r.Has("generator")) {
-        o.mesh = ReadGenerator(r.Child("generator"));
+        try {
+            o.mesh = ReadGenerator(r.Child("generator"), budget);
+        } catch (const InputError& e) {
+            // The generators' own refusals do not name the file: prefix it and the key path.
+            std::string what = e.what();
+            if (what.rfind(file + ":", 0) == 0) throw;
+            r.FailKey("generator", what);
+        }
         o.closed = true;
     } else if (r.Has("sphere")) {
         Reader s = r.Child("sphere");
         s.Known({"center", "radius", "slices"});
         Sphere sp{s.Vector("center", Vec3(0)), float(s.Number("radius", 1.0, 1e-6, 1e6))};
         int slices = s.Int("slices", 48, 3, 8192);
+        budget.ChargeGenerated(s, "slices", double(slices) * std::max(2, slices / 2));
         o.mesh = UvSphere(slices, std::max(2, slices / 2), sp.radius, sp.center);
         o.exact_sphere = sp;
         o.trace_exact = true;
@@ -509,9 +560,12 @@ Object ReadObject(const Reader& r, const std::string& base_dir, const std::strin
         n = glm::normalize(n);
         Vec3 pt = s.Vector("point", Vec3(0));
         if (std::fabs(n.y) < 0.999f) s.FailKey("normal", "only horizontal planes (normal [0, 1, 0]) are supported");
-        o.mesh = PlaneGrid(s.Int("cells", 8, 1, 4096), s.Int("cells", 8, 1, 4096), float(s.Number("size", 10.0, 1e-6, 1e6)), pt);
+        int cells = s.Int("cells", 8, 1, 4096);
+        budget.ChargeGenerated(s, "cells", double(cells) * cells);
+        o.mesh = PlaneGrid(cells, cells, float(s.Number("size", 10.0, 1e-6, 1e6)), pt);
         o.exact_plane = Plane{pt, n};
     }
+    budget.ChargeTotal(r, r.Has("mesh") ? "mesh" : "generator", double(o.mesh.FaceCount()));
     if (r.Has("material")) {
         const json& mj = r.Raw("material");
         if (mj.is_string()) {
@@ -542,6 +596,33 @@ Object ReadObject(const Reader& r, const std::string& base_dir, const std::strin
 
 }  // namespace
 
+double EstimateRayCount(const Scene& s, int width, int height, int supersample) {
+    // Upper bound for the Whitted tracer: every pixel sample spawns a ray tree whose nodes are
+    // hits; a node has up to one reflected and one refracted child, down to max_depth; every node
+    // sends one shadow ray per point or directional light and samples^2 per area light.
+    bool reflects = false, refracts = false;
+    for (const Object& o : s.objects) {
+        reflects |= o.material.reflectivity > 0.0f;
+        refracts |= o.material.transparency > 0.0f;
+    }
+    int branching = int(reflects) + int(refracts);
+    double depth = std::max(0, s.max_depth);
+    double nodes = branching == 0 ? 1.0 : branching == 1 ? depth + 1.0 : std::pow(2.0, depth + 1.0) - 1.0;
+    double shadow = 0.0;
+    for (const Light& l : s.lights)
+        shadow += l.kind == LightKind::Area ? double(l.samples) * l.samples : 1.0;
+    double samples = double(std::max(1, supersample)) * std::max(1, supersample);
+    return double(std::max(0, width)) * std::max(0, height) * samples * nodes * (1.0 + shadow);
+}
+
+void CheckRayBudget(const Scene& s, int width, int height, int supersample, const std::string& what) {
+    double rays = EstimateRayCount(s, width, height, supersample);
+    if (rays > kMaxRays)
+        throw InputError(what, "ray tracing this scene at " + std::to_string(width) + "x" + std::to_string(height) +
+                                   " could need " + Reader::Fmt(rays) + " rays (at most " + Reader::Fmt(kMaxRays) +
+                                   ", hours of work): lower max_depth, the area lights' samples or the image size");
+}
+
 Scene ParseSceneJson(const std::string& text, const std::string& file, const std::string& base_dir) {
     json j;
     try {
@@ -552,6 +633,11 @@ Scene ParseSceneJson(const std::string& text, const std::string& file, const std
         std::string what = e.what();
         auto pos = what.find("syntax error");
         throw InputError(file, long(line), "invalid JSON: " + (pos != std::string::npos ? what.substr(pos) : what));
+    } catch (const json::exception& e) {
+        // e.g. out_of_range.406 "number overflow parsing '1e999'" (found by fuzz_scene_json).
+        std::string what = e.what();
+        auto pos = what.find("] ");
+        throw InputError(file, "invalid JSON: " + (pos != std::string::npos ? what.substr(pos + 2) : what));
     }
     Reader r(j, "", file);
     r.Known({"name", "image", "camera", "ambient", "background", "specular", "max_depth", "lights", "materials", "objects"});
@@ -602,9 +688,12 @@ Scene ParseSceneJson(const std::string& text, const std::string& file, const std
     const json& oj = r.Raw("objects");
     if (!oj.is_array() || oj.empty()) r.FailKey("objects", "expected a non-empty array");
     if (oj.size() > 10000) r.FailKey("objects", "at most 10000 objects");
+    FaceBudget budget;
     for (size_t i = 0; i < oj.size(); ++i)
-        s.objects.push_back(ReadObject(Reader(oj[i], "objects[" + std::to_string(i) + "]", file), base_dir, file, materials));
+        s.objects.push_back(
+            ReadObject(Reader(oj[i], "objects[" + std::to_string(i) + "]", file), base_dir, file, materials, budget));
     ValidateScene(s);
+    CheckRayBudget(s, s.width, s.height, 1, file);
     return s;
 }
 

@@ -36,6 +36,13 @@ const std::vector<BuiltinScene>& BuiltinScenes();
 bool IsBuiltinScene(const std::string& name);
 Scene MakeBuiltinScene(const std::string& name, const SceneOptions& options);
 
+// An upper bound on the rays the Whitted ray tracer may trace for `scene` at width x height with
+// supersample^2 samples per pixel (ray trees to max_depth, shadow rays to every light sample).
+double EstimateRayCount(const Scene& scene, int width, int height, int supersample = 1);
+// Refuses (InputError naming `what`) work past kMaxRays: about an hour or more on one core.
+inline constexpr double kMaxRays = 5e10;
+void CheckRayBudget(const Scene& scene, int width, int height, int supersample, const std::string& what);
+
 // The standard benchmark scene, exactly as ../shared/DESIGN.md defines it.
 Scene BenchSphere(int slices = 64);
 
