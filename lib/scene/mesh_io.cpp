@@ -952,8 +952,10 @@ Mesh ParseStl(const std::string& bytes, const Where& where) {
         if (84 + 50 * uint64_t(n) == bytes.size()) return ParseStlBinary(bytes, n, where);
     }
     size_t first = bytes.find_first_not_of(" \t\r\n");
-    if (first != std::string::npos && bytes.size() - first >= 5 && EqualsNoCase(std::string_view(bytes).substr(first, 5), "solid"))
-        return ParseStlAscii(bytes, where);
+    // ASCII STL starts with "solid" and never holds a NUL byte; binary headers may say "solid" too.
+    const bool solid = first != std::string::npos && bytes.size() - first >= 5 &&
+                       EqualsNoCase(std::string_view(bytes).substr(first, 5), "solid");
+    if (solid && (bytes.size() < 84 || bytes.find('\0') == std::string::npos)) return ParseStlAscii(bytes, where);
     if (bytes.size() >= 84) {
         uint32_t n;
         std::memcpy(&n, bytes.data() + 80, 4);
@@ -1163,6 +1165,11 @@ void SaveMesh(const Mesh& mesh, const std::string& path, bool ascii_ply) {
     const MeshFormat format = MeshFormatFromPath(path);
     ValidateMesh(mesh, path);
     if (mesh.positions.empty()) throw InputError(path, "nothing to write: the mesh has no vertices");
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+        for (int k = 0; k < 3; ++k)
+            if (std::fabs(mesh.positions[v][k]) > kMaxCoordinate)
+                throw InputError(path, "vertex " + std::to_string(v) + ": coordinate " + Str(mesh.positions[v][k]) +
+                                           " is too large to write (|value| > 1e15 would not load back)");
     std::string bytes;
     switch (format) {
         case MeshFormat::Obj: bytes = WriteObj(mesh); break;

@@ -6,6 +6,4 @@ namespace shadelab::cli {
 namespace {
 int NotYet(const char* name) { return ReportError(std::string(name) + ": not implemented yet"); }
 }  // namespace
-int RunMesh(const MeshArgs&) { return NotYet("mesh"); }
-int RunInfo(const InfoArgs&) { return NotYet("info"); }
 }  // namespace shadelab::cli
