@@ -181,11 +181,11 @@ TEST(BenchTargets, RatiosAndErrorChecked) {
 }
 
 TEST(BenchPlot, OneLinePerMethodOnLogAxes) {
-    // Gouraud: 1 ms at error 1e-1, 10 ms at 1e-2; Phong: 2 ms at 1e-2, 20 ms at 1e-3.
-    const std::vector<BenchRecord> recs{Rec("bench-sphere", 8, "gouraud", 1.0, 1e-1, 0.5),
-                                        Rec("bench-sphere", 64, "gouraud", 10.0, 1e-2, 0.1),
-                                        Rec("bench-sphere", 8, "phong", 2.0, 1e-2, 0.1),
-                                        Rec("bench-sphere", 64, "phong", 20.0, 1e-3, 0.01),
+    // Gouraud: 1.5 ms at error 5e-2, 15 ms at 5e-3; Phong: 3 ms at 5e-3, 30 ms at 5e-4.
+    const std::vector<BenchRecord> recs{Rec("bench-sphere", 8, "gouraud", 1.5, 5e-2, 0.5),
+                                        Rec("bench-sphere", 64, "gouraud", 15.0, 5e-3, 0.1),
+                                        Rec("bench-sphere", 8, "phong", 3.0, 5e-3, 0.1),
+                                        Rec("bench-sphere", 64, "phong", 30.0, 5e-4, 0.01),
                                         Rec("multi-light", 64, "phong", 30.0, 1e-3, 0.01)};
     const std::string svg = BenchPlotSvg(recs);
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
@@ -198,11 +198,14 @@ TEST(BenchPlot, OneLinePerMethodOnLogAxes) {
         pts.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
     // 4 data points (multi-light is not on the tessellation lines) + 2 legend markers.
     ASSERT_EQ(pts.size(), 6u);
-    // Gouraud's two points: x one decade apart, y one decade apart; on log axes over
-    // 1..100 ms (2 decades) and 1e-3..1e-1 (2 decades) that is half the plot each way.
+    // Gouraud's two points are one decade apart in x and in y. The axes span whole decades:
+    // time 1..100 ms (1.5 and 30 ms are not within 0.05 decades of a boundary), error
+    // 1e-4..1e-1 (5e-4 .. 5e-2). One decade is then half the plot's width and a third of its
+    // height; lower error is lower on the page (SVG y grows downwards).
     const double dx = pts[1].first - pts[0].first, dy = pts[1].second - pts[0].second;
-    EXPECT_NEAR(dx, (1200.0 - 130 - 250) / 2, 1e-6);
-    EXPECT_NEAR(dy, (800.0 - 80 - 110) / 2, 1e-6);  // lower error is lower on the page... (y down)
+    EXPECT_NEAR(dx, (1200.0 - 130 - 250) / 2, 1e-3);
+    EXPECT_NEAR(dy, (800.0 - 80 - 110) / 3, 1e-3);
+    EXPECT_NE(svg.find("bench-sphere 8 to 64 slices"), std::string::npos);
     EXPECT_NE(svg.find(">gouraud</text>"), std::string::npos);
     EXPECT_NE(svg.find("time per frame, ms"), std::string::npos);
     EXPECT_EQ(svg.find("nan"), std::string::npos);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "ray/ray_tracer.h"
 #include "scene/generators.h"
 #include "scene/scene_loader.h"
 
@@ -191,18 +192,24 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
         }
         done += 1;
 
+        // Warm-up: one untimed render of every method, which also gives the images the errors
+        // are measured on (renders are deterministic). Then the timed runs, interleaved across
+        // the methods (flat, gouraud, ..., flat, gouraud, ...) so that other load on the machine
+        // falls on every method alike.
         std::optional<Framebuffer> phong;
         std::optional<Framebuffer> fast_phong;
-        size_t fast_index = 0;
+        const size_t first = records.size();
+        std::vector<RenderOptions> options;
+        std::vector<std::vector<double>> times(config.methods.size());
         for (Shading s : config.methods) {
-            report(label + ": " + std::string(ShadingName(s)));
+            report(label + ": " + std::string(ShadingName(s)) + " (warm-up)");
             BenchRecord rec = make_record(s);
+            RenderOptions o = base;
+            o.shading = s;
+            options.push_back(o);
             try {
-                RenderOptions o = base;
-                o.shading = s;
                 RenderResult last;
-                const int repeats = IsRayMethod(s) ? config.ray_repeats : config.repeats;
-                rec.timing = TimeRender(scene, o, repeats, config.warmups, &last);
+                for (int w = 0; w < std::max(1, config.warmups); ++w) last = Render(scene, o);
                 rec.available = true;
                 rec.stats = last.stats;
                 rec.pixels_shaded = last.stats.pixels_shaded;
@@ -216,20 +223,39 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
                     rec.only_reference = e.only_b;
                 }
                 if (s == Shading::Phong) phong = std::move(last.framebuffer);
-                if (s == Shading::FastPhong) {
-                    fast_phong = std::move(last.framebuffer);
-                    fast_index = records.size();
-                }
+                if (s == Shading::FastPhong) fast_phong = std::move(last.framebuffer);
             } catch (const std::exception& e) {
                 rec.note = e.what();
             }
             records.push_back(std::move(rec));
-            done += 1;
+            done += 0.25;
         }
-        if (phong && fast_phong) {
-            const ErrorStats e = CompareToReference(*fast_phong, *phong, scene.background);
-            records[fast_index].rms_vs_phong = e.rms;
-            records[fast_index].max_vs_phong = e.max_abs;
+        const int rounds = std::max(config.repeats, config.ray_repeats);
+        for (int round = 0; round < rounds; ++round) {
+            report(label + ": timed round " + std::to_string(round + 1) + "/" + std::to_string(rounds));
+            for (size_t m = 0; m < config.methods.size(); ++m) {
+                BenchRecord& rec = records[first + m];
+                const int repeats = IsRayMethod(config.methods[m]) ? config.ray_repeats : config.repeats;
+                if (!rec.available || round >= repeats) continue;
+                try {
+                    RenderResult r = Render(scene, options[m]);
+                    times[m].push_back(r.stats.ms);
+                    rec.stats = r.stats;
+                } catch (const std::exception& e) {  // should not happen after a good warm-up
+                    rec.available = false;
+                    rec.note = e.what();
+                }
+            }
+            done += 0.75 * double(config.methods.size()) / double(rounds);
+        }
+        for (size_t m = 0; m < config.methods.size(); ++m) {
+            BenchRecord& rec = records[first + m];
+            rec.timing = SummarizeTimes(times[m]);
+            if (config.methods[m] == Shading::FastPhong && phong && fast_phong) {
+                const ErrorStats e = CompareToReference(*fast_phong, *phong, scene.background);
+                rec.rms_vs_phong = e.rms;
+                rec.max_vs_phong = e.max_abs;
+            }
         }
         records.push_back(std::move(ref_record));
     }
@@ -247,7 +273,21 @@ struct SkipRun {
     Scene scene;
     RenderOptions options;
     std::optional<Selection> selection;  // RenderTrace with this selection instead of Render
+    std::function<RenderResult()> custom;  // or this instead of Render
 };
+
+SkipRun Plain(const Scene& scene, const RenderOptions& options) {
+    SkipRun r;
+    r.scene = scene;
+    r.options = options;
+    return r;
+}
+
+SkipRun Traced(const Scene& scene, const RenderOptions& options, const Selection& selection) {
+    SkipRun r = Plain(scene, options);
+    r.selection = selection;
+    return r;
+}
 
 // Times both runs interleaved (before, after, before, after ...) so drifting clocks and other
 // processes hit both alike. `note` receives statistics of the last runs.
@@ -256,7 +296,8 @@ void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warm
     std::vector<double> b, a;
     auto once = [](const SkipRun& run, RenderStats* stats) {
         RenderResult r;
-        if (run.selection) RenderTrace(run.scene, run.options, *run.selection, &r);
+        if (run.custom) r = run.custom();
+        else if (run.selection) RenderTrace(run.scene, run.options, *run.selection, &r);
         else r = Render(run.scene, run.options);
         if (stats) *stats = r.stats;
         return r.stats.ms;
@@ -303,28 +344,28 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
     items.push_back({"specular (phong)", "k_s = 0.5", "k_s = 0", [&](SkipRecord& r) {
                          Scene after = sphere;
                          after.objects[0].material.k_s = 0.0f;
-                         TimePair({sphere, with(Shading::Phong), {}}, {after, with(Shading::Phong), {}},
+                         TimePair(Plain(sphere, with(Shading::Phong)), Plain(after, with(Shading::Phong)),
                                   reps, warm, r);
                      }});
     items.push_back({"attenuation (phong)", "on, f = 1", "off", [&](SkipRecord& r) {
                          Scene before = sphere;
                          before.lights[0].attenuation = Attenuation{true, 1.0f, 0.0f, 0.0f};
-                         TimePair({before, with(Shading::Phong), {}}, {sphere, with(Shading::Phong), {}},
+                         TimePair(Plain(before, with(Shading::Phong)), Plain(sphere, with(Shading::Phong)),
                                   reps, warm, r);
                      }});
     items.push_back({"light behind the object (phong)", "+ light at (0,0,-3)", "1 light",
                      [&](SkipRecord& r) {
                          Scene before = sphere;
                          before.lights.push_back(MakePointLight(Vec3(0, 0, -3), Color(1.0f), "behind"));
-                         TimePair({before, with(Shading::Phong), {}}, {sphere, with(Shading::Phong), {}},
+                         TimePair(Plain(before, with(Shading::Phong)), Plain(sphere, with(Shading::Phong)),
                                   reps, warm, r);
                      }});
     items.push_back({"normal interpolation", "gouraud", "flat", [&](SkipRecord& r) {
-                         TimePair({sphere, with(Shading::Gouraud), {}}, {sphere, with(Shading::Flat), {}},
+                         TimePair(Plain(sphere, with(Shading::Gouraud)), Plain(sphere, with(Shading::Flat)),
                                   reps, warm, r);
                      }});
     items.push_back({"per-pixel illumination", "phong", "gouraud", [&](SkipRecord& r) {
-                         TimePair({sphere, with(Shading::Phong), {}}, {sphere, with(Shading::Gouraud), {}},
+                         TimePair(Plain(sphere, with(Shading::Phong)), Plain(sphere, with(Shading::Gouraud)),
                                   reps, warm, r);
                      }});
     items.push_back({"back-face culling (gouraud)", "culling off", "culling on", [&](SkipRecord& r) {
@@ -332,7 +373,7 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                          off.cull_backfaces = false;
                          on.cull_backfaces = true;
                          RenderStats sa;
-                         TimePair({sphere, off, {}}, {sphere, on, {}}, reps, warm, r, nullptr, &sa);
+                         TimePair(Plain(sphere, off), Plain(sphere, on), reps, warm, r, nullptr, &sa);
                          r.note = Count("culled", sa.polygons_culled);
                      }});
     items.push_back({"off-screen polygons (gouraud)", "+ 8 spheres outside the view", "sphere alone",
@@ -347,31 +388,31 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                              before.objects.push_back(std::move(o));
                          }
                          RenderStats sb;
-                         TimePair({before, with(Shading::Gouraud), {}}, {sphere, with(Shading::Gouraud), {}},
+                         TimePair(Plain(before, with(Shading::Gouraud)), Plain(sphere, with(Shading::Gouraud)),
                                   reps, warm, r, &sb);
                          r.note = Count("rejected outside", sb.polygons_outside);
                      }});
     items.push_back({"recorder present, nothing selected (gouraud)", "RenderTrace, empty selection",
                      "Render (NullRecorder)", [&](SkipRecord& r) {
-                         SkipRun before{sphere, with(Shading::Gouraud), Selection{}};
-                         TimePair(before, {sphere, with(Shading::Gouraud), {}}, reps, warm, r);
+                         SkipRun before = Traced(sphere, with(Shading::Gouraud), Selection{});
+                         TimePair(before, Plain(sphere, with(Shading::Gouraud)), reps, warm, r);
                      }});
     items.push_back({"one recorded scanline (gouraud)", "RenderTrace Scanline(512)", "Render (NullRecorder)",
                      [&](SkipRecord& r) {
-                         SkipRun before{sphere, with(Shading::Gouraud), Selection::Scanline(512)};
-                         TimePair(before, {sphere, with(Shading::Gouraud), {}}, reps, warm, r);
+                         SkipRun before = Traced(sphere, with(Shading::Gouraud), Selection::Scanline(512));
+                         TimePair(before, Plain(sphere, with(Shading::Gouraud)), reps, warm, r);
                      }});
     items.push_back({"one recorded scanline (phong)", "RenderTrace Scanline(512)", "Render (NullRecorder)",
                      [&](SkipRecord& r) {
-                         SkipRun before{sphere, with(Shading::Phong), Selection::Scanline(512)};
-                         TimePair(before, {sphere, with(Shading::Phong), {}}, reps, warm, r);
+                         SkipRun before = Traced(sphere, with(Shading::Phong), Selection::Scanline(512));
+                         TimePair(before, Plain(sphere, with(Shading::Phong)), reps, warm, r);
                      }});
     for (Shading s : {Shading::Gouraud, Shading::Phong, Shading::Raytrace}) {
         items.push_back({"2 threads (" + std::string(ShadingName(s)) + ")", "1 thread", "2 threads",
                          [&, s](SkipRecord& r) {
                              RenderOptions one = with(s), two = one;
                              two.threads = 2;
-                             TimePair({sphere, one, {}}, {sphere, two, {}},
+                             TimePair(Plain(sphere, one), Plain(sphere, two),
                                       s == Shading::Raytrace ? ray_reps : reps, warm, r);
                          }});
     }
@@ -379,26 +420,28 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                          Scene after = sphere;
                          after.lights[0].kind = LightKind::Directional;
                          after.lights[0].direction = -glm::normalize(sphere.lights[0].position);
-                         TimePair({sphere, with(Shading::Phong), {}}, {after, with(Shading::Phong), {}},
+                         TimePair(Plain(sphere, with(Shading::Phong)), Plain(after, with(Shading::Phong)),
                                   reps, warm, r);
                      }});
     items.push_back({"orthographic view (phong)", "perspective", "orthographic", [&](SkipRecord& r) {
                          Scene after = sphere;
                          after.camera.projection = Projection::Orthographic;
                          after.camera.ortho_height = 2.5f;
-                         TimePair({sphere, with(Shading::Phong), {}}, {after, with(Shading::Phong), {}},
+                         TimePair(Plain(sphere, with(Shading::Phong)), Plain(after, with(Shading::Phong)),
                                   reps, warm, r);
                      }});
-    items.push_back({"shadow rays, lone convex object (raytrace)", "+ a small sphere far behind",
-                     "sphere alone", [&](SkipRecord& r) {
-                         Scene before = sphere;
-                         Object o = sphere.objects[0];
-                         o.mesh = UvSphere(16, 8, 0.1f, Vec3(0, 0, -20));
-                         o.exact_sphere = Sphere{Vec3(0, 0, -20), 0.1f};
-                         before.objects.push_back(std::move(o));
+    items.push_back({"shadow rays, lone convex object (raytrace)", "all shadow rays traced",
+                     "unblockable ones skipped", [&](SkipRecord& r) {
+                         const RenderOptions o = ResolveOptions(sphere, with(Shading::Raytrace), "bench");
+                         RayOptions all, skip;
+                         all.skip_unblockable_shadows = false;
+                         skip.skip_unblockable_shadows = true;
+                         SkipRun before = Plain(sphere, o);
+                         before.custom = [&] { return RayRender(sphere, o, all); };
+                         SkipRun after = Plain(sphere, o);
+                         after.custom = [&] { return RayRender(sphere, o, skip); };
                          RenderStats sb, sa;
-                         TimePair({before, with(Shading::Raytrace), {}}, {sphere, with(Shading::Raytrace), {}},
-                                  ray_reps, warm, r, &sb, &sa);
+                         TimePair(before, after, ray_reps, warm, r, &sb, &sa);
                          r.note = "shadow rays " + std::to_string(sb.shadow_rays) + " -> " +
                                   std::to_string(sa.shadow_rays) + ", skipped " +
                                   std::to_string(sa.shadow_rays_skipped);

@@ -118,6 +118,7 @@ struct SkipRecord {
     std::string note;                   // why unavailable, or counts that show the skip worked
     Timing before_ms, after_ms;
     double ratio() const { return after_ms.median > 0 ? before_ms.median / after_ms.median : 0.0; }
+    double min_ratio() const { return after_ms.min > 0 ? before_ms.min / after_ms.min : 0.0; }
 };
 
 // The skip table on bench-sphere 64 slices (quick: fewer repeats): ks = 0 vs ks > 0, attenuation

@@ -98,9 +98,9 @@ std::string FormatBenchTable(const std::vector<BenchRecord>& records) {
 std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
     const std::vector<std::string> methods = {"flat", "phong", "fast-phong", "raytrace"};
     std::ostringstream out;
-    out << "Median time over Gouraud's, same scene, same run:\n";
+    out << "Time over Gouraud's, same scene, same run: median (min in brackets, the least disturbed run):\n";
     out << Pad("scene", 18, false) << Pad("gouraud ms", 11);
-    for (const auto& m : methods) out << Pad(m, 12);
+    for (const auto& m : methods) out << Pad(m, 17);
     out << "\n";
     std::vector<std::pair<std::string, int>> scenes;
     for (const BenchRecord& r : records)
@@ -112,16 +112,18 @@ std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
             << Pad(g ? Ms(g->timing.median) : "-", 11);
         for (const auto& m : methods) {
             const BenchRecord* r = Find(records, scene, slices, m);
-            out << Pad(g && r && g->timing.median > 0 ? Format("%.2fx", r->timing.median / g->timing.median)
-                                                      : "-",
-                       12);
+            out << Pad(g && r && g->timing.median > 0 && g->timing.min > 0
+                           ? Format("%.2fx", r->timing.median / g->timing.median) +
+                                 Format(" (%.2f)", r->timing.min / g->timing.min)
+                           : "-",
+                       17);
         }
         out << "\n";
     }
-    out << Pad("lecture's claim", 29, false) << Pad("-", 12) << Pad("6-7x", 12) << Pad("~2x", 12)
-        << Pad("-", 12) << "\n";
-    out << Pad("target (issue 7)", 29, false) << Pad("<= 0.8x", 12) << Pad("<= 2x", 12)
-        << Pad("<= 1.3x", 12) << Pad("-", 12) << "\n";
+    out << Pad("lecture's claim", 29, false) << Pad("-", 17) << Pad("6-7x", 17) << Pad("~2x", 17)
+        << Pad("-", 17) << "\n";
+    out << Pad("target (issue 7)", 29, false) << Pad("<= 0.8x", 17) << Pad("<= 2x", 17)
+        << Pad("<= 1.3x", 17) << Pad("-", 17) << "\n";
     return out.str();
 }
 
@@ -129,7 +131,7 @@ std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
     std::ostringstream out;
     out << "Each skip: median ms doing the work (before) and skipping it (after), same run, interleaved.\n";
     out << Pad("skip", 46, false) << Pad("before", 30, false) << Pad("ms", 8) << "   "
-        << Pad("after", 30, false) << Pad("ms", 8) << Pad("ratio", 8) << "\n";
+        << Pad("after", 30, false) << Pad("ms", 8) << Pad("ratio", 8) << Pad("(min)", 8) << "\n";
     for (const SkipRecord& s : skips) {
         out << Pad(s.skip, 46, false) << Pad(s.before, 30, false);
         if (!s.available) {
@@ -137,7 +139,8 @@ std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
             continue;
         }
         out << Pad(Ms(s.before_ms.median), 8) << "   " << Pad(s.after, 30, false)
-            << Pad(Ms(s.after_ms.median), 8) << Pad(Format("%.2fx", s.ratio()), 8);
+            << Pad(Ms(s.after_ms.median), 8) << Pad(Format("%.2fx", s.ratio()), 8)
+            << Pad(Format("(%.2f)", s.min_ratio()), 8);
         if (!s.note.empty()) out << "  " << s.note;
         out << "\n";
     }
@@ -154,6 +157,7 @@ std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
         if (g && r && g->timing.median > 0) {
             const double x = r->timing.median / g->timing.median;
             c.measured = Format("%.2fx", x);
+            if (g->timing.min > 0) c.measured += Format(" (min %.2fx)", r->timing.min / g->timing.min);
             c.met = x <= limit;
         }
         checks.push_back(c);
@@ -182,16 +186,21 @@ std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
     for (const char* m : {"gouraud", "phong", "raytrace"}) {
         skip(std::string("2 threads (") + m + ")", std::string("2 threads >= 1.7x 1 thread (") + m + ")",
              [](const SkipRecord& s) { return s.ratio() >= 1.7; },
-             [](const SkipRecord& s) { return Format("%.2fx", s.ratio()); });
+             [](const SkipRecord& s) { return Format("%.2fx", s.ratio()) + Format(" (min %.2fx)", s.min_ratio()); });
     }
     skip("recorder present, nothing selected (gouraud)", "recording off within 2% of compiled out",
          [](const SkipRecord& s) { return s.ratio() <= 1.02; },
-         [](const SkipRecord& s) { return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0); });
+         [](const SkipRecord& s) {
+             return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0) + Format(" (min %+.1f%%)", (s.min_ratio() - 1.0) * 100.0);
+         });
     for (const char* m : {"gouraud", "phong"}) {
         skip(std::string("one recorded scanline (") + m + ")",
              std::string("one recorded scanline <= 5% over a plain frame (") + m + ")",
              [](const SkipRecord& s) { return s.ratio() <= 1.05; },
-             [](const SkipRecord& s) { return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0); });
+             [](const SkipRecord& s) {
+                 return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0) +
+                        Format(" (min %+.1f%%)", (s.min_ratio() - 1.0) * 100.0);
+             });
     }
     return checks;
 }
@@ -224,6 +233,7 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
         {"fast-phong", "#d62728"}, {"raytrace", "#9467bd"}};
     std::map<std::string, std::vector<Point>> lines;
     double xmin = 1e300, xmax = 0, ymin = 1e300, ymax = 0;
+    int smin = 1 << 30, smax = 0;
     for (const BenchRecord& r : records) {
         if (r.scene != "bench-sphere" || !r.available || std::isnan(r.rms_error) || r.timing.median <= 0)
             continue;
@@ -233,6 +243,8 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
         xmax = std::max(xmax, r.timing.median);
         ymin = std::min(ymin, err);
         ymax = std::max(ymax, err);
+        smin = std::min(smin, r.slices);
+        smax = std::max(smax, r.slices);
     }
     std::ostringstream s;
     s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -240,7 +252,9 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
       << "\" viewBox=\"0 0 " << W << " " << H << "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << W / 2 << "\" y=\"44\" font-size=\"30\" text-anchor=\"middle\">"
-      << "Run time against error, bench-sphere 8 to 512 slices</text>\n";
+      << "Run time against error, bench-sphere"
+      << (lines.empty() ? std::string() : " " + std::to_string(smin) + " to " + std::to_string(smax) + " slices")
+      << "</text>\n";
     if (lines.empty()) {
         s << "<text x=\"" << W / 2 << "\" y=\"" << H / 2
           << "\" font-size=\"26\" text-anchor=\"middle\">no measured records with an error yet</text>\n"
@@ -248,8 +262,11 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
         return s.str();
     }
     // Axes span whole decades around the data.
-    const double lx0 = std::floor(std::log10(xmin)), lx1 = std::max(lx0 + 1, std::ceil(std::log10(xmax)));
-    const double ly0 = std::floor(std::log10(ymin)), ly1 = std::max(ly0 + 1, std::ceil(std::log10(ymax)));
+    // A little room so no point sits on the frame.
+    const double lx0 = std::floor(std::log10(xmin) - 0.05);
+    const double lx1 = std::max(lx0 + 1, std::ceil(std::log10(xmax) + 0.05));
+    const double ly0 = std::floor(std::log10(ymin) - 0.05);
+    const double ly1 = std::max(ly0 + 1, std::ceil(std::log10(ymax) + 0.05));
     auto X = [&](double ms) { return left + (std::log10(ms) - lx0) / (lx1 - lx0) * pw; };
     auto Y = [&](double e) { return top + ph - (std::log10(e) - ly0) / (ly1 - ly0) * ph; };
     auto decade = [](double p) {

@@ -124,7 +124,9 @@ TEST_P(StressCaseTest, FiniteInRangeNoCracks) {
     if (c.exact_region) {
         EXPECT_EQ(o.cracks, 0u);         // every pixel centre inside the tiling is covered
         EXPECT_EQ(o.overlaps, 0u);       // ... and only once (shared edges drawn once)
-        if (c.exact_total && IsScanline(s)) EXPECT_EQ(o.covered, *c.exact_total) << "fill rule";
+        if (c.exact_total && IsScanline(s)) {
+            EXPECT_EQ(o.covered, *c.exact_total) << "fill rule";
+        }
     }
     if (c.name.rfind("n=", 0) == 0 || c.name == "light-on-sphere" || c.name.rfind("coords", 0) == 0)
         EXPECT_EQ(o.overlaps, 0u);       // a convex closed mesh, back faces culled: never twice
@@ -249,7 +251,9 @@ TEST(FastPhongSpread, ErrorStaysWithinTwoLevelsAndTheGuardSwitches) {
         if (spread == 90.0) not_accepted_large = p.subdivided + p.fallback;
         // Beyond ~10 deg Gouraud is visibly worse than the guarded quadratic (RESEARCH.md:
         // Gouraud 0.015 at 17 deg, the 6-sample quadratic 0.0006).
-        if (spread >= 20.0) EXPECT_GT(p.gouraud_max_error, p.max_error) << spread;
+        if (spread >= 20.0) {
+            EXPECT_GT(p.gouraud_max_error, p.max_error) << spread;
+        }
     }
     EXPECT_GT(accepted_small, 0u) << "2 deg: one quadratic is exact enough";
     EXPECT_GT(not_accepted_large, 0u) << "90 deg: the guard must subdivide or fall back";
