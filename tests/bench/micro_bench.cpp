@@ -233,7 +233,8 @@ void BM_FastPhongSetup(benchmark::State& state) {
 // ---------------------------------------------------------------------------------------------
 
 std::vector<BvhTriangle> SphereTriangles(int slices) {
-    const Mesh& mesh = BenchSphere(slices).objects[0].mesh;
+    const Scene scene = BenchSphere(slices);
+    const Mesh& mesh = scene.objects[0].mesh;
     std::vector<BvhTriangle> tris;
     for (size_t f = 0; f < mesh.FaceCount(); ++f) {
         const uint32_t* c = mesh.FaceBegin(f);

@@ -128,8 +128,9 @@ TEST_P(StressCaseTest, FiniteInRangeNoCracks) {
             EXPECT_EQ(o.covered, *c.exact_total) << "fill rule";
         }
     }
-    if (c.name.rfind("n=", 0) == 0 || c.name == "light-on-sphere" || c.name.rfind("coords", 0) == 0)
+    if (c.name.rfind("n=", 0) == 0 || c.name == "light-on-sphere" || c.name.rfind("coords", 0) == 0) {
         EXPECT_EQ(o.overlaps, 0u);       // a convex closed mesh, back faces culled: never twice
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(
