@@ -1,0 +1,83 @@
+// The flat polygon mesh: face table, triangle count, bounds, invariants.
+#include "scene/mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace shadelab {
+namespace {
+
+Mesh QuadAndTriangle() {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}};
+    m.AddFace({0, 1, 2, 3});
+    const uint32_t tri[] = {0, 4, 1};
+    m.AddFace(tri, 3);
+    return m;
+}
+
+TEST(Mesh, FaceTable) {
+    Mesh m = QuadAndTriangle();
+    EXPECT_EQ(m.FaceCount(), 2u);
+    EXPECT_EQ(m.FaceSize(0), 4u);
+    EXPECT_EQ(m.FaceSize(1), 3u);
+    EXPECT_EQ(m.FaceBegin(1)[1], 4u);
+    EXPECT_EQ(m.face_start, (std::vector<uint32_t>{0, 4, 7}));
+    EXPECT_EQ(m.TriangleCount(), 2u + 1u);  // (4 - 2) + (3 - 2)
+    EXPECT_EQ(Mesh().FaceCount(), 0u);
+    EXPECT_EQ(Mesh().TriangleCount(), 0u);
+}
+
+TEST(Mesh, Bounds) {
+    Mesh m = QuadAndTriangle();
+    m.positions.push_back({-2, 5, 0.5f});
+    Bounds b = ComputeBounds(m);
+    EXPECT_EQ(b.min, Vec3(-2, 0, 0));
+    EXPECT_EQ(b.max, Vec3(1, 5, 1));
+    EXPECT_EQ(b.Center(), Vec3(-0.5f, 2.5f, 0.5f));
+    EXPECT_EQ(ComputeBounds(Mesh()).min, Vec3(0.0f));
+}
+
+TEST(Mesh, ValidateAcceptsGoodMesh) {
+    Mesh m = QuadAndTriangle();
+    ComputeFaceNormals(m);
+    ComputeVertexNormals(m);
+    EXPECT_NO_THROW(ValidateMesh(m, "good"));
+}
+
+void ExpectInvalid(const Mesh& m, const char* why) {
+    try {
+        ValidateMesh(m, "mesh.obj");
+        ADD_FAILURE() << "accepted: " << why;
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("mesh.obj: ", 0), 0u) << e.what();
+    }
+}
+
+TEST(Mesh, ValidateRejectsBrokenInvariants) {
+    Mesh a = QuadAndTriangle();
+    a.indices[2] = 99;
+    ExpectInvalid(a, "index out of range");
+    Mesh b = QuadAndTriangle();
+    b.positions[1].x = NAN;
+    ExpectInvalid(b, "NaN position");
+    Mesh c = QuadAndTriangle();
+    c.positions[1].y = INFINITY;
+    ExpectInvalid(c, "infinite position");
+    Mesh d;
+    d.positions = {{0, 0, 0}, {1, 0, 0}};
+    d.AddFace({0, 1});
+    ExpectInvalid(d, "two corners");
+    Mesh e = QuadAndTriangle();
+    e.normals.resize(2);
+    ExpectInvalid(e, "normal count");
+    Mesh f = QuadAndTriangle();
+    f.face_start.back() = 5;
+    ExpectInvalid(f, "face table");
+}
+
+}  // namespace
+}  // namespace shadelab
