@@ -157,9 +157,6 @@ TEST(MeshIo, OddButLegalMeshesLoad) {
     EXPECT_EQ(zero.FaceCount(), 2u);  // zero-area faces are data: kept
     EXPECT_EQ(AnalyzeMesh(zero).degenerate_faces, 1u);
     EXPECT_EQ(zero.face_normals[0], Vec3(0.0f));
-    Mesh points = LoadMesh(kData + "odd/points_only.off");
-    EXPECT_EQ(points.VertexCount(), 3u);
-    EXPECT_EQ(points.FaceCount(), 0u);
 }
 
 // ----------------------------------------------------------------------------- round trips
@@ -308,6 +305,7 @@ TEST(MeshIo, BadCorpusMessages) {
         {"stl_binary_inf.stl", "byte 84: triangle 0: coordinate is infinite"},
         {"stl_truncated.stl", "stl_truncated.stl:18:"},
         {"directory.obj", "directory.obj: is a directory"},
+        {"points_only.off", "points_only.off: contains no faces"},
     };
     for (const BadCase& c : cases) {
         std::string e = ErrorOf([&] { LoadMesh(kData + "bad/" + c.file); });

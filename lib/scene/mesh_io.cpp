@@ -89,7 +89,7 @@ struct Builder {
 
     Mesh Finish(const Where& where, bool use_file_normals) {
         if (mesh.positions.empty()) where.File("contains no vertices");
-        if (mesh.face_start.empty()) mesh.face_start.push_back(0);
+        if (mesh.face_start.empty()) where.File("contains no faces (only points: nothing to shade)");
         ValidateMesh(mesh, where.file);  // the readers already checked; this is the invariant
         ComputeFaceNormals(mesh);
         bool keep = use_file_normals && file_normals.size() == mesh.positions.size();

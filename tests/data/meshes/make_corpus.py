@@ -145,7 +145,6 @@ def main():
     write("odd/duplicate_vertices.obj", obj(CUBE_V + [CUBE_V[0]], CUBE_F))
     write("odd/duplicate_faces.obj", obj(CUBE_V, CUBE_F + [CUBE_F[0]]))
     write("odd/zero_area.obj", obj([(0, 0, 0), (1, 0, 0), (2, 0, 0), (0, 1, 0)], [(0, 1, 2), (0, 1, 3)]))
-    write("odd/points_only.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")
 
     # --- Bad inputs: each must be refused with one line naming the file
     for ext in ("obj", "off", "ply", "stl"):
@@ -179,6 +178,7 @@ def main():
     write("bad/obj_inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n")
     write("bad/obj_1e30.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n")
     write("bad/obj_1e400.obj", "v 0 0 0\nv 1e400 0 0\nv 0 1 0\nf 1 2 3\n")
+    write("bad/points_only.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")  # no faces: nothing to shade
     write("bad/obj_two_coordinates.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     write("bad/obj_bad_normal_index.obj", obj(CUBE_V, []) + "vn 0 0 1\nf 1//1 2//1 3//2\n")
     write("bad/off_nan.off", off([(0, 0, float("nan"))] + CUBE_V[1:], CUBE_F))
