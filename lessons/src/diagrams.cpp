@@ -2,6 +2,7 @@
 // (Figs 14-45, 14-46, 14-48, fast Phong's forward differences) and ray trees (ray tracing).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "core/error.h"
@@ -704,6 +705,282 @@ FigureResult ForwardDifferences(const FigureSpec& spec, const FigureOptions& o) 
     return out;
 }
 
+// -------------------------------------------------------------------------------------------
+// Ray tracing: the rays behind one pixel, from above; the ray tree; raster against ray
+// -------------------------------------------------------------------------------------------
+
+struct RayData {
+    Traced traced;
+    const RayTree* tree = nullptr;
+    std::vector<bool> keep;  // nodes worth drawing (weight large enough)
+};
+
+RayData TraceRays(const FigureSpec& spec, const FigureOptions& o, int W, int H) {
+    RayData r;
+    Params params = spec.set;
+    params["shading"] = ParamValue{false, 0.0, "raytrace"};
+    int px = ScaledCoord((*spec.pixel)[0], o), py = ScaledCoord((*spec.pixel)[1], o);
+    r.traced = TraceFigure(spec, params, W, H, Selection::Pixel(px, py));
+    if (r.traced.trace.rays.empty()) throw std::runtime_error("the ray tracer recorded no ray tree");
+    r.tree = &r.traced.trace.rays.front();
+    const auto& nodes = r.tree->nodes;
+    r.keep.assign(nodes.size(), false);
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        const RayNode& n = nodes[i];
+        float w = std::max({n.weight.x, n.weight.y, n.weight.z});
+        bool parent_kept = n.parent < 0 || (size_t(n.parent) < i && r.keep[size_t(n.parent)]);
+        r.keep[i] = parent_kept && (n.depth <= 1 || w >= 0.05f) && n.depth <= 4;
+    }
+    return r;
+}
+
+Color RayColor(RayKind k) {
+    switch (k) {
+        case RayKind::Primary: return kInk;
+        case RayKind::Shadow: return kOrange;
+        case RayKind::Reflection: return kBlue;
+        case RayKind::Refraction: return kGreen;
+    }
+    return kInk;
+}
+
+std::string ObjectName(const Scene& s, int i) {
+    if (i < 0 || i >= int(s.objects.size())) return "-";
+    return s.objects[size_t(i)].name.empty() ? "object " + std::to_string(i) : s.objects[size_t(i)].name;
+}
+
+Vec3 LightPos(const Light& l) { return l.kind == LightKind::Area ? l.position + 0.5f * (l.edge_u + l.edge_v) : l.position; }
+
+void RayLegend(Drawing& d, Vec2 at) {
+    const std::pair<const char*, RayKind> items[] = {{"primary", RayKind::Primary},
+                                                     {"shadow", RayKind::Shadow},
+                                                     {"reflection", RayKind::Reflection},
+                                                     {"refraction", RayKind::Refraction}};
+    float x = at.x;
+    for (const auto& [name, kind] : items) {
+        d.Line(Vec2(x, at.y - 3.5f), Vec2(x + 18.0f, at.y - 3.5f), Stroke(RayColor(kind), 2.0f, kind == RayKind::Shadow));
+        d.Text(Vec2(x + 22.0f, at.y), name, Label(10.0f));
+        x += 30.0f + TextWidth(name, 10.0f);
+    }
+}
+
+FigureResult RayPaths(const FigureSpec& spec, const FigureOptions& o) {
+    FigureResult out;
+    int W = Scaled(spec.width, o), H = Scaled(spec.height, o);
+    RayData rd = TraceRays(spec, o, W, H);
+    const Scene& s = rd.traced.setup.scene;
+    const RayTree& tree = *rd.tree;
+    // The view from above: x along the camera's horizontal right, y along its horizontal forward.
+    Vec3 fwd = s.camera.target - s.camera.eye;
+    fwd.y = 0.0f;
+    fwd = glm::length(fwd) > 1e-6f ? glm::normalize(fwd) : Vec3(0, 0, -1);
+    Vec3 right = glm::normalize(glm::cross(fwd, Vec3(0, 1, 0)));
+    auto top = [&](Vec3 p) { return Vec2(glm::dot(p - s.camera.eye, right), -glm::dot(p - s.camera.eye, fwd)); };
+    std::vector<Vec2> pts = {top(s.camera.eye)};
+    for (const Object& ob : s.objects)
+        if (ob.exact_sphere) {
+            Vec2 c = top(ob.exact_sphere->center);
+            float r = ob.exact_sphere->radius;
+            pts.push_back(c + Vec2(r));
+            pts.push_back(c - Vec2(r));
+        }
+    for (const Light& l : s.lights) pts.push_back(top(LightPos(l)));
+    float reach = 0.0f;
+    for (Vec2 p : pts) reach = std::max(reach, glm::length(p - pts[0]));
+    auto end_of = [&](const RayNode& n) -> Vec3 {
+        if (n.hit) return n.point;
+        if (n.kind == RayKind::Shadow && n.light >= 0 && n.light < int(s.lights.size())) return LightPos(s.lights[size_t(n.light)]);
+        return n.origin + n.direction * (0.35f * reach);
+    };
+    for (size_t i = 0; i < tree.nodes.size(); ++i)
+        if (rd.keep[i]) pts.push_back(top(end_of(tree.nodes[i])));
+    out.drawing = Drawing(W, H, Color(1.0f));
+    Drawing& d = out.drawing;
+    d.Rect(Vec2(0.0f), Vec2(float(W), float(H)), Fill(Color(0.95f, 0.96f, 0.98f)));
+    Fit fit(pts, Vec2(0.0f, 36.0f), Vec2(float(W), float(H) - 28.0f), 24.0f);
+    d.Text(Vec2(10.0f, 18.0f), "The rays behind pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) +
+                                   "), seen from above (floor and heights left out)", Label(11.0f, kInk, Anchor::Start, true));
+    // Surfaces
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+        const Object& ob = s.objects[i];
+        if (!ob.exact_sphere) continue;
+        Vec2 c = fit(top(ob.exact_sphere->center));
+        float r = ob.exact_sphere->radius * fit.scale;
+        Color col = glm::clamp(ob.material.color, Color(0.0f), Color(1.0f));
+        Style st = Fill(col * 0.5f + Color(0.5f), 0.9f);
+        st.stroke = col * 0.6f;
+        st.stroke_width = 1.2f;
+        d.Circle(c, r, st);
+        std::string what = ob.material.transparency > 0 ? " (glass)" : ob.material.reflectivity > 0 ? " (mirror)" : "";
+        d.Text(c + Vec2(0.0f, r + 12.0f), ObjectName(s, int(i)) + what, Label(10.0f, kInk, Anchor::Middle));
+    }
+    // Rays, parents first
+    for (size_t i = 0; i < tree.nodes.size(); ++i) {
+        if (!rd.keep[i]) continue;
+        const RayNode& n = tree.nodes[i];
+        Vec2 a = fit(top(n.origin)), b = fit(top(end_of(n)));
+        bool shadow = n.kind == RayKind::Shadow;
+        bool traced_shadow = !(shadow && !n.hit && n.visibility <= 0.0f);  // "not traced: light behind"
+        if (!traced_shadow) continue;
+        d.Arrow(a, b, Stroke(RayColor(n.kind), n.kind == RayKind::Primary ? 1.8f : 1.3f, shadow), 7.0f);
+        if (shadow && n.hit) {  // blocked: a cross at the blocker
+            d.Line(b + Vec2(-4, -4), b + Vec2(4, 4), Stroke(kRed, 2.0f));
+            d.Line(b + Vec2(-4, 4), b + Vec2(4, -4), Stroke(kRed, 2.0f));
+        }
+        if (!shadow && n.hit) d.Circle(b, 2.5f, Fill(RayColor(n.kind)));
+    }
+    // Eye and lights
+    Vec2 eye = fit(top(s.camera.eye));
+    d.Circle(eye, 5.0f, Fill(kInk));
+    d.Text(eye + Vec2(8.0f, 4.0f), "eye", Label(11.0f, kInk, Anchor::Start, true));
+    for (size_t i = 0; i < s.lights.size(); ++i) {
+        Vec2 p = fit(top(LightPos(s.lights[i])));
+        Style st = Fill(Color(1.0f, 0.85f, 0.2f));
+        st.stroke = kOrange;
+        st.stroke_width = 1.0f;
+        std::vector<Vec2> star;
+        for (int k = 0; k < 10; ++k) {
+            double ang = M_PI / 2 + k * M_PI / 5;
+            float rr = k % 2 ? 4.0f : 9.0f;
+            star.push_back(p + Vec2(float(rr * std::cos(ang)), float(-rr * std::sin(ang))));
+        }
+        d.Polygon(star, st);
+        d.Text(p + Vec2(11.0f, 4.0f), "light " + std::to_string(i) + " (height " + FormatNumber(LightPos(s.lights[i]).y, 1) + ")",
+               Label(10.0f, kOrange));
+    }
+    RayLegend(d, Vec2(10.0f, float(H) - 10.0f));
+    int drawn = 0;
+    for (bool k : rd.keep) drawn += k;
+    d.Text(Vec2(float(W) - 10.0f, float(H) - 10.0f),
+           std::to_string(drawn) + " of " + std::to_string(tree.nodes.size()) + " rays drawn (weight >= 0.05); x: shadow ray blocked",
+           Label(9.0f, kGrey, Anchor::End));
+    PushValue(out, "pixel", Value(tree.pixel));
+    out.values.push_back({"rays", double(tree.nodes.size())});
+    out.values.push_back({"rays_drawn", double(drawn)});
+    return out;
+}
+
+FigureResult RayTreeDiagram(const FigureSpec& spec, const FigureOptions& o) {
+    FigureResult out;
+    int W = Scaled(spec.width, o), H = Scaled(spec.height, o);
+    RayData rd = TraceRays(spec, o, W, H);
+    const Scene& s = rd.traced.setup.scene;
+    const RayTree& tree = *rd.tree;
+    const auto& nodes = tree.nodes;
+    // Tidy layout: leaves in depth-first order, parents centred over their children.
+    std::vector<std::vector<size_t>> kids(nodes.size());
+    for (size_t i = 1; i < nodes.size(); ++i)
+        if (rd.keep[i] && nodes[i].parent >= 0) kids[size_t(nodes[i].parent)].push_back(i);
+    std::vector<float> x(nodes.size(), 0.0f);
+    int leaves = 0, max_depth = 0;
+    std::function<void(size_t)> place = [&](size_t i) {
+        max_depth = std::max(max_depth, nodes[i].depth);
+        if (kids[i].empty()) {
+            x[i] = float(leaves++);
+            return;
+        }
+        for (size_t c : kids[i]) place(c);
+        x[i] = 0.5f * (x[kids[i].front()] + x[kids[i].back()]);
+    };
+    place(0);
+    out.drawing = Drawing(W, H, Color(1.0f));
+    Drawing& d = out.drawing;
+    d.Text(Vec2(10.0f, 18.0f), "Ray tree of pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) + "): pixel = " +
+                                   IStr(Value(tree.pixel)) + " = sum of the contributions",
+           Label(11.0f, kInk, Anchor::Start, true));
+    float top = 40.0f, bottom = float(H) - 30.0f;
+    float row = (bottom - top) / float(std::max(1, max_depth + 1));
+    float col = (float(W) - 20.0f) / float(std::max(1, leaves));
+    float bw = std::min(150.0f, col - 6.0f), bh = std::min(54.0f, row - 14.0f);
+    float fs = std::clamp(std::min(bw / 13.0f, bh / 4.2f), 6.5f, 11.0f);
+    auto centre = [&](size_t i) { return Vec2(10.0f + col * (x[i] + 0.5f), top + row * float(nodes[i].depth) + 0.5f * bh); };
+    for (size_t i = 1; i < nodes.size(); ++i)
+        if (rd.keep[i] && nodes[i].parent >= 0)
+            d.Line(centre(size_t(nodes[i].parent)) + Vec2(0, 0.5f * bh), centre(i) - Vec2(0, 0.5f * bh),
+                   Stroke(RayColor(nodes[i].kind), 1.3f, nodes[i].kind == RayKind::Shadow));
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        if (!rd.keep[i]) continue;
+        const RayNode& n = nodes[i];
+        Vec2 c = centre(i);
+        Style st = Fill(Color(1.0f));
+        st.stroke = RayColor(n.kind);
+        st.stroke_width = 1.5f;
+        d.Rect(c - Vec2(0.5f * bw, 0.5f * bh), c + Vec2(0.5f * bw, 0.5f * bh), st);
+        std::string l1 = std::string(RayKindName(n.kind));
+        if (n.kind == RayKind::Shadow) l1 += " to light " + std::to_string(n.light);
+        std::string l2 = n.kind == RayKind::Shadow ? (n.hit ? "blocked by " + ObjectName(s, n.object) : n.visibility > 0 ? "reached the light" : "light behind")
+                         : n.hit ? "hit " + ObjectName(s, n.object) + " t=" + FormatNumber(n.t, 2)
+                                 : "miss: background";
+        std::string l3 = "adds " + IStr(Value(n.contribution));
+        float y0 = c.y - 0.5f * bh + fs * 1.2f;
+        d.Text(Vec2(c.x, y0), l1, Label(fs, RayColor(n.kind), Anchor::Middle, true));
+        d.Text(Vec2(c.x, y0 + fs * 1.25f), l2, Label(fs * 0.92f, kInk, Anchor::Middle));
+        d.Text(Vec2(c.x, y0 + fs * 2.5f), l3, Label(fs * 0.92f, kGrey, Anchor::Middle));
+    }
+    Color sum(0.0f);
+    for (const RayNode& n : nodes) sum += n.contribution;
+    int drawn = 0;
+    for (bool k : rd.keep) drawn += k;
+    RayLegend(d, Vec2(10.0f, float(H) - 10.0f));
+    d.Text(Vec2(float(W) - 10.0f, float(H) - 10.0f),
+           std::to_string(drawn) + " of " + std::to_string(nodes.size()) + " rays shown; all contributions sum to " +
+               IStr(Value(sum)),
+           Label(9.0f, kGrey, Anchor::End));
+    PushValue(out, "pixel", Value(tree.pixel));
+    PushValue(out, "sum_of_contributions", Value(sum));
+    out.values.push_back({"rays", double(nodes.size())});
+    return out;
+}
+
+FigureResult RasterVsRay(const FigureSpec& spec, const FigureOptions& o) {
+    FigureResult out;
+    int W = Scaled(spec.width, o), H = Scaled(spec.height, o);
+    int px = ScaledCoord((*spec.pixel)[0], o), py = ScaledCoord((*spec.pixel)[1], o);
+    std::string raster = IsScanline(*ShadingFromName(spec.shading == "wireframe" ? "gouraud" : spec.shading)) ? spec.shading : "phong";
+    Params pa = spec.set, pb = spec.set;
+    pa["shading"] = ParamValue{false, 0.0, raster};
+    pb["shading"] = ParamValue{false, 0.0, "raytrace"};
+    Panel a = RenderPanel(spec, pa, W, H), b = RenderPanel(spec, pb, W, H);
+    out.panels = {*a.image, *b.image};
+    int DW = W + 30, DH = H / 2 + 260;
+    out.drawing = Drawing(DW, DH, Color(1.0f));
+    Drawing& d = out.drawing;
+    float half = 0.5f * float(W);
+    const Panel* panels[2] = {&a, &b};
+    const std::string names[2] = {raster + " (rasterized)", "raytrace"};
+    for (int k = 0; k < 2; ++k) {
+        Vec2 at(10.0f + float(k) * (half + 10.0f), 24.0f);
+        d.Picture(at, half, 0.5f * float(H), panels[k]->image);
+        d.Text(at + Vec2(0.0f, -8.0f), names[k], Label(11.0f, kInk, Anchor::Start, true));
+        Vec2 m = at + Vec2((float(px) + 0.5f) * 0.5f, (float(py) + 0.5f) * 0.5f);
+        d.Rect(m - Vec2(5.0f), m + Vec2(5.0f), Stroke(kOrange, 1.5f));
+        // 9 x 9 crop, magnified
+        const int R = 4;
+        auto crop = std::make_shared<Image>(2 * R + 1, 2 * R + 1);
+        for (int j = -R; j <= R; ++j)
+            for (int i = -R; i <= R; ++i) {
+                int sx = std::clamp(px + i, 0, W - 1), sy = std::clamp(py + j, 0, H - 1);
+                crop->at(i + R, j + R) = panels[k]->image->at(sx, sy);
+            }
+        float cs = 150.0f;
+        Vec2 ca(at.x + 0.5f * (half - cs), 24.0f + 0.5f * float(H) + 18.0f);
+        d.Picture(ca, cs, cs, crop);
+        float cell = cs / float(2 * R + 1);
+        d.Rect(ca + Vec2(cell * R), ca + Vec2(cell * (R + 1)), Stroke(kOrange, 2.0f));
+        Color v = panels[k]->image->at(px, py);
+        d.Text(Vec2(ca.x + 0.5f * cs, ca.y + cs + 16.0f), "pixel (" + std::to_string(px) + ", " + std::to_string(py) + ") = " + IStr(Value(v)),
+               Label(10.0f, kInk, Anchor::Middle));
+        PushValue(out, k == 0 ? "raster" : "ray", Value(v));
+    }
+    Color va = a.image->at(px, py), vb = b.image->at(px, py);
+    Color diff = va - vb;
+    d.Text(Vec2(0.5f * float(DW), float(DH) - 12.0f),
+           "difference raster - ray = " + IStr(Value(diff)) + "   (the ray tracer adds shadows, reflection, refraction)",
+           Label(10.0f, kRed, Anchor::Middle));
+    PushValue(out, "difference", Value(diff));
+    return out;
+}
+
 }  // namespace
 
 FigureResult BuildDiagram(const Lesson& lesson, const FigureSpec& spec, const FigureOptions& o) {
@@ -713,6 +990,9 @@ FigureResult BuildDiagram(const Lesson& lesson, const FigureSpec& spec, const Fi
     if (spec.diagram == "incremental-step") return IncrementalStep(spec, o);
     if (spec.diagram == "normal-interpolation") return NormalInterpolation(spec, o);
     if (spec.diagram == "forward-differences") return ForwardDifferences(spec, o);
+    if (spec.diagram == "ray-paths") return RayPaths(spec, o);
+    if (spec.diagram == "ray-tree") return RayTreeDiagram(spec, o);
+    if (spec.diagram == "raster-vs-ray") return RasterVsRay(spec, o);
     throw std::runtime_error("diagram '" + spec.diagram + "' is not built yet");
 }
 

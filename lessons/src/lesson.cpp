@@ -395,7 +395,7 @@ FigureSpec ReadFigure(const Reader& r, const json& j, const std::string& field) 
          f.diagram == "normal-interpolation" || f.diagram == "forward-differences" || f.plot == "profile") &&
         !f.scanline)
         r.Fail(Reader::Join(field, "scanline"), "missing (required for " + (f.plot.empty() ? f.diagram : f.plot) + ")");
-    if ((f.diagram == "ray-tree" || f.diagram == "raster-vs-ray") && !f.pixel)
+    if ((f.diagram == "ray-tree" || f.diagram == "raster-vs-ray" || f.diagram == "ray-paths") && !f.pixel)
         r.Fail(Reader::Join(field, "pixel"), "missing (required for " + f.diagram + ")");
     return f;
 }
