@@ -127,6 +127,17 @@ struct SetupChunk {
     Counters counters;
 };
 
+// base^e by repeated squaring.
+inline float PowInt(float base, unsigned e) {
+    float result = 1.0f;
+    while (e) {
+        if (e & 1u) result *= base;
+        base *= base;
+        e >>= 1u;
+    }
+    return result;
+}
+
 // The illumination model per pixel, for Phong spans: exactly Illuminate()'s arithmetic
 // (shade/illumination.cpp) with the per-light constants hoisted out of the span.
 struct PixelShader {
@@ -140,6 +151,7 @@ struct PixelShader {
     std::vector<PointLight> lights;
     Color kd_Od{0.0f}, ks_Os{0.0f};
     float k_d = 0.0f, k_s = 0.0f, n = 1.0f;
+    int int_n = 0;
     bool blinn = false, ortho = false;
     Vec3 eye{0.0f}, ortho_V{0.0f}, fallback_V{0.0f};
 
@@ -156,6 +168,8 @@ struct PixelShader {
             lights.push_back(p);
         }
         k_d = m.k_d; k_s = m.k_s; n = m.n;
+        // Integer exponents by repeated squaring (a few ulp from std::pow, many times faster).
+        int_n = (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0;
         kd_Od = m.color; ks_Os = m.specular_color;
         blinn = scene.specular == SpecularModel::Blinn;
         ortho = scene.camera.projection == Projection::Orthographic;
@@ -200,7 +214,7 @@ struct PixelShader {
                 base = len > 0.0f ? glm::dot(N, H) / len : 0.0f;
             }
             base = base > 0.0f ? base : 0.0f;
-            float spec = n == 0.0f ? 1.0f : std::pow(base, n);
+            float spec = n == 0.0f ? 1.0f : int_n > 0 ? PowInt(base, unsigned(int_n)) : std::pow(base, n);
             I += I_l * (k_s * spec) * ks_Os;
         }
         return I;
@@ -585,6 +599,12 @@ struct ActiveEdge {
     float a[kMaxAttr];  // values at the intersection (direct, or stepped by Eq 14-41)
     float z;
 };
+
+constexpr int kMaxSorted = 64;  // active edges sorted through an index array
+// Left-to-right order of intersections; on a tie the edge leaning left below comes first.
+inline bool Less(const ActiveEdge& a, const ActiveEdge& b) {
+    return a.x < b.x || (a.x == b.x && a.e->dxdy < b.e->dxdy);
+}
 
 // A band worker's view of the framebuffer.
 struct Target {
@@ -975,16 +995,19 @@ struct Scanner {
                 if constexpr (!Incr)
                     for (int k = 0; k < NA; ++k) ae.a[k] = e.a_top[k] + dy * e.dady[k];
             }
-            // Sort by x (insertion sort: the list is short and nearly sorted).
-            for (int i = 1; i < active; ++i) {
-                ActiveEdge key = ael[i];
-                int j = i - 1;
-                while (j >= 0 && (ael[j].x > key.x || (ael[j].x == key.x && ael[j].e->dxdy > key.e->dxdy))) {
-                    ael[j + 1] = ael[j];
-                    --j;
+            // Sort by x (insertion sort on indices: the list is short and nearly sorted).
+            int order[kMaxSorted];
+            const bool small = active <= kMaxSorted;
+            if (small) {
+                for (int i = 0; i < active; ++i) {
+                    int j = i;
+                    while (j > 0 && Less(ael[i], ael[order[j - 1]])) { order[j] = order[j - 1]; --j; }
+                    order[j] = i;
                 }
-                ael[j + 1] = key;
+            } else {
+                std::sort(ael, ael + active, [](const ActiveEdge& a, const ActiveEdge& b) { return Less(a, b); });
             }
+            auto edge_at = [&](int i) -> const ActiveEdge& { return small ? ael[order[i]] : ael[i]; };
             bool record = false;
             if constexpr (Rec::kEnabled) {
                 if (p.wanted && rec.WantsScanline(y)) {
@@ -994,14 +1017,14 @@ struct Scanner {
                     if (record) {
                         if (!header_done) { RecordHeader(p); header_done = true; }
                         for (int i = 0; i + 1 < active; i += 2) {
-                            RecordEdgeStep(p, ael[i], y, NA, true, Incr);
-                            RecordEdgeStep(p, ael[i + 1], y, NA, false, Incr);
+                            RecordEdgeStep(p, edge_at(i), y, NA, true, Incr);
+                            RecordEdgeStep(p, edge_at(i + 1), y, NA, false, Incr);
                         }
                     }
                 }
             }
             // Spans between pairs of intersections (even-odd rule).
-            for (int i = 0; i + 1 < active; i += 2) DoSpan<K, Persp, Incr>(p, y, ael[i], ael[i + 1], record);
+            for (int i = 0; i + 1 < active; i += 2) DoSpan<K, Persp, Incr>(p, y, edge_at(i), edge_at(i + 1), record);
         }
     }
 

@@ -1,0 +1,306 @@
+// Shading properties of the rasterizer: flat is constant per polygon, Gouraud reproduces the
+// vertex intensities, Phong on a plane with one normal is flat, screen-space and
+// perspective-correct interpolation agree under an orthographic camera, degenerate input is
+// skipped and counted, and the image is bit-identical for any thread count and with the
+// recorder on.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "raster_test_scenes.h"
+#include "scene/generators.h"
+#include "scene/scene_loader.h"
+#include "shade/illumination.h"
+
+namespace shadelab {
+namespace {
+
+using testing::AddPixelPolygon;
+using testing::DiffuseOnly;
+using testing::MeshObjectOf;
+using testing::NormalForIntensity;
+using testing::PixelScene;
+using testing::SameFramebuffer;
+
+RenderOptions Opts(Shading s, int w = 0, int h = 0) {
+    RenderOptions o;
+    o.shading = s;
+    o.width = w;
+    o.height = h;
+    return o;
+}
+
+TEST(RasterFlat, ConstantOverEachPolygon) {
+    Scene scene = BenchSphere(16);
+    RenderResult r = Render(scene, Opts(Shading::Flat, 160, 160));
+    std::map<int32_t, Color> seen;
+    size_t pixels = 0, mismatched = 0;
+    for (size_t i = 0; i < r.framebuffer.polygon.size(); ++i) {
+        const int32_t id = r.framebuffer.polygon[i];
+        if (id < 0) continue;
+        ++pixels;
+        auto [it, fresh] = seen.emplace(id, r.framebuffer.color.pixels[i]);
+        if (!fresh && it->second != r.framebuffer.color.pixels[i]) ++mismatched;
+    }
+    EXPECT_GT(pixels, 5000u);
+    EXPECT_GT(seen.size(), 25u);  // about a third of the 128 faces face a camera at distance 3
+    EXPECT_EQ(mismatched, 0u);
+}
+
+TEST(RasterFlat, IntensityIsTheModelAtTheCentroid) {
+    // One square, the light straight on: I = k_d N.L with the face normal (0, 0, 1) = 1.
+    Scene scene = PixelScene(64, 64);
+    Mesh mesh;
+    AddPixelPolygon(mesh, 64, 64, {{8, 8}, {8, 40}, {40, 40}, {40, 8}}, std::vector<Vec3>(4, NormalForIntensity(0.3f)));
+    scene.objects.push_back(MeshObjectOf(mesh, DiffuseOnly()));
+    RenderResult r = Render(scene, Opts(Shading::Flat));
+    // Pixel centres 8.5 .. 39.5 are inside: 32 x 32 pixels.
+    EXPECT_EQ(r.stats.pixels_shaded, 32u * 32u);
+    EXPECT_FLOAT_EQ(r.framebuffer.color.at(20, 20).r, 1.0f);  // face normal, not vertex normals
+}
+
+// Gouraud at a pixel whose centre is exactly a vertex (the top-left vertex of a triangle with
+// a horizontal top edge and a vertical left edge, so the sample belongs to it by the top-left
+// rule) equals that vertex's intensity; the other pixels lie between the vertex values.
+TEST(RasterGouraud, EqualsVertexIntensitiesAtVertexPixels) {
+    Scene scene = PixelScene(128, 128);
+    Mesh mesh;
+    const float I[3][3] = {{0.9f, 0.2f, 0.5f}, {0.35f, 0.8f, 0.1f}, {0.6f, 0.45f, 0.95f}};
+    // Three separate triangles; in each, the vertex whose intensity we test sits at a pixel
+    // centre with the triangle to its lower right.
+    const Vec2 corner[3] = {{10.5f, 10.5f}, {60.5f, 20.5f}, {20.5f, 70.5f}};
+    for (int t = 0; t < 3; ++t) {
+        const Vec2 a = corner[t], b = a + Vec2(40.0f, 0.0f), c = a + Vec2(0.0f, 40.0f);
+        AddPixelPolygon(mesh, 128, 128, {a, c, b},
+                        {NormalForIntensity(I[t][0]), NormalForIntensity(I[t][2]), NormalForIntensity(I[t][1])});
+    }
+    scene.objects.push_back(MeshObjectOf(mesh, DiffuseOnly()));
+    RenderResult r = Render(scene, Opts(Shading::Gouraud));
+    for (int t = 0; t < 3; ++t) {
+        const int x = int(corner[t].x), y = int(corner[t].y);
+        // The vertex intensity is the model at that vertex: N.z (within the normal's rounding).
+        EXPECT_NEAR(r.framebuffer.color.at(x, y).r, I[t][0], 1e-6) << "triangle " << t;
+        // Along the top edge (y = vertex row) Eq 14-39 interpolates I_a -> I_b linearly:
+        // at x = a + 20 (pixel centre a.x + 20): I = I_a + 20/40 (I_b - I_a).
+        EXPECT_NEAR(r.framebuffer.color.at(x + 20, y).r, I[t][0] + 0.5f * (I[t][1] - I[t][0]), 1e-5);
+        // Down the left edge: I = I_a + 20/40 (I_c - I_a).
+        EXPECT_NEAR(r.framebuffer.color.at(x, y + 20).r, I[t][0] + 0.5f * (I[t][2] - I[t][0]), 1e-5);
+    }
+}
+
+// Phong with k_s = 0 on a planar polygon whose vertex normals all equal the face normal, under
+// a directional light, is flat: N.L is the same everywhere.
+TEST(RasterPhong, PlanarEqualNormalsWithoutSpecularIsFlat) {
+    Scene scene = PixelScene(96, 96);
+    scene.ambient = Color(0.2f);
+    scene.lights[0].direction = glm::normalize(Vec3(0.3f, -0.4f, -1.0f));
+    Material m = DiffuseOnly();
+    m.k_a = 0.3f;
+    m.color = Color(0.9f, 0.6f, 0.3f);
+    Mesh mesh;
+    // A tilted planar pentagon: z varies with x, its normal is the face normal.
+    std::vector<Vec2> px = {{10, 30}, {50, 8}, {88, 30}, {70, 85}, {25, 85}};
+    std::vector<Vec3> normals(px.size(), glm::normalize(Vec3(-0.5f, 0.0f, 1.0f)));
+    std::vector<uint32_t> idx;
+    for (size_t i = 0; i < px.size(); ++i) {
+        Vec3 p = testing::PixelToWorld(px[i].x, px[i].y, 96, 96);
+        p.z = 0.5f * p.x / 48.0f;  // plane z = x/96: normal (-1/96, 0, 1) ~ direction of (-0.5, 0, 48)
+        idx.push_back(uint32_t(mesh.positions.size()));
+        mesh.positions.push_back(p);
+    }
+    mesh.AddFace(idx.data(), idx.size());
+    ComputeFaceNormals(mesh);
+    const Vec3 face_N = mesh.face_normals[0];
+    mesh.normals.assign(px.size(), face_N);
+    Object o = MeshObjectOf(mesh, m);
+    scene.objects.push_back(o);
+    RenderResult flat = Render(scene, Opts(Shading::Flat));
+    RenderResult phong = Render(scene, Opts(Shading::Phong));
+    ASSERT_GT(flat.stats.pixels_shaded, 2000u);
+    EXPECT_EQ(flat.stats.pixels_shaded, phong.stats.pixels_shaded);
+    double max_diff = 0.0;
+    for (size_t i = 0; i < flat.framebuffer.color.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            max_diff = std::max(max_diff, double(std::abs(flat.framebuffer.color.pixels[i][c] -
+                                                          phong.framebuffer.color.pixels[i][c])));
+    // Renormalizing an interpolated unit normal: a few float ulps.
+    EXPECT_LT(max_diff, 1e-6);
+}
+
+// Under an orthographic camera w = 1 everywhere, so perspective-correct interpolation (a/w over
+// 1/w) is the screen-space interpolation: agreement to float rounding.
+TEST(RasterInterpolation, ScreenAndPerspectiveAgreeUnderOrthographic) {
+    Scene scene = BenchSphere(24);
+    scene.camera.projection = Projection::Orthographic;
+    scene.camera.ortho_height = 2.4f;
+    for (Shading s : {Shading::Gouraud, Shading::Phong}) {
+        RenderOptions o = Opts(s, 128, 128);
+        RenderResult screen = Render(scene, o);
+        o.interpolation = Interpolation::Perspective;
+        RenderResult persp = Render(scene, o);
+        ErrorStats e = CompareImages(screen.framebuffer.color, persp.framebuffer.color);
+        EXPECT_LT(e.max_abs, 2e-6) << ShadingName(s);
+        EXPECT_EQ(screen.framebuffer.polygon, persp.framebuffer.polygon);
+    }
+}
+
+// Perspective-correct interpolation differs from screen-space under perspective (the point
+// of the switch), but both stay close on a finely tessellated sphere.
+TEST(RasterInterpolation, PerspectiveDiffersUnderPerspective) {
+    Scene scene = BenchSphere(16);
+    RenderOptions o = Opts(Shading::Gouraud, 128, 128);
+    RenderResult screen = Render(scene, o);
+    o.interpolation = Interpolation::Perspective;
+    RenderResult persp = Render(scene, o);
+    ErrorStats e = CompareImages(screen.framebuffer.color, persp.framebuffer.color);
+    EXPECT_GT(e.max_abs, 1e-5);
+    EXPECT_LT(e.max_abs, 0.05);
+}
+
+TEST(RasterDegenerate, NeverCrashesNeverNaNAndCounts) {
+    const int W = 64, H = 64;
+    Scene scene = PixelScene(W, H);
+    Mesh mesh;
+    const Vec3 N(0, 0, 1);
+    const std::vector<Vec3> n3(3, N);
+    auto add = [&](std::vector<Vec3> world) {
+        std::vector<uint32_t> idx;
+        for (const Vec3& p : world) {
+            idx.push_back(uint32_t(mesh.positions.size()));
+            mesh.positions.push_back(p);
+            mesh.normals.push_back(N);
+        }
+        mesh.AddFace(idx.data(), idx.size());
+    };
+    auto W3 = [&](float x, float y) { return testing::PixelToWorld(x, y, W, H); };
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    add({W3(10, 10), W3(10, 10), W3(10, 10)});              // zero area: one point      -> degenerate
+    add({W3(5, 5), W3(20, 20), W3(35, 35)});                // collinear                 -> degenerate
+    add({W3(5, 50), W3(30, 50), W3(60, 50)});               // horizontal line           -> degenerate
+    add({W3(40.2f, 40.2f), W3(40.8f, 40.3f), W3(40.4f, 40.9f)});  // inside one pixel: 1 sample
+    add({W3(2, 2), W3(30, 2), W3(2, 30)});                  // horizontal edge y1 = y2 (Eq 14-38)
+    add({W3(-500, -500), W3(-400, -500), W3(-450, -400)});  // off-screen               -> outside
+    add({W3(-1e7f, -1e7f), W3(1e7f, -1e7f), W3(0, 1e7f)});  // coordinates of 1e7: covers all
+    add({Vec3(nan, 0, 0), W3(1, 1), W3(5, 9)});             // NaN vertex                -> degenerate
+    add({Vec3(inf, 0, 0), W3(1, 1), W3(5, 9)});             // infinite vertex           -> degenerate
+    add({Vec3(0, -inf, 0), W3(1, 1), W3(5, 9)});
+    ComputeFaceNormals(mesh);
+    scene.objects.push_back(MeshObjectOf(mesh, DiffuseOnly()));
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        for (Interpolation interp : {Interpolation::Screen, Interpolation::Perspective}) {
+            RenderOptions o = Opts(s);
+            o.interpolation = interp;
+            o.cull_backfaces = false;
+            RenderResult r = Render(scene, o);
+            EXPECT_FALSE(testing::AnyNaN(r.framebuffer.color)) << ShadingName(s);
+            EXPECT_EQ(r.stats.degenerate_skipped, 6u) << ShadingName(s);
+            EXPECT_EQ(r.stats.polygons_outside, 1u) << ShadingName(s);
+            // The 1e7 triangle covers every pixel (the others are drawn first and nearer or
+            // equal in depth: all z = 0, first wins).
+            for (float d : r.framebuffer.depth) ASSERT_LT(d, 1.0f);
+        }
+    }
+}
+
+TEST(RasterDegenerate, HugeCoordinatesNearTheEye) {
+    // A triangle crossing the near plane with far-away corners: clipped, finite, drawn.
+    Scene scene = BenchSphere(8);
+    Mesh mesh;
+    for (Vec3 p : {Vec3(-1e7f, -1.0f, 2.95f), Vec3(1e7f, -1.0f, 2.95f), Vec3(0.0f, -1.0f, -1e7f)}) {
+        mesh.positions.push_back(p);
+        mesh.normals.push_back(Vec3(0, 1, 0));
+    }
+    mesh.AddFace({0, 1, 2});
+    scene.objects.push_back(MeshObjectOf(mesh, DiffuseOnly()));
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        RenderOptions o = Opts(s, 64, 64);
+        o.cull_backfaces = false;
+        RenderResult r = Render(scene, o);
+        EXPECT_FALSE(testing::AnyNaN(r.framebuffer.color)) << ShadingName(s);
+        EXPECT_GE(r.stats.polygons_clipped, 1u);
+        EXPECT_GT(r.stats.pixels_shaded, 500u);
+    }
+}
+
+TEST(RasterDeterminism, BitIdenticalForAnyThreadCountAndWithRecorder) {
+    Scene scene = BenchSphere(20);
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        for (SpanEval se : {SpanEval::Direct, SpanEval::Incremental}) {
+            for (Interpolation in : {Interpolation::Screen, Interpolation::Perspective}) {
+                RenderOptions o = Opts(s, 200, 150);
+                o.span_eval = se;
+                o.interpolation = in;
+                o.threads = 1;
+                RenderResult one = Render(scene, o);
+                o.threads = 2;
+                RenderResult two = Render(scene, o);
+                o.threads = 3;
+                RenderResult three = Render(scene, o);
+                RenderResult traced;
+                o.threads = 2;
+                Trace t = RenderTrace(scene, o, Selection::Rect(20, 30, 150, 120), &traced);
+                const std::string what = std::string(ShadingName(s)) + (se == SpanEval::Direct ? " direct" : " incremental") +
+                                         (in == Interpolation::Screen ? " screen" : " perspective");
+                EXPECT_TRUE(SameFramebuffer(one.framebuffer, two.framebuffer)) << what;
+                EXPECT_TRUE(SameFramebuffer(one.framebuffer, three.framebuffer)) << what;
+                EXPECT_TRUE(SameFramebuffer(one.framebuffer, traced.framebuffer)) << what;
+                EXPECT_GT(t.events.size(), 100u) << what;
+                EXPECT_EQ(one.stats.pixels_shaded, two.stats.pixels_shaded);
+            }
+        }
+    }
+}
+
+// Direct (Eq 14-39 as I4 + (xp - x4) dI/dx) and incremental (I += dI/dx, Eq 14-41 along edges)
+// span evaluation agree on a whole frame within 2e-5 (documented in docs/trace-format.md).
+TEST(RasterSpanEval, IncrementalAgreesWithDirect) {
+    Scene scene = BenchSphere(32);
+    for (Shading s : {Shading::Gouraud, Shading::Phong}) {
+        RenderOptions o = Opts(s, 256, 256);
+        RenderResult d = Render(scene, o);
+        o.span_eval = SpanEval::Incremental;
+        RenderResult inc = Render(scene, o);
+        ErrorStats e = CompareImages(d.framebuffer.color, inc.framebuffer.color);
+        EXPECT_LT(e.max_abs, 2e-5) << ShadingName(s);
+        EXPECT_GT(e.max_abs, 0.0) << "the two forms are computed differently";
+    }
+}
+
+// Fast Phong approximates exactly this Phong: on bench-sphere 64 the difference stays under
+// the guard's tolerance (1/255) nearly everywhere.
+TEST(RasterFastPhong, CloseToPhong) {
+    Scene scene = BenchSphere(64);
+    for (FastPhongForm form : {FastPhongForm::Quadratic, FastPhongForm::Centroid, FastPhongForm::Vertex}) {
+        RenderOptions o = Opts(Shading::Phong, 256, 256);
+        RenderResult phong = Render(scene, o);
+        o.shading = Shading::FastPhong;
+        o.fast_phong = form;
+        RenderResult fast = Render(scene, o);
+        ErrorStats e = CompareImages(phong.framebuffer.color, fast.framebuffer.color);
+        EXPECT_LT(e.rms, 2.0 / 255.0) << int(form);
+        EXPECT_GT(fast.stats.fast_phong_accepted, 100u);
+        EXPECT_EQ(phong.framebuffer.polygon, fast.framebuffer.polygon);
+    }
+}
+
+TEST(RasterStats, CountsAndCulling) {
+    Scene scene = BenchSphere(16);  // 16 x 8: 32 pole triangles + 96 quads
+    RenderResult r = Render(scene, Opts(Shading::Gouraud, 128, 128));
+    EXPECT_EQ(r.stats.polygons, 128u);
+    EXPECT_EQ(r.stats.triangles, 32u + 2u * 96u);
+    // From distance 3 the visible cap is (1 - 1/3)/2 = 1/3 of the sphere: about 2/3 culled.
+    EXPECT_GT(r.stats.polygons_culled, 70u);
+    EXPECT_LT(r.stats.polygons_culled, 100u);
+    EXPECT_EQ(r.stats.pixels_shaded, r.stats.pixels_tested);  // convex closed mesh, back faces culled
+    RenderOptions o = Opts(Shading::Gouraud, 128, 128);
+    o.cull_backfaces = false;
+    RenderResult all = Render(scene, o);
+    EXPECT_EQ(all.stats.polygons_culled, 0u);
+    EXPECT_TRUE(SameFramebuffer(r.framebuffer, all.framebuffer) ||
+                CompareImages(r.framebuffer.color, all.framebuffer.color).max_abs == 0.0);
+}
+
+}  // namespace
+}  // namespace shadelab

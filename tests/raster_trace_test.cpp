@@ -1,0 +1,364 @@
+// Every value the rasterizer records equals its equation recomputed from the recorded
+// operands, and incremental values stay within documented bounds of the direct formulas.
+//
+// Tolerances (docs/trace-format.md):
+//  - x4, x5 (double):                       1e-9 px of x1 + (y4 - y1)(x2 - x1)/(y2 - y1)
+//  - I4/N4 direct (float, [Eq 14-40] from the upper vertex): 2e-6 of Eq 14-38 as written
+//  - I4/N4 incremental ([Eq 14-41] from the band's first row, <= 32 steps): 1e-5
+//  - Ip direct (float):                     2e-6 of Eq 14-39 as written
+//  - Ip incremental along a span of n pixels: 1e-7 * n + 2e-6
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "raster_test_scenes.h"
+#include "scene/scene_loader.h"
+#include "shade/illumination.h"
+#include "trace/trace_json.h"
+
+namespace shadelab {
+namespace {
+
+using testing::PixelScene;
+
+double Scalar(const Event& e, const char* name) {
+    const Operand* o = e.Find(name);
+    EXPECT_NE(o, nullptr) << EventKindName(e.kind) << " " << e.label << " lacks operand " << name;
+    return o ? o->value[0] : 0.0;
+}
+DVec3 Vector(const Event& e, const std::string& name) {
+    const Operand* o = e.Find(name);
+    EXPECT_NE(o, nullptr) << EventKindName(e.kind) << " " << e.label << " lacks operand " << name;
+    if (!o) return DVec3(0.0);
+    EXPECT_EQ(o->value.dim, 3) << name;
+    return DVec3(o->value[0], o->value[1], o->value[2]);
+}
+DVec3 AsVec(const Value& v) { return DVec3(v[0], v[1], v[2]); }
+double MaxDiff(const DVec3& a, const DVec3& b) {
+    return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
+}
+
+struct Checked {
+    size_t edge_x = 0, edge_values = 0, edge_setups = 0, spans = 0, pixels = 0, vertices = 0, fast = 0;
+};
+
+// Recomputes every recorded equation of `t` (a Gouraud or Phong trace).
+Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bool incremental) {
+    Checked n;
+    for (const Event& e : t.events) {
+        switch (e.kind) {
+            case EventKind::EdgeStep: {
+                const double y4 = Scalar(e, "y4"), y1 = Scalar(e, "y1"), y2 = Scalar(e, "y2");
+                EXPECT_DOUBLE_EQ(y4, e.y + 0.5);
+                if (e.label == "x4" || e.label == "x5") {
+                    const double x1 = Scalar(e, "x1"), x2 = Scalar(e, "x2");
+                    const double x = x1 + (y4 - y1) * (x2 - x1) / (y2 - y1);
+                    EXPECT_NEAR(e.result[0], x, 1e-9) << e.label << " at y " << e.y;
+                    EXPECT_TRUE(y1 <= y4 && y4 < y2) << "an active edge spans its scanline centre";
+                    ++n.edge_x;
+                } else {
+                    // [Eq 14-38] I4 = (y4 - y2)/(y1 - y2) I1 + (y1 - y4)/(y1 - y2) I2
+                    const std::string sym = e.label.substr(0, 1);
+                    const DVec3 a1 = Vector(e, sym + "1"), a2 = Vector(e, sym + "2");
+                    const DVec3 eq = (y4 - y2) / (y1 - y2) * a1 + (y1 - y4) / (y1 - y2) * a2;
+                    EXPECT_LT(MaxDiff(AsVec(e.direct), eq), 1e-12) << e.label;
+                    EXPECT_LT(MaxDiff(AsVec(e.result), eq), incremental ? 1e-5 : 2e-6)
+                        << e.label << " at y " << e.y << ": recorded " << e.result[0] << " Eq 14-38 " << eq.x;
+                    ++n.edge_values;
+                }
+                break;
+            }
+            case EventKind::EdgeSetup: {
+                const double y1 = Scalar(e, "y1"), y2 = Scalar(e, "y2"), x1 = Scalar(e, "x1"), x2 = Scalar(e, "x2");
+                EXPECT_LT(y1, y2) << "edges run top to bottom";
+                EXPECT_NEAR(Scalar(e, "dxdy"), (x2 - x1) / (y2 - y1), 1e-12);
+                if (e.label == "dIdy") {
+                    // [Eq 14-41] with y down: dI/dy = (I2 - I1) / (y2 - y1)
+                    const DVec3 d = (Vector(e, "I2") - Vector(e, "I1")) / (y2 - y1);
+                    EXPECT_LT(MaxDiff(AsVec(e.result), d), 1e-6 * std::max(1.0, 1.0 / (y2 - y1)));
+                }
+                ++n.edge_setups;
+                break;
+            }
+            case EventKind::SpanSetup: {
+                const double x4 = Scalar(e, "x4"), x5 = Scalar(e, "x5");
+                EXPECT_LE(x4, x5);
+                const double xb = Scalar(e, "x_begin"), xe = Scalar(e, "x_end");
+                // Fill rule: the first and last pixel centres lie in [x4, x5).
+                EXPECT_GE(xb + 0.5, x4);
+                EXPECT_LT(xe - 0.5, x5);
+                if (e.label == "dIdx" || e.label == "dNdx") {
+                    const std::string sym = e.label.substr(1, 1);
+                    const DVec3 d = (Vector(e, sym + "5") - Vector(e, sym + "4")) / (x5 - x4);
+                    if (x5 - x4 > 0.5) {
+                        EXPECT_LT(MaxDiff(AsVec(e.result), d), 1e-6 / (x5 - x4) + 1e-6);
+                    }
+                }
+                ++n.spans;
+                break;
+            }
+            case EventKind::Pixel: {
+                if (e.label != "Ip" && e.label != "Np") break;
+                const double xp = Scalar(e, "xp"), x4 = Scalar(e, "x4"), x5 = Scalar(e, "x5");
+                EXPECT_DOUBLE_EQ(xp, e.x + 0.5);
+                EXPECT_TRUE(x4 <= xp && xp < x5) << "pixel centre inside its span";
+                const std::string sym = e.label.substr(0, 1);
+                const DVec3 a4 = Vector(e, sym + "4"), a5 = Vector(e, sym + "5");
+                // [Eq 14-39] Ip = (x5 - xp)/(x5 - x4) I4 + (xp - x4)/(x5 - x4) I5
+                const DVec3 eq = x5 - x4 > 1e-9 ? (x5 - xp) / (x5 - x4) * a4 + (xp - x4) / (x5 - x4) * a5 : a4;
+                EXPECT_LT(MaxDiff(AsVec(e.direct), eq), 1e-12);
+                const double i = Scalar(e, "i");
+                const double tol = incremental ? 1e-7 * i + 2e-6 : 2e-6;
+                EXPECT_LT(MaxDiff(AsVec(e.result), eq), tol) << e.label << " at (" << e.x << ", " << e.y << ")";
+                const DVec3 colour = Vector(e, "colour");
+                if (e.label == "Ip" && t.interpolation == "screen") {
+                    EXPECT_LT(MaxDiff(colour, AsVec(e.result)), 1e-7);  // Gouraud: the colour is Ip
+                }
+                if (e.label == "Np" && t.interpolation == "screen") {
+                    // Phong: the model at the renormalized normal.
+                    const DVec3 Nu = Vector(e, "N_unit");
+                    EXPECT_NEAR(glm::length(Nu), 1.0, 1e-6);
+                    EXPECT_LT(MaxDiff(Nu, glm::normalize(AsVec(e.result))), 1e-6);
+                    const Vec3 P = Vector(e, "P");
+                    const Object& obj = scene.objects[0];
+                    const Color I = Illuminate(scene, obj.material, P, Vec3(Nu), scene.camera.ToEye(P));
+                    EXPECT_LT(MaxDiff(colour, DVec3(I)), 2e-5) << "Phong pixel (" << e.x << ", " << e.y << ")";
+                }
+                // The depth test's outcome, and the framebuffer holds the colour when it passed and
+                // this polygon is the visible one.
+                const double z = Scalar(e, "z"), zbuf = Scalar(e, "zbuffer");
+                EXPECT_EQ(e.note == "depth test passed", z < zbuf);
+                const size_t at = size_t(e.y) * size_t(fb.width()) + size_t(e.x);
+                if (fb.polygon[at] == e.polygon) {
+                    EXPECT_LT(MaxDiff(colour, DVec3(fb.color.pixels[at])), 1e-7);
+                    EXPECT_EQ(float(z), fb.depth[at]);
+                }
+                ++n.pixels;
+                break;
+            }
+            case EventKind::VertexShade: {
+                const Vec3 N = Vector(e, "N"), P = Vector(e, "P"), V = Vector(e, "V");
+                const Color I = Illuminate(scene, scene.objects[0].material, P, N, V);
+                EXPECT_LT(MaxDiff(AsVec(e.result), DVec3(I)), 1e-6);
+                EXPECT_LT(MaxDiff(DVec3(V), DVec3(scene.camera.ToEye(P))), 1e-6);
+                ++n.vertices;
+                break;
+            }
+            case EventKind::FastPhongStep: {
+                // The forward-difference value against the quadratic evaluated directly.
+                EXPECT_TRUE(e.has_direct);
+                EXPECT_LT(MaxDiff(AsVec(e.result), AsVec(e.direct)), 1e-4) << "(" << e.x << ", " << e.y << ")";
+                ++n.fast;
+                break;
+            }
+            default: break;
+        }
+    }
+    return n;
+}
+
+class RasterTraceEquations : public ::testing::TestWithParam<std::tuple<Shading, SpanEval, Interpolation>> {};
+
+TEST_P(RasterTraceEquations, EveryRecordedValueMatchesItsEquation) {
+    const auto [shading, span, interp] = GetParam();
+    Scene scene = BenchSphere(12);
+    RenderOptions o;
+    o.shading = shading;
+    o.span_eval = span;
+    o.interpolation = interp;
+    o.width = o.height = 160;
+    RenderResult r;
+    Trace t = RenderTrace(scene, o, Selection::Rect(30, 40, 130, 100), &r);
+    Checked n = CheckTrace(t, scene, r.framebuffer, span == SpanEval::Incremental);
+    EXPECT_GT(n.edge_x, 50u);
+    EXPECT_GT(n.spans, 50u);
+    if (shading == Shading::FastPhong) {
+        EXPECT_GT(n.fast, 1000u);
+    } else {
+        EXPECT_GT(n.edge_values, 50u);
+        EXPECT_GT(n.pixels, 2000u);
+        EXPECT_GT(n.edge_setups, 20u);
+    }
+    if (shading == Shading::Gouraud) {
+        EXPECT_GT(n.vertices, 20u);
+    }
+    EXPECT_FALSE(t.polygons.empty());
+    for (const TracePolygon& p : t.polygons) EXPECT_GE(p.screen.size(), 3u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, RasterTraceEquations,
+    ::testing::Values(std::make_tuple(Shading::Gouraud, SpanEval::Direct, Interpolation::Screen),
+                      std::make_tuple(Shading::Gouraud, SpanEval::Incremental, Interpolation::Screen),
+                      std::make_tuple(Shading::Gouraud, SpanEval::Direct, Interpolation::Perspective),
+                      std::make_tuple(Shading::Phong, SpanEval::Direct, Interpolation::Screen),
+                      std::make_tuple(Shading::Phong, SpanEval::Incremental, Interpolation::Screen),
+                      std::make_tuple(Shading::FastPhong, SpanEval::Direct, Interpolation::Screen)));
+
+// The viewer's line "I4 = (y4 - y2)/(y1 - y2)*I1 + (y1 - y4)/(y1 - y2)*I2 = ..." can be printed
+// from one EdgeStep event, and the selection records only what it asks for.
+TEST(RasterTrace, ScanlineSelectionRecordsOnlyThatScanline) {
+    Scene scene = BenchSphere(16);
+    RenderOptions o;
+    o.shading = Shading::Gouraud;
+    o.width = o.height = 128;
+    Trace t = RenderTrace(scene, o, Selection::Scanline(64));
+    size_t i4 = 0;
+    for (const Event& e : t.events) {
+        if (e.kind == EventKind::EdgeStep || e.kind == EventKind::SpanSetup || e.kind == EventKind::Pixel) {
+            EXPECT_EQ(e.y, 64);
+        }
+        if (e.kind == EventKind::EdgeStep && e.label == "I4") {
+            ++i4;
+            EXPECT_EQ(e.eq, Eq::Eq14_38);
+            for (const char* name : {"y4", "y1", "y2", "I1", "I2"}) EXPECT_NE(e.Find(name), nullptr) << name;
+        }
+    }
+    EXPECT_GT(i4, 3u);
+    // Only polygons crossing scanline 64 are recorded.
+    for (const TracePolygon& p : t.polygons) {
+        float lo = 1e9f, hi = -1e9f;
+        for (const Vec3& v : p.screen) { lo = std::min(lo, v.y); hi = std::max(hi, v.y); }
+        EXPECT_LE(lo, 64.5f);
+        EXPECT_GT(hi, 64.5f);
+    }
+    EXPECT_EQ(t.shading, "gouraud");
+    EXPECT_EQ(t.width, 128);
+    EXPECT_TRUE(t.y_down);
+}
+
+TEST(RasterTrace, PolygonSelection) {
+    Scene scene = BenchSphere(16);
+    RenderOptions o;
+    o.shading = Shading::Phong;
+    o.width = o.height = 128;
+    Selection sel = Selection::Rect(0, 0, 127, 127);
+    RenderResult full;
+    Trace all = RenderTrace(scene, o, sel, &full);
+    ASSERT_FALSE(all.polygons.empty());
+    const int32_t id = all.polygons[all.polygons.size() / 2].id;
+    sel.polygons = {id};
+    Trace one = RenderTrace(scene, o, sel);
+    ASSERT_EQ(one.polygons.size(), 1u);
+    EXPECT_EQ(one.polygons[0].id, id);
+    for (const Event& e : one.events) EXPECT_EQ(e.polygon, id);
+}
+
+// Float drift of incremental span evaluation over a 16384-pixel span: I += dI/dx accumulates
+// one rounding per pixel. Documented bound: 5e-4 (measured about 1.5e-4 in RESEARCH.md); the
+// direct form I0 + i dI/dx stays within 2e-6 of Eq 14-39.
+TEST(RasterSpanEval, DriftOver16384PixelSpan) {
+    const int W = 16384, H = 2;
+    Scene scene = PixelScene(W, H);
+    Mesh mesh;
+    // One quad across the whole image, intensity 0.05 on the left, 0.95 on the right.
+    const Vec3 Nl = testing::NormalForIntensity(0.05f), Nr = testing::NormalForIntensity(0.95f);
+    testing::AddPixelPolygon(mesh, W, H, {{0, 0}, {0, 2}, {float(W), 2}, {float(W), 0}}, {Nl, Nl, Nr, Nr});
+    scene.objects.push_back(testing::MeshObjectOf(mesh, testing::DiffuseOnly()));
+    for (SpanEval se : {SpanEval::Direct, SpanEval::Incremental}) {
+        RenderOptions o;
+        o.shading = Shading::Gouraud;
+        o.span_eval = se;
+        RenderResult r;
+        Trace t = RenderTrace(scene, o, Selection::Rect(W - 4, 1, W - 1, 1), &r);
+        double worst = 0.0;
+        size_t pixels = 0;
+        for (const Event& e : t.events) {
+            if (e.kind != EventKind::Pixel) continue;
+            worst = std::max(worst, std::abs(e.result[0] - e.direct[0]));
+            ++pixels;
+        }
+        EXPECT_EQ(pixels, 4u);
+        // Also over the whole row against Eq 14-39 evaluated in double.
+        double row = 0.0;
+        for (int x = 0; x < W; ++x) {
+            const double t01 = (x + 0.5) / W;
+            const double I0 = Nl.z, I1 = Nr.z;
+            row = std::max(row, std::abs(double(r.framebuffer.color.at(x, 1).r) - (I0 + t01 * (I1 - I0))));
+        }
+        if (se == SpanEval::Direct) {
+            EXPECT_LT(worst, 2e-6);
+            EXPECT_LT(row, 2e-6);
+        } else {
+            EXPECT_LT(worst, 5e-4);
+            EXPECT_LT(row, 5e-4);
+        }
+        std::printf("[ drift  ] %s: last pixels %.3g, whole row %.3g\n",
+                    se == SpanEval::Direct ? "direct" : "incremental", worst, row);
+    }
+}
+
+// Trace files: writing then reading gives the same trace (and the same JSON text again).
+TEST(TraceJson, RoundTrip) {
+    Scene scene = BenchSphere(12);
+    RenderOptions o;
+    o.shading = Shading::Gouraud;
+    o.width = o.height = 96;
+    Trace t = RenderTrace(scene, o, Selection::Pixel(48, 40));
+    RayTree tree;
+    tree.x = 48; tree.y = 40; tree.pixel = Color(0.25f, 0.5f, 1.0f);
+    RayNode root;
+    root.kind = RayKind::Primary; root.hit = true; root.t = 2.5f; root.note = "ambient + 1 light";
+    RayNode shadow;
+    shadow.id = 1; shadow.parent = 0; shadow.kind = RayKind::Shadow; shadow.light = 0; shadow.visibility = 0.0f;
+    shadow.t = std::numeric_limits<float>::infinity();
+    tree.nodes = {root, shadow};
+    t.rays.push_back(tree);
+    t.selection.polygons = {3, 7};
+    const std::string json = TraceToJson(t);
+    Trace back = ParseTraceJson(json, "mem.json");
+    EXPECT_EQ(TraceToJson(back), json);
+    ASSERT_EQ(back.events.size(), t.events.size());
+    for (size_t i = 0; i < t.events.size(); ++i) {
+        const Event &a = t.events[i], &b = back.events[i];
+        EXPECT_EQ(a.kind, b.kind);
+        EXPECT_EQ(a.eq, b.eq);
+        EXPECT_EQ(a.label, b.label);
+        EXPECT_EQ(a.operands.size(), b.operands.size());
+        EXPECT_EQ(a.result.v, b.result.v);  // round-trip precision: exact
+        EXPECT_EQ(a.has_direct, b.has_direct);
+    }
+    ASSERT_EQ(back.rays.size(), 1u);
+    EXPECT_TRUE(std::isinf(back.rays[0].nodes[1].t));
+    EXPECT_EQ(back.rays[0].nodes[0].note, "ambient + 1 light");
+    EXPECT_EQ(back.selection.polygons, (std::vector<int32_t>{3, 7}));
+    EXPECT_EQ(back.polygons.size(), t.polygons.size());
+}
+
+TEST(TraceJson, RejectsMalformedFiles) {
+    Scene scene = BenchSphere(8);
+    RenderOptions o;
+    o.width = o.height = 32;
+    const std::string good = TraceToJson(RenderTrace(scene, o, Selection::Scanline(16)));
+    auto rejects = [](const std::string& text, const std::string& expect) {
+        try {
+            ParseTraceJson(text, "bad.json");
+            ADD_FAILURE() << "accepted: " << text.substr(0, 80);
+        } catch (const InputError& e) {
+            const std::string msg = e.what();
+            EXPECT_EQ(msg.rfind("bad.json: ", 0), 0u) << msg;
+            EXPECT_NE(msg.find(expect), std::string::npos) << msg;
+        }
+    };
+    rejects("", "not valid JSON");
+    rejects("{\"format\": \"shadelab-trace\"", "not valid JSON");
+    rejects("[]", "expected an object");
+    rejects("{\"format\": \"other\"}", "format");
+    auto mutate = [&](const std::string& from, const std::string& to) {
+        std::string s = good;
+        const size_t at = s.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return s.replace(at, from.size(), to);
+    };
+    rejects(mutate("\"format_version\": 1", "\"format_version\": 9"), "unsupported version");
+    rejects(mutate("\"kind\": \"polygon-begin\"", "\"kind\": \"polygon-start\""), "unknown event kind");
+    rejects(mutate("\"eq\": \"14-38\"", "\"eq\": \"14-99\""), "unknown equation");
+    rejects(mutate("\"width\": 32", "\"width\": \"32\""), "width: expected an integer");
+    rejects(mutate("\"y_down\": true", "\"y_down\": 1"), "y_down");
+    rejects(mutate("\"events\": [", "\"events\": {\"a\": 1}, \"x\": ["), "events");
+    EXPECT_THROW(ReadTraceJson("/nonexistent/trace.json"), InputError);
+}
+
+}  // namespace
+}  // namespace shadelab
