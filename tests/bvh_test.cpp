@@ -73,6 +73,14 @@ TEST(Bvh, NearestHitMatchesBruteForceOnRandomScenes) {
             const bool found = bvh.Closest(ray, hit, index);
             ASSERT_EQ(found, bf_found) << "scene " << scene << " ray " << i;
             ASSERT_EQ(bvh.Any(ray), bf_found) << "scene " << scene << " ray " << i;
+            // The binary traversal (the readable one) agrees with the wide one.
+            TriangleHit hit2;
+            uint32_t index2 = 0;
+            ASSERT_EQ(bvh.ClosestBinary(ray, hit2, index2), bf_found) << "scene " << scene << " ray " << i;
+            ASSERT_EQ(bvh.AnyBinary(ray), bf_found) << "scene " << scene << " ray " << i;
+            if (bf_found) {
+                ASSERT_EQ(hit2.t, bf_t) << "scene " << scene << " ray " << i;
+            }
             if (!found) continue;
             ++hits;
             ASSERT_EQ(hit.t, bf_t) << "scene " << scene << " ray " << i;
@@ -111,6 +119,12 @@ TEST(Bvh, TreeInvariants) {
         }
     }
     for (size_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], 1) << "triangle " << i;
+    // The wide tree holds every triangle once too.
+    std::vector<int> seen4(tris.size(), 0);
+    for (const Bvh4Node& n : bvh.nodes4())
+        for (int lane = 0; lane < 4; ++lane)
+            for (uint32_t i = 0; i < n.count[lane]; ++i) seen4[bvh.order()[n.child[lane] + i]]++;
+    for (size_t i = 0; i < seen4.size(); ++i) ASSERT_EQ(seen4[i], 1) << "triangle " << i << " (wide tree)";
     // Stored triangles are the input ones in leaf order.
     for (size_t i = 0; i < tris.size(); ++i) EXPECT_EQ(bvh.triangles()[i].p0, tris[bvh.order()[i]].p0);
     EXPECT_LE(bvh.build_stats().max_depth, size_t(Bvh::kStackSize - 1));

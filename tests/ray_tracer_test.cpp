@@ -451,9 +451,10 @@ TEST(RayTracer, AgreesWithRasterPhongWhereBothCover) {
     // bench-sphere's mesh with the light at the eye (so no pixel is in a shadow the rasterizer
     // cannot draw), Phong shading with perspective-correct normal interpolation against the
     // tracer's barycentric interpolation at the exact hit point. Both interpolate the same
-    // vertex normals linearly over each triangle, so they differ only where a pixel centre
-    // falls on different triangles at the silhouette and by rounding.
-    // Stated tolerance: RMS below 1/255 and 99% of common pixels within 2/255.
+    // vertex normals linearly over each triangle and evaluate the same illumination model, so
+    // they differ by rounding only.
+    // Stated tolerance: every commonly covered pixel within 1e-4 (1/40 of an 8-bit step), the
+    // same polygon id on 99.9% of them, coverage different on at most 0.1% (silhouette samples).
     Scene s = BenchSphere(64);
     s.lights[0].position = s.camera.eye;
     RenderOptions o = Options(Shading::Phong, 256, 256);
@@ -469,16 +470,12 @@ TEST(RayTracer, AgreesWithRasterPhongWhereBothCover) {
     Mask ma = raster.framebuffer.CoverageMask(), mb = ray.framebuffer.CoverageMask();
     ErrorStats e = CompareImages(raster.framebuffer.color, ray.framebuffer.color, &ma, &mb);
     EXPECT_GT(e.pixels, 30000u);
-    EXPECT_LT(e.rms, 1.0 / 255.0) << "max " << e.max_abs << " at " << e.max_x << "," << e.max_y;
-    size_t close = 0;
-    for (size_t i = 0; i < ma.size(); ++i) {
-        if (!ma[i] || !mb[i]) continue;
-        Color d = glm::abs(raster.framebuffer.color.pixels[i] - ray.framebuffer.color.pixels[i]);
-        close += std::max({d.r, d.g, d.b}) <= 2.0f / 255.0f;
-    }
-    EXPECT_GE(double(close), 0.99 * double(e.pixels));
-    // Coverage differs at most along the silhouette.
-    EXPECT_LT(e.only_a + e.only_b, 1000u);
+    EXPECT_LT(e.max_abs, 1e-4) << "at " << e.max_x << "," << e.max_y << " rms " << e.rms;
+    size_t same_polygon = 0;
+    for (size_t i = 0; i < ma.size(); ++i)
+        same_polygon += ma[i] && mb[i] && raster.framebuffer.polygon[i] == ray.framebuffer.polygon[i];
+    EXPECT_GE(double(same_polygon), 0.999 * double(e.pixels));
+    EXPECT_LE(double(e.only_a + e.only_b), 0.001 * double(e.pixels));
 }
 
 }  // namespace

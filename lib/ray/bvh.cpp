@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace shadelab {
 
 namespace {
@@ -176,9 +180,80 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
     order_ = std::move(idx);
     for (uint32_t i = 0; i < n; ++i) tris_[i] = input[order_[i]];
     stats_.nodes = nodes_.size();
+    Collapse();
 }
 
-bool Bvh::Closest(const Ray& ray, TriangleHit& hit, uint32_t& index) const {
+void Bvh::Collapse() {
+    nodes4_.clear();
+    if (nodes_.empty()) return;
+    // Each wide node takes a binary node's children, then keeps replacing its largest inner
+    // child by that child's two children until it has four (or only leaves are left).
+    struct Work {
+        uint32_t binary, wide;
+    };
+    std::vector<Work> work{{0, 0}};
+    nodes4_.push_back({});
+    while (!work.empty()) {
+        const Work w = work.back();
+        work.pop_back();
+        std::vector<uint32_t> kids;
+        const BvhNode& root = nodes_[w.binary];
+        if (root.count > 0) {
+            kids.push_back(w.binary);  // a lone leaf (a tree of one leaf)
+        } else {
+            kids = {root.first, root.first + 1};
+            for (;;) {
+                if (kids.size() >= 4) break;
+                int best = -1;
+                float best_area = -1.0f;
+                for (size_t i = 0; i < kids.size(); ++i) {
+                    const BvhNode& k = nodes_[kids[i]];
+                    if (k.count > 0) continue;
+                    Aabb b;
+                    b.Grow(k.bmin);
+                    b.Grow(k.bmax);
+                    if (b.HalfArea() > best_area) {
+                        best_area = b.HalfArea();
+                        best = int(i);
+                    }
+                }
+                if (best < 0) break;
+                const uint32_t first = nodes_[kids[size_t(best)]].first;
+                kids[size_t(best)] = first;
+                kids.insert(kids.begin() + best + 1, first + 1);
+            }
+        }
+        for (int lane = 0; lane < 4; ++lane) {
+            Bvh4Node& n = nodes4_[w.wide];
+            if (size_t(lane) >= kids.size()) {
+                n.min_x[lane] = n.min_y[lane] = n.min_z[lane] = kInf;
+                n.max_x[lane] = n.max_y[lane] = n.max_z[lane] = -kInf;
+                n.child[lane] = Bvh4Node::kEmpty;
+                n.count[lane] = 0;
+                continue;
+            }
+            const BvhNode& k = nodes_[kids[size_t(lane)]];
+            n.min_x[lane] = k.bmin.x;
+            n.min_y[lane] = k.bmin.y;
+            n.min_z[lane] = k.bmin.z;
+            n.max_x[lane] = k.bmax.x;
+            n.max_y[lane] = k.bmax.y;
+            n.max_z[lane] = k.bmax.z;
+            if (k.count > 0) {
+                n.child[lane] = k.first;
+                n.count[lane] = k.count;
+            } else {
+                const uint32_t index = uint32_t(nodes4_.size());
+                n.child[lane] = index;  // (n may move when nodes4_ grows: written before that)
+                n.count[lane] = 0;
+                nodes4_.push_back({});
+                work.push_back({kids[size_t(lane)], index});
+            }
+        }
+    }
+}
+
+bool Bvh::ClosestBinary(const Ray& ray, TriangleHit& hit, uint32_t& index) const {
     if (nodes_.empty()) return false;
     const PreparedRay r(ray);
     float t_best = ray.t_max;
@@ -232,7 +307,7 @@ bool Bvh::Closest(const Ray& ray, TriangleHit& hit, uint32_t& index) const {
     }
 }
 
-bool Bvh::Any(const Ray& ray) const {
+bool Bvh::AnyBinary(const Ray& ray) const {
     if (nodes_.empty()) return false;
     const PreparedRay r(ray);
     uint32_t stack[kStackSize];
@@ -263,6 +338,148 @@ bool Bvh::Any(const Ray& ray) const {
         }
         if (sp == 0) return false;
         ni = stack[--sp];
+    }
+}
+
+namespace {
+
+// The entry distances of the ray into a wide node's four boxes: as BoxEntry, four lanes at a
+// time. Returns a bit mask of the boxes entered within [t_min, t_max]; t_near gets the distances.
+int BoxEntry4(const Bvh4Node& n, const PreparedRay& r, float t_min, float t_max, float t_near[4]) {
+#if defined(__SSE2__)
+    const float* lo_x = r.near_x ? n.max_x : n.min_x;
+    const float* hi_x = r.near_x ? n.min_x : n.max_x;
+    const float* lo_y = r.near_y ? n.max_y : n.min_y;
+    const float* hi_y = r.near_y ? n.min_y : n.max_y;
+    const float* lo_z = r.near_z ? n.max_z : n.min_z;
+    const float* hi_z = r.near_z ? n.min_z : n.max_z;
+    const __m128 ox = _mm_set1_ps(r.origin.x), oy = _mm_set1_ps(r.origin.y), oz = _mm_set1_ps(r.origin.z);
+    const __m128 ix = _mm_set1_ps(r.inv_dir.x), iy = _mm_set1_ps(r.inv_dir.y), iz = _mm_set1_ps(r.inv_dir.z);
+    const __m128 tx0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo_x), ox), ix);
+    const __m128 tx1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(hi_x), ox), ix);
+    const __m128 ty0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo_y), oy), iy);
+    const __m128 ty1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(hi_y), oy), iy);
+    const __m128 tz0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo_z), oz), iz);
+    const __m128 tz1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(hi_z), oz), iz);
+    // _mm_max_ps(a, b) returns b when either is NaN: the slab value goes first so a NaN slab
+    // leaves the running value, exactly as std::max(running, slab) in BoxEntry.
+    __m128 tn = _mm_max_ps(tx0, _mm_set1_ps(t_min));
+    tn = _mm_max_ps(ty0, tn);
+    tn = _mm_max_ps(tz0, tn);
+    __m128 tf = _mm_min_ps(tx1, _mm_set1_ps(t_max));
+    tf = _mm_min_ps(ty1, tf);
+    tf = _mm_min_ps(tz1, tf);
+    _mm_storeu_ps(t_near, tn);
+    return _mm_movemask_ps(_mm_cmple_ps(tn, _mm_mul_ps(tf, _mm_set1_ps(kExitPad))));
+#else
+    int mask = 0;
+    for (int i = 0; i < 4; ++i) {
+        BvhNode b{Vec3(n.min_x[i], n.min_y[i], n.min_z[i]), 0, Vec3(n.max_x[i], n.max_y[i], n.max_z[i]), 0};
+        t_near[i] = BoxEntry(b, r, t_min, t_max);
+        if (t_near[i] != kInf) mask |= 1 << i;
+    }
+    return mask;
+#endif
+}
+
+struct WideEntry {
+    uint32_t child, count;  // count > 0: a leaf's triangles
+    float t;
+};
+}  // namespace
+
+bool Bvh::Closest(const Ray& ray, TriangleHit& hit, uint32_t& index) const {
+    if (nodes4_.empty()) return false;
+    const PreparedRay r(ray);
+    float t_best = ray.t_max;
+    bool found = false;
+    WideEntry stack[kStackSize * 3];
+    int sp = 0;
+    uint32_t child = 0, count = 0;  // the current node (count 0) or leaf (count > 0)
+    for (;;) {
+        if (count == 0) {
+            const Bvh4Node& n = nodes4_[child];
+            float t_near[4];
+            int mask = BoxEntry4(n, r, ray.t_min, t_best, t_near);
+            if (mask != 0) {
+                int lane = __builtin_ctz(unsigned(mask));
+                mask &= mask - 1;
+                if (mask == 0) {  // one child entered: go straight there
+                    child = n.child[lane];
+                    count = n.count[lane];
+                    continue;
+                }
+                // Several: push them sorted farthest first (insertion sort on the stack top),
+                // then continue with the nearest.
+                const int base = sp;
+                for (mask |= 1 << lane; mask; mask &= mask - 1) {
+                    lane = __builtin_ctz(unsigned(mask));
+                    const float t = t_near[lane];
+                    int j = sp++;
+                    while (j > base && stack[j - 1].t < t) {
+                        stack[j] = stack[j - 1];
+                        --j;
+                    }
+                    stack[j] = {n.child[lane], n.count[lane], t};
+                }
+                --sp;
+                child = stack[sp].child;
+                count = stack[sp].count;
+                continue;
+            }
+        } else {
+            TriangleHit h;
+            for (uint32_t i = child, end = child + count; i < end; ++i) {
+                const BvhTriangle& tri = tris_[i];
+                if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, t_best, h)) {
+                    t_best = h.t;
+                    hit = h;
+                    index = i;
+                    found = true;
+                }
+            }
+        }
+        // Pop the next entry that may still hold something nearer than t_best.
+        for (;;) {
+            if (sp == 0) return found;
+            --sp;
+            if (stack[sp].t <= t_best * kExitPad) break;
+        }
+        child = stack[sp].child;
+        count = stack[sp].count;
+    }
+}
+
+bool Bvh::Any(const Ray& ray) const {
+    if (nodes4_.empty()) return false;
+    const PreparedRay r(ray);
+    uint32_t stack[kStackSize * 3];
+    int sp = 0;
+    uint32_t node = 0;
+    for (;;) {
+        const Bvh4Node& n = nodes4_[node];
+        float t_near[4];
+        int next = -1;
+        for (int mask = BoxEntry4(n, r, ray.t_min, ray.t_max, t_near); mask; mask &= mask - 1) {
+            const int lane = __builtin_ctz(unsigned(mask));
+            if (n.count[lane] > 0) {  // a leaf: test it now, any hit ends the search
+                TriangleHit h;
+                for (uint32_t i = n.child[lane], end = i + n.count[lane]; i < end; ++i) {
+                    const BvhTriangle& tri = tris_[i];
+                    if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, ray.t_max, h)) return true;
+                }
+            } else if (next < 0) {
+                next = int(n.child[lane]);
+            } else {
+                stack[sp++] = n.child[lane];
+            }
+        }
+        if (next >= 0) {
+            node = uint32_t(next);
+        } else {
+            if (sp == 0) return false;
+            node = stack[--sp];
+        }
     }
 }
 
