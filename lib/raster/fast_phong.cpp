@@ -215,6 +215,13 @@ void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material&
     }
 }
 
+// The P2 interpolant of six samples (vertices 0, 1, 2, midpoints 01, 12, 20) at barycentric l.
+Color P2At(const Color f[6], const float l[3]) {
+    return f[0] * (l[0] * (2.0f * l[0] - 1.0f)) + f[1] * (l[1] * (2.0f * l[1] - 1.0f)) +
+           f[2] * (l[2] * (2.0f * l[2] - 1.0f)) + f[3] * (4.0f * l[0] * l[1]) +
+           f[4] * (4.0f * l[1] * l[2]) + f[5] * (4.0f * l[2] * l[0]);
+}
+
 // Quadratic form: the P2 interpolant through the six exact samples, per channel.
 void SetupSixSample(const FastPhongVertex v[3], const Color* vertex_I, const Scene& scene,
                     const Material& m, const Barycentric& bary, FastPhongTriangle& t) {
@@ -415,7 +422,11 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     for (int k = 0; k < count; ++k) {
         const float* w = checks[k];
         const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
-        residual[k] = t.Evaluate(p.x, p.y) - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
+        // The Quadratic form's value there straight from its Lagrange form (the same quadratic
+        // as T0..T5, without the monomials); the Taylor forms through Evaluate.
+        const Color approx = form == FastPhongForm::Quadratic ? P2At(info.sample_I, w)
+                                                               : t.Evaluate(p.x, p.y);
+        residual[k] = approx - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
         const double err = std::max({std::abs(double(residual[k].r)),
                                      std::abs(double(residual[k].g)),
                                      std::abs(double(residual[k].b))});
@@ -441,6 +452,35 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 if (err > worst) {
                     worst = err;
                     info.worst_point = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+                }
+            }
+        }
+    }
+    if (form == FastPhongForm::Quadratic) {
+        // The terminator: where a light's N.L changes sign along an edge the exact function has
+        // a kink (max(N.L, 0)) that no quadratic follows; the error peaks at the kink, between the
+        // fixed checks, and shrinks only linearly with the triangle. One more check at each such
+        // crossing (N.L taken as linear along the edge to place it).
+        for (const Light& light : scene.lights) {
+            float NL[3];
+            for (int k = 0; k < 3; ++k) {
+                const float len = glm::length(v[k].N);
+                NL[k] = len > 0.0f ? glm::dot(v[k].N, SampleLight(light, v[k].P).L) / len : 0.0f;
+            }
+            for (int a = 0; a < 3; ++a) {
+                const int b = (a + 1) % 3;
+                if ((NL[a] > 0.0f) == (NL[b] > 0.0f)) continue;
+                const float s = NL[a] / (NL[a] - NL[b]);
+                float w[3] = {0.0f, 0.0f, 0.0f};
+                w[a] = 1.0f - s;
+                w[b] = s;
+                const Color r = P2At(info.sample_I, w) - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
+                ++count;
+                const double err = std::max(
+                    {std::abs(double(r.r)), std::abs(double(r.g)), std::abs(double(r.b))});
+                if (!(err <= worst)) {
+                    worst = err;
+                    info.worst_point = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
                 }
             }
         }
