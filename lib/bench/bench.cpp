@@ -255,6 +255,8 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
                 const ErrorStats e = CompareToReference(*fast_phong, *phong, scene.background);
                 rec.rms_vs_phong = e.rms;
                 rec.max_vs_phong = e.max_abs;
+                rec.max_vs_phong_x = e.max_x;
+                rec.max_vs_phong_y = e.max_y;
             }
         }
         records.push_back(std::move(ref_record));
@@ -368,6 +370,15 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                          TimePair(Plain(sphere, with(Shading::Phong)), Plain(sphere, with(Shading::Gouraud)),
                                   reps, warm, r);
                      }});
+    for (Shading s : {Shading::Gouraud, Shading::Phong}) {
+        items.push_back({"direct span evaluation (" + std::string(ShadingName(s)) + ")",
+                         "incremental (Eq 14-41 style)", "direct (Eq 14-39)", [&, s](SkipRecord& r) {
+                             RenderOptions inc = with(s), dir = inc;
+                             inc.span_eval = SpanEval::Incremental;
+                             dir.span_eval = SpanEval::Direct;
+                             TimePair(Plain(sphere, inc), Plain(sphere, dir), reps, warm, r);
+                         }});
+    }
     items.push_back({"back-face culling (gouraud)", "culling off", "culling on", [&](SkipRecord& r) {
                          RenderOptions off = with(Shading::Gouraud), on = off;
                          off.cull_backfaces = false;
@@ -463,6 +474,42 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
     }
     if (progress) progress(1.0, "skips done");
     return skips;
+}
+
+std::vector<RayThroughput> RunRayThroughput(const BenchConfig& config, const std::string& large_mesh,
+                                            const BenchProgress& progress) {
+    std::vector<RayThroughput> out;
+    std::vector<BenchCase> cases{{"bench-sphere", 256, [] { return BenchSphere(256); }}};
+    for (const BenchCase& c : DefaultBenchCases(false, large_mesh))
+        if (c.scene != "bench-sphere" && c.scene != "multi-light") cases.push_back(c);
+    size_t step = 0;
+    for (const BenchCase& c : cases) {
+        const Scene scene = c.make();
+        for (int threads : {1, 2}) {
+            if (progress) progress(double(step++) / double(2 * cases.size()), "ray throughput: " + c.scene);
+            RayThroughput t;
+            t.scene = c.scene;
+            t.slices = c.slices;
+            t.triangles = scene.TriangleCount();
+            t.threads = threads;
+            try {
+                RenderOptions o;
+                o.shading = Shading::Raytrace;
+                o.width = config.width;
+                o.height = config.height;
+                o.threads = threads;
+                RenderResult last;
+                t.timing = TimeRender(scene, o, config.ray_repeats, config.warmups, &last);
+                t.stats = last.stats;
+                t.available = true;
+            } catch (const std::exception& e) {
+                t.note = e.what();
+            }
+            out.push_back(std::move(t));
+        }
+    }
+    if (progress) progress(1.0, "ray throughput done");
+    return out;
 }
 
 }  // namespace shadelab

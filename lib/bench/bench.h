@@ -99,6 +99,7 @@ struct BenchRecord {
     size_t pixels_compared = 0, only_method = 0, only_reference = 0;
     // fast-phong only: against exact Phong from the same run (NaN otherwise).
     double rms_vs_phong = 0.0, max_vs_phong = 0.0;
+    int max_vs_phong_x = -1, max_vs_phong_y = -1;  // where that maximum is
     RenderStats stats;                  // the last timed run's statistics
 };
 
@@ -126,6 +127,21 @@ struct SkipRecord {
 // NullRecorder, RenderTrace selecting nothing, one recorded scanline), 1 vs 2 threads,
 // directional vs point light, a light behind the object, shadow rays for a lone convex object.
 std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress& progress = {});
+
+// The ray tracer's throughput (issue 4): bench-sphere 256 and the large mesh, 1 and 2 threads.
+struct RayThroughput {
+    std::string scene;
+    int slices = 0;
+    size_t triangles = 0;
+    int threads = 1;
+    bool available = false;
+    std::string note;
+    Timing timing;         // whole frame (BVH build, primary and shadow rays, shading)
+    RenderStats stats;     // bvh_build_ms, primary_rays, shadow_rays of the last run
+};
+std::vector<RayThroughput> RunRayThroughput(const BenchConfig& config, const std::string& large_mesh = "",
+                                            const BenchProgress& progress = {});
+std::string FormatRayThroughput(const std::vector<RayThroughput>& rows);
 
 // ---------------------------------------------------------------------------------------------
 // Output

@@ -89,7 +89,8 @@ std::string FormatBenchTable(const std::vector<BenchRecord>& records) {
                    11);
         if (!std::isnan(r.max_vs_phong))
             out << "  vs phong: max " << Format("%.4f", r.max_vs_phong) << " ("
-                << Format("%.2f", r.max_vs_phong * 255.0) << "/255)";
+                << Format("%.2f", r.max_vs_phong * 255.0) << "/255 at " << r.max_vs_phong_x << ","
+                << r.max_vs_phong_y << ")";
         out << "\n";
     }
     return out.str();
@@ -143,6 +144,28 @@ std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
             << Pad(Format("(%.2f)", s.min_ratio()), 8);
         if (!s.note.empty()) out << "  " << s.note;
         out << "\n";
+    }
+    return out.str();
+}
+
+std::string FormatRayThroughput(const std::vector<RayThroughput>& rows) {
+    std::ostringstream out;
+    out << "Ray tracer (raytrace, one shadow ray per light per hit): rays per second of frame time\n";
+    out << Pad("scene", 18, false) << Pad("triangles", 10) << Pad("threads", 8) << Pad("frame ms", 10)
+        << Pad("bvh ms", 9) << Pad("primary", 10) << Pad("shadow", 10) << Pad("skipped", 10)
+        << Pad("M rays/s", 10) << "\n";
+    for (const RayThroughput& r : rows) {
+        out << Pad(r.slices ? r.scene + " " + std::to_string(r.slices) : r.scene, 18, false)
+            << Pad(std::to_string(r.triangles), 10) << Pad(std::to_string(r.threads), 8);
+        if (!r.available) {
+            out << "  unavailable: " << r.note << "\n";
+            continue;
+        }
+        const double rays = double(r.stats.primary_rays + r.stats.shadow_rays);
+        out << Pad(Ms(r.timing.median), 10) << Pad(Format("%.1f", r.stats.bvh_build_ms), 9)
+            << Pad(std::to_string(r.stats.primary_rays), 10) << Pad(std::to_string(r.stats.shadow_rays), 10)
+            << Pad(std::to_string(r.stats.shadow_rays_skipped), 10)
+            << Pad(r.timing.median > 0 ? Format("%.2f", rays / (r.timing.median * 1e3)) : "-", 10) << "\n";
     }
     return out.str();
 }

@@ -484,23 +484,30 @@ std::string StressSummary() {
         }
     }
 
-    out << "\nFast Phong (quadratic form, tolerance 1/255) against exact Phong over growing normal spread\n";
-    std::snprintf(buf, sizeof buf, "  %8s %12s %12s %9s %10s %9s\n", "spread", "gouraud max", "fast max",
-                  "accepted", "subdivided", "fallback");
+    out << "\nFast Phong (tolerance 1/255, the guard on) against exact Phong over growing normal spread:\n"
+           "max error per form; the guard's decisions (triangles accepted / subdivided / fallen back)\n"
+           "for the default quadratic form\n";
+    std::snprintf(buf, sizeof buf, "  %8s %12s %10s %10s %10s %9s %10s %9s\n", "spread", "gouraud", "vertex",
+                  "centroid", "quadratic", "accepted", "subdivided", "fallback");
     out << buf;
     double switch_point = -1;
     for (double spread : {2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0, 60.0, 75.0, 90.0}) {
-        const SpreadPoint p = MeasureSpread(spread);
-        if (!p.available) {
-            std::snprintf(buf, sizeof buf, "  %7.0f° unavailable: %s\n", spread, p.note.c_str());
-        } else {
-            std::snprintf(buf, sizeof buf, "  %7.0f° %12.5f %12.5f %9zu %10zu %9zu\n", spread, p.gouraud_max_error,
-                          p.max_error, p.accepted, p.subdivided, p.fallback);
-            if (switch_point < 0 && (p.subdivided > 0 || p.fallback > 0)) switch_point = spread;
+        const SpreadPoint q = MeasureSpread(spread, FastPhongForm::Quadratic);
+        if (!q.available) {
+            std::snprintf(buf, sizeof buf, "  %7.0f deg unavailable: %s\n", spread, q.note.c_str());
+            out << buf;
+            continue;
         }
+        const SpreadPoint v = MeasureSpread(spread, FastPhongForm::Vertex);
+        const SpreadPoint c = MeasureSpread(spread, FastPhongForm::Centroid);
+        std::snprintf(buf, sizeof buf, "  %4.0f deg %12.5f %10.5f %10.5f %10.5f %9zu %10zu %9zu\n", spread,
+                      q.gouraud_max_error, v.max_error, c.max_error, q.max_error, q.accepted, q.subdivided,
+                      q.fallback);
         out << buf;
+        if (switch_point < 0 && (q.subdivided > 0 || q.fallback > 0)) switch_point = spread;
     }
-    if (switch_point >= 0) out << "  the guard first subdivides / falls back at a spread of " << switch_point << "°\n";
+    if (switch_point >= 0)
+        out << "  the guard (quadratic form) first subdivides at a spread of " << switch_point << " deg\n";
     return out.str();
 }
 

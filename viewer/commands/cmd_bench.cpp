@@ -91,9 +91,17 @@ int RunBench(const BenchArgs& args) {
     std::fflush(stdout);
 
     const std::vector<SkipRecord> skips =
-        RunSkips(config, [&](double f, const std::string& what) { bar.Update(0.8 + 0.2 * f, what); });
+        RunSkips(config, [&](double f, const std::string& what) { bar.Update(0.8 + 0.15 * f, what); });
     bar.Clear();
     std::printf("%s\n", FormatSkipTable(skips).c_str());
+    std::fflush(stdout);
+    if (!args.quick) {
+        const auto rays = RunRayThroughput(config, args.mesh, [&](double f, const std::string& what) {
+            bar.Update(0.95 + 0.05 * f, what);
+        });
+        bar.Clear();
+        std::printf("%s\n", FormatRayThroughput(rays).c_str());
+    }
     std::printf("%s", FormatTargets(CheckTargets(records, skips)).c_str());
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
