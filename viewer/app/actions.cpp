@@ -226,7 +226,6 @@ void StepReplay(AppState& s, StepUnit unit, int count) {
     }
     s.replay.Step(unit, count);
     s.image_dirty = true;
-    if (const Event* e = s.replay.current(); e && e->kind == EventKind::Pixel && e->x >= 0) s.pick_x = e->x;
 }
 
 void SeekReplay(AppState& s, int index) {

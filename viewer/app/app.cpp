@@ -194,6 +194,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             break;
         }
 
+        const Clock::time_point t_tex = Clock::now();
         // Textures
         if (s.image_dirty) {
             ComposeViewImage(s, rgba);
@@ -209,6 +210,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             s.heat_dirty = false;
         }
 
+        const Clock::time_point t_ui = Clock::now();
         // The frame
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
@@ -232,6 +234,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         DrawStatusBar(s, l.status, worker->Progress(), worker->ProgressFraction());
         DrawHelpOverlay(s);
         ImGui::Render();
+        const Clock::time_point t_gl = Clock::now();
 
         int fb_w = 0, fb_h = 0;
         glfwGetFramebufferSize(window, &fb_w, &fb_h);
@@ -251,7 +254,14 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             }
             s.pending_screenshot.clear();
         }
+        const Clock::time_point t_swap = Clock::now();
         glfwSwapBuffers(window);
+        const Clock::time_point t_end = Clock::now();
+        s.timing.phase_ms[0] += MsBetween(t0, t_tex);
+        s.timing.phase_ms[1] += MsBetween(t_tex, t_ui);
+        s.timing.phase_ms[2] += MsBetween(t_ui, t_gl);
+        s.timing.phase_ms[3] += MsBetween(t_gl, t_swap);
+        s.timing.phase_ms[4] += MsBetween(t_swap, t_end);
         if (runner) runner->AfterFrame(io);
 
         // The new state goes to the worker (coalesced: one request per frame at most)

@@ -53,6 +53,8 @@ struct FrameTiming {
     double sum_ms = 0.0, max_ms = 0.0;
     std::vector<double> recent;  // last frames, for the status bar
     std::vector<double> latencies_ms;  // request submitted -> its image on screen
+    // Summed per phase: events+results, textures, panels (ImGui), GL draw, swap.
+    double phase_ms[5] = {0, 0, 0, 0, 0};
 };
 
 struct AppState {

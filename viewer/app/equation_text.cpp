@@ -91,7 +91,7 @@ bool Expand(const Event& e, const char* tpl, bool numbers, std::string& out) {
         }
         const Operand* o = FindOp(e, name);
         if (!o) return false;
-        out += numbers ? FormatValue(o->value) : std::string(name);
+        out += numbers ? FormatValueCompact(o->value) : std::string(name);
     }
     return true;
 }
@@ -153,6 +153,11 @@ std::string FormatValue(const Value& value, int digits) {
     return out;
 }
 
+std::string FormatValueCompact(const Value& value, int digits) {
+    if (value.dim == 3 && value[0] == value[1] && value[1] == value[2]) return FormatNumber(value[0], digits);
+    return FormatValue(value, digits);
+}
+
 EquationText FormatEquation(const Event& e) {
     EquationText t;
     const std::string_view name = EqName(e.eq);
@@ -165,7 +170,7 @@ EquationText FormatEquation(const Event& e) {
         t.title.append(EqTitle(e.eq));
     }
     const std::string label = e.label.empty() ? std::string("value") : e.label;
-    t.result = label + " = " + FormatValue(e.result);
+    t.result = label + " = " + FormatValueCompact(e.result);
     for (const Template& tpl : kTemplates) {
         if (tpl.eq != e.eq || !LabelMatches(tpl.label, e.label)) continue;
         std::string sym, num;

@@ -26,6 +26,9 @@ const char* EqTitle(Eq eq);
 // 0.4125, -3.5, 1.25e-07; vectors as (0.1, 0.2, 0.3).
 std::string FormatValue(const Value& value, int digits = 5);
 std::string FormatNumber(double v, int digits = 5);
+// As FormatValue, but an RGB triple with equal channels (a white light on a grey surface) is
+// written as one number.
+std::string FormatValueCompact(const Value& value, int digits = 5);
 
 // The same text with the few non-ASCII symbols replaced (for fonts without them).
 std::string AsciiFallback(const std::string& text);

@@ -56,7 +56,9 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
     const bool hide = Hidden(s);
     const EquationText t = FormatEquation(*e);
     ImGui::PushFont(UiFonts().big);
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "%s", U(s, t.title).c_str());
+    ImGui::PopTextWrapPos();
     ImGui::PopFont();
     if (!s.equation_focus.empty() && std::string(EqName(e->eq)) == s.equation_focus) {
         ImGui::SameLine();
@@ -77,7 +79,10 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
         ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s = ?   (classroom: predict, then reveal with R)",
                            e->label.c_str());
     else
-        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValue(e->result, 7).c_str());
+        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s%s", FormatValueCompact(e->result, 7).c_str(),
+                           e->result.dim == 3 && e->result[0] == e->result[1] && e->result[1] == e->result[2]
+                               ? "  (r = g = b)"
+                               : "");
     ImGui::PopFont();
     ImGui::PopTextWrapPos();
 

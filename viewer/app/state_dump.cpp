@@ -81,6 +81,10 @@ std::string DumpState(const AppState& s) {
     t["render_ms"] = s.frame ? s.frame->stats.ms : 0.0;
     t["render_job_ms"] = s.frame ? s.frame->job_ms : 0.0;
     t["render_latency_ms"] = s.timing.latencies_ms;
+    json phases;
+    const char* names[] = {"input_and_results", "textures", "panels", "gl_draw", "swap"};
+    for (int i = 0; i < 5; ++i) phases[names[i]] = s.timing.frames ? s.timing.phase_ms[i] / s.timing.frames : 0.0;
+    t["phase_ms_avg"] = phases;
     j["timing"] = t;
     return j.dump(2) + "\n";
 }

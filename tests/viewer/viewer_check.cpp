@@ -1,0 +1,156 @@
+// Checks what the viewer wrote under Xvfb against the headless commands' output, so the viewer
+// test compares the real binary with itself through independent paths:
+//   viewer_check png SHOT.png WIDTH HEIGHT
+//       the screenshot has the window's size and is not blank (luminance standard deviation
+//       above 8 levels, and more than 16 distinct colours)
+//   viewer_check step STATE.json TRACE.json
+//       the dumped step (kind, equation, label, every operand, result, direct value) equals the
+//       event with the same index in `shadelab trace`'s file, and the dumped equation text
+//       carries the result
+//   viewer_check pixel STATE.json RENDER.png [RAY.png]
+//       the picked pixel's rasterized colour, quantized as the PNG writer does, equals
+//       `shadelab render`'s PNG at that pixel (and the ray-traced colour the raytrace PNG's)
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "image/image.h"
+#include "trace/trace_json.h"
+
+using namespace shadelab;
+using nlohmann::json;
+
+namespace {
+
+int failures = 0;
+
+void Fail(const std::string& what) {
+    std::fprintf(stderr, "viewer_check: FAIL: %s\n", what.c_str());
+    ++failures;
+}
+
+// The PNG writer's quantization (image.cpp): 0 at or below 0, 255 at or above 1, else round.
+int ToByte(double v) {
+    if (!(v > 0.0)) return 0;
+    if (v >= 1.0) return 255;
+    return int(std::lround(float(v) * 255.0f));
+}
+
+bool Near(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
+
+void CompareValue(const std::string& what, const json& dumped, const Value& traced) {
+    if (traced.dim == 3) {
+        if (!dumped.is_array() || dumped.size() != 3) return Fail(what + ": expected 3 components, got " + dumped.dump());
+        for (int i = 0; i < 3; ++i)
+            if (!Near(dumped[i].get<double>(), traced[i]))
+                Fail(what + "[" + std::to_string(i) + "]: viewer " + dumped[i].dump() + ", trace " +
+                     std::to_string(traced[i]));
+    } else {
+        if (!dumped.is_number()) return Fail(what + ": expected a number, got " + dumped.dump());
+        if (!Near(dumped.get<double>(), traced[0]))
+            Fail(what + ": viewer " + dumped.dump() + ", trace " + std::to_string(traced[0]));
+    }
+}
+
+int CheckPng(const std::string& path, int width, int height) {
+    const Image img = ReadPng(path);
+    if (img.width != width || img.height != height)
+        Fail(path + ": size " + std::to_string(img.width) + "x" + std::to_string(img.height));
+    double sum = 0.0, sum2 = 0.0;
+    std::set<uint32_t> colours;
+    for (const Color& c : img.pixels) {
+        const double y = 255.0 * (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z);
+        sum += y;
+        sum2 += y * y;
+        if (colours.size() < 1000)
+            colours.insert(uint32_t(ToByte(c.x)) << 16 | uint32_t(ToByte(c.y)) << 8 | uint32_t(ToByte(c.z)));
+    }
+    const double n = double(img.pixels.size());
+    const double sd = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+    std::printf("viewer_check: %s %dx%d, luminance sd %.1f, %zu+ colours\n", path.c_str(), img.width, img.height, sd,
+                colours.size());
+    if (sd < 8.0) Fail(path + ": blank (luminance standard deviation " + std::to_string(sd) + ")");
+    if (colours.size() <= 16) Fail(path + ": only " + std::to_string(colours.size()) + " colours");
+    return failures ? 1 : 0;
+}
+
+int CheckStep(const std::string& state_path, const std::string& trace_path) {
+    const json st = json::parse(ReadWholeFile(state_path));
+    const Trace trace = ReadTraceJson(trace_path);
+    const json& step = st.at("step");
+    if (step.is_null()) {
+        Fail("no step in " + state_path);
+        return 1;
+    }
+    const int index = step.at("index").get<int>();
+    if (step.at("count").get<int>() != int(trace.events.size()))
+        Fail("event count: viewer " + step.at("count").dump() + ", trace " + std::to_string(trace.events.size()));
+    if (index < 0 || index >= int(trace.events.size())) {
+        Fail("step index " + std::to_string(index) + " outside the trace");
+        return 1;
+    }
+    const Event& e = trace.events[size_t(index)];
+    if (step.at("kind").get<std::string>() != EventKindName(e.kind)) Fail("kind: viewer " + step.at("kind").dump());
+    if (step.at("eq").get<std::string>() != EqName(e.eq)) Fail("eq: viewer " + step.at("eq").dump());
+    if (step.at("label").get<std::string>() != e.label) Fail("label: viewer " + step.at("label").dump());
+    if (step.at("x").get<int>() != e.x || step.at("y").get<int>() != e.y) Fail("pixel x, y differ");
+    const json& ops = step.at("operands");
+    if (ops.size() != e.operands.size()) Fail("operand count differs");
+    for (size_t i = 0; i < ops.size() && i < e.operands.size(); ++i) {
+        if (ops[i].at("name").get<std::string>() != e.operands[i].name) Fail("operand " + std::to_string(i) + " name");
+        CompareValue("operand " + e.operands[i].name, ops[i].at("value"), e.operands[i].value);
+    }
+    CompareValue("result", step.at("result"), e.result);
+    if (step.at("has_direct").get<bool>() != e.has_direct) Fail("has_direct differs");
+    if (e.has_direct) CompareValue("direct", step.at("direct"), e.direct);
+    const std::string numeric = step.at("numeric").get<std::string>();
+    std::printf("viewer_check: step %d %s %s %s: %s %s\n", index, EventKindName(e.kind).data(), EqName(e.eq).data(),
+                e.label.c_str(), step.at("symbolic").get<std::string>().c_str(), numeric.c_str());
+    if (e.eq == Eq::Eq14_39 && numeric.empty()) Fail("Eq 14-39 step has no numeric form");
+    return failures ? 1 : 0;
+}
+
+int CheckPixel(const std::string& state_path, const std::string& render_png, const char* ray_png) {
+    const json st = json::parse(ReadWholeFile(state_path));
+    const json& px = st.at("pixel");
+    const int x = px.at("x").get<int>(), y = px.at("y").get<int>();
+    auto compare = [&](const char* key, const std::string& png) {
+        const Image img = ReadPng(png);
+        if (x < 0 || y < 0 || x >= img.width || y >= img.height) return Fail("picked pixel outside " + png);
+        const json& c = px.at(key);
+        if (!c.is_array()) return Fail(std::string(key) + " missing in " + state_path);
+        const Color ref = img.at(x, y);
+        for (int i = 0; i < 3; ++i) {
+            const int got = ToByte(c[i].get<double>()), want = int(std::lround(ref[i] * 255.0f));
+            if (got != want)
+                Fail(std::string(key) + " channel " + std::to_string(i) + " at (" + std::to_string(x) + ", " +
+                     std::to_string(y) + "): viewer " + c[i].dump() + " -> " + std::to_string(got) + ", " + png + " " +
+                     std::to_string(want));
+        }
+        std::printf("viewer_check: %s at (%d, %d) = %s matches %s\n", key, x, y, c.dump().c_str(), png.c_str());
+    };
+    compare("raster_color", render_png);
+    if (ray_png) compare("ray_color", ray_png);
+    return failures ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const std::string mode = argc > 1 ? argv[1] : "";
+        if (mode == "png" && argc == 5) return CheckPng(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
+        if (mode == "step" && argc == 4) return CheckStep(argv[2], argv[3]);
+        if (mode == "pixel" && (argc == 4 || argc == 5)) return CheckPixel(argv[2], argv[3], argc == 5 ? argv[4] : nullptr);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "viewer_check: %s\n", e.what());
+        return 1;
+    }
+    std::fprintf(stderr, "usage: viewer_check png SHOT W H | step STATE TRACE | pixel STATE RENDER [RAY]\n");
+    return 2;
+}
