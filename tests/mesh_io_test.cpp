@@ -395,6 +395,16 @@ TEST(MeshIo, InMemoryErrorsCarryLineNumbers) {
                   MeshFormat::Stl), "t:8: file ends inside a solid (truncated: no 'endsolid')");
 }
 
+TEST(MeshIo, ObjDisagreeingNormalsFallBackToEq14_37) {
+    // Vertex 1 is given normal 1 in one face and normal 2 in the next (then normal 1 again, the
+    // case that once read out of bounds): per-vertex normals cannot hold that, so all normals
+    // are computed by Eq 14-37 instead. The square z = 0 split in two: every normal is +z.
+    Mesh m = ParseMesh("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 1 0 0\n"
+                       "f 1//1 2//1 3//1\nf 1//2 3//1 4//1\nf 1//1 3//1 4//1\n", MeshFormat::Obj, "t.obj");
+    for (const Vec3& n : m.normals) EXPECT_EQ(n, Vec3(0, 0, 1));
+    EXPECT_FALSE(AnalyzeMesh(m).has_file_normals);
+}
+
 TEST(MeshIo, StlCollapsedCornersKeepTheirFacet) {
     // A facet with two identical corners is a zero-area polygon: kept, with its own vertex copy
     // so no polygon repeats a vertex.

@@ -310,7 +310,8 @@ Mesh ParseObj(const std::string& bytes, const Where& where) {
                 int64_t& slot = vertex_vn[corners[k]];
                 if (corner_vn[k] < 0) every_corner_has_vn = false;
                 else if (slot == -1) slot = corner_vn[k];
-                else if (slot != corner_vn[k] && vn[slot] != vn[corner_vn[k]]) slot = -2;
+                else if (slot >= 0 && slot != corner_vn[k] && vn[size_t(slot)] != vn[size_t(corner_vn[k])])
+                    slot = -2;  // this vertex's corners disagree: the file's normals cannot be kept
             }
         } else if (KnownObjStatement(key)) {
             continue;  // groups, materials, smoothing, lines, free-form data: not geometry we use
