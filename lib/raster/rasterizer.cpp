@@ -1069,7 +1069,7 @@ struct Scanner {
                 e.eq = Eq::Illumination;
                 e.polygon = p.id;
                 e.edge = int32_t(i);
-                e.label = "I" + std::to_string(i + 1);
+                e.label = "Iv" + std::to_string(i);  // the face's corner i (before clipping)
                 e.operands = {{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}};
                 for (size_t l = 0; l < terms.lights.size(); ++l) {
                     const std::string s = std::to_string(l);

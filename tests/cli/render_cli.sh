@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# `shadelab render` and `shadelab trace` as real processes: every scanline shading to PNG and
+# PFM, the stats JSON, trace files, and strict option values (exit 1 with one line, or 2).
+# Usage: render_cli.sh PATH/TO/shadelab TESTS_DIR
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() {  # check NAME EXPECTED_CODE COMMAND...
+    local name=$1 want=$2
+    shift 2
+    "$@" >"$tmp/out" 2>"$tmp/err"
+    local got=$?
+    if [ "$got" != "$want" ]; then
+        echo "FAIL $name: exit $got, expected $want"; sed 's/^/  stderr: /' "$tmp/err" | head -5
+        fail=1
+    fi
+}
+one_line_naming() {  # stderr is exactly one line containing TEXT
+    local lines
+    lines=$(wc -l <"$tmp/err")
+    if [ "$lines" != 1 ] || ! grep -qF -- "$2" "$tmp/err"; then
+        echo "FAIL $1: expected one stderr line naming '$2', got:"; sed 's/^/  /' "$tmp/err"; fail=1
+    fi
+}
+
+for s in flat gouraud phong fast-phong; do
+    check "render $s png" 0 "$bin" render bench-sphere --slices 16 --shading "$s" --size 96x64 --out "$tmp/$s.png" --stats "$tmp/$s.json"
+    [ -s "$tmp/$s.png" ] || { echo "FAIL render $s: no PNG"; fail=1; }
+    for key in shading width height triangles polygons pixels_shaded ms threads degenerate_skipped polygons_culled; do
+        grep -q "\"$key\"" "$tmp/$s.json" || { echo "FAIL render $s: stats lack $key"; fail=1; }
+    done
+    grep -q "\"shading\": \"$s\"" "$tmp/$s.json" || { echo "FAIL render $s: stats name another shading"; fail=1; }
+    grep -q '"width": 96' "$tmp/$s.json" || { echo "FAIL render $s: width"; fail=1; }
+    check "render $s pfm" 0 "$bin" render bench-sphere --slices 16 --shading "$s" --size 96x64 --threads 2 --out "$tmp/$s.pfm"
+    head -c 2 "$tmp/$s.pfm" | grep -q PF || { echo "FAIL render $s: not a PFM"; fail=1; }
+done
+check "render incremental perspective" 0 "$bin" render bench-sphere --shading gouraud --size 64x64 --span incremental --interpolation perspective --out "$tmp/ip.png"
+check "render fast-phong vertex" 0 "$bin" render bench-sphere --shading fast-phong --fast-phong vertex --size 64x64 --out "$tmp/fv.png"
+check "render coverage" 0 "$bin" render bench-sphere --shading flat --coverage --size 64x64 --out "$tmp/cov.pfm"
+
+# Strict values: exit 1 with one line naming the option.
+check "bad interpolation" 1 "$bin" render bench-sphere --shading gouraud --interpolation linear --out "$tmp/x.png"
+one_line_naming "bad interpolation" "--interpolation"
+check "bad span" 1 "$bin" render bench-sphere --shading gouraud --span fast --out "$tmp/x.png"
+one_line_naming "bad span" "--span"
+check "bad fast-phong" 1 "$bin" render bench-sphere --shading fast-phong --fast-phong cubic --out "$tmp/x.png"
+one_line_naming "bad fast-phong" "--fast-phong"
+check "bad shading" 1 "$bin" render bench-sphere --shading toon --out "$tmp/x.png"
+one_line_naming "bad shading" "--shading"
+check "bad size" 1 "$bin" render bench-sphere --shading flat --size 10by10 --out "$tmp/x.png"
+one_line_naming "bad size" "--size"
+check "bad extension" 1 "$bin" render bench-sphere --shading flat --size 16x16 --out "$tmp/x.jpg"
+one_line_naming "bad extension" "x.jpg"
+check "no out" 2 "$bin" render bench-sphere --shading flat
+
+# Traces.
+check "trace scanline" 0 "$bin" trace bench-sphere --slices 16 --shading gouraud --size 128x128 --scanline 64 --out "$tmp/t.json"
+grep -q '"format": "shadelab-trace"' "$tmp/t.json" || { echo "FAIL trace: not a trace file"; fail=1; }
+grep -q '"label": "I4"' "$tmp/t.json" || { echo "FAIL trace: no I4 edge step"; fail=1; }
+grep -q '"eq": "14-39"' "$tmp/t.json" || { echo "FAIL trace: no Eq 14-39 event"; fail=1; }
+check "trace pixel" 0 "$bin" trace bench-sphere --slices 16 --shading phong --size 128x128 --pixel 70,50 --out "$tmp/p.json"
+grep -q '"label": "Np"' "$tmp/p.json" || { echo "FAIL trace pixel: no Phong pixel"; fail=1; }
+check "trace rect fast-phong" 0 "$bin" trace bench-sphere --slices 16 --shading fast-phong --size 128x128 --rect 60,40,70,45 --out "$tmp/f.json"
+grep -q '"kind": "guard-decision"' "$tmp/f.json" || { echo "FAIL trace fast-phong: no guard decision"; fail=1; }
+check "trace two selections" 2 "$bin" trace bench-sphere --shading gouraud --scanline 3 --pixel 1,1 --out "$tmp/y.json"
+check "trace no selection" 1 "$bin" trace bench-sphere --shading gouraud --out "$tmp/y.json"
+check "trace scanline outside" 1 "$bin" trace bench-sphere --shading gouraud --size 64x64 --scanline 64 --out "$tmp/y.json"
+one_line_naming "trace scanline outside" "--scanline"
+check "trace bad pixel" 1 "$bin" trace bench-sphere --shading gouraud --pixel 3 --out "$tmp/y.json"
+one_line_naming "trace bad pixel" "--pixel"
+check "trace bad rect" 1 "$bin" trace bench-sphere --shading gouraud --rect 5,5,1,1 --out "$tmp/y.json"
+one_line_naming "trace bad rect" "--rect"
+
+[ "$fail" = 0 ] && echo "render_cli: all passed"
+exit "$fail"
