@@ -48,6 +48,8 @@ std::string ReadWholeFile(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw InputError(path, "no such file");
     if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a file");
+    // A FIFO blocks forever and a device such as /dev/urandom never ends (issue 8 corpus).
+    if (!fs::is_regular_file(path, ec)) throw InputError(path, "is not a regular file (a pipe or a device?)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "cannot open for reading (permission denied?)");
     std::ostringstream ss;

@@ -423,7 +423,7 @@ Material ReadMaterial(const Reader& r) {
 
 // How much geometry a scene file may ask for, counted before it is generated, so a file cannot
 // exhaust memory (found by fuzz_scene_json: 64 tori of 1024 x 512 went past 2 GB).
-constexpr double kMaxGeneratedFaces = 2097152;  // generators, spheres, planes (2048 x 1024), whole scene
+constexpr double kMaxGeneratedFaces = 1048576;  // generators, spheres, planes (1024 x 1024), whole scene
 constexpr double kMaxSceneFaces = 20e6;     // everything, mesh files included
 
 struct FaceBudget {
@@ -531,7 +531,11 @@ Object ReadObject(const Reader& r, const std::string& base_dir, const std::strin
         fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(base_dir) / rel;
         std::error_code ec;
         if (!fs::exists(p, ec)) r.FailKey("mesh", "mesh file " + p.string() + " does not exist");
-        o.mesh = LoadMesh(p.string());
+        try {
+            o.mesh = LoadMesh(p.string());
+        } catch (const InputError& e) {
+            r.FailKey("mesh", e.what());  // "scene.json: objects[0].mesh: bunny.obj:12: ..." names both files
+        }
     } else if (r.Has("generator")) {
         try {
             o.mesh = ReadGenerator(r.Child("generator"), budget);
