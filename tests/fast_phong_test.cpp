@@ -349,3 +349,34 @@ TEST(FastPhongGuard, DegenerateTrianglesFallBack) {
 
 }  // namespace
 }  // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+TEST(FastPhongGuard, SeesTheTerminatorKink) {
+    // Light tilted 80 deg from the cone's axis, half-angle 25 deg: N.L runs from cos 55 = 0.57 to
+    // cos 105 = -0.26 across the triangle, so max(N.L, 0) has a kink inside it. The estimate
+    // (which checks where N.L crosses 0 on the edges) must see most of the true maximum.
+    FastPhongVertex v[3];
+    Scene s;
+    Material m;
+    MakeSpreadTriangle(25.0, v, s, m, 80.0, 90.0);
+    const FastPhongTriangle t = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, 1.0f / 255, 0);
+    double truth = 0.0;
+    const int G = 60;
+    for (int i = 0; i <= G; ++i) {
+        for (int j = 0; i + j <= G; ++j) {
+            const float l1 = float(i) / G, l2 = float(j) / G, l0 = 1.0f - l1 - l2;
+            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+            truth = std::max(truth, MaxDiff(t.Evaluate(p.x, p.y), ExactPhongAt(v, s, m, p.x, p.y)));
+        }
+    }
+    EXPECT_GT(truth, 1.0 / 255) << "the kink should matter at this size";
+    EXPECT_GT(t.info.est_error, 0.8 * truth) << "true " << truth;
+    EXPECT_LE(t.info.est_error, truth * 1.05);  // the kink itself lies between grid points
+    EXPECT_GT(t.info.checks, 7);  // the crossing checks were made
+    EXPECT_EQ(t.decision, FastPhongDecision::Subdivide);
+}
+
+}  // namespace
+}  // namespace shadelab
