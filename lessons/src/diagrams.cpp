@@ -542,70 +542,92 @@ FigureResult NormalInterpolation(const FigureSpec& spec, const FigureOptions& o)
     if (!n4) throw InputError(spec.scene, "scanline " + std::to_string(y) + " crosses no Phong-shaded polygon");
     int poly = n4->polygon;
     const Event* n5 = FindEvent(t, EventKind::EdgeStep, "N5", y, poly);
+    const Event* p4 = FindEvent(t, EventKind::EdgeStep, "P4", y, poly);
+    const Event* p5 = FindEvent(t, EventKind::EdgeStep, "P5", y, poly);
     const Event* x4e = FindEvent(t, EventKind::EdgeStep, "x4", y, poly);
-    const Event* x5e = FindEvent(t, EventKind::EdgeStep, "x5", y, poly);
-    if (!n5 || !x4e || !x5e) throw std::runtime_error("the trace lacks the edge steps of scanline " + std::to_string(y));
-    Vec2 top, bottom, rtop, rbottom;
-    EdgeEnds(*x4e, top, bottom);
-    EdgeEnds(*x5e, rtop, rbottom);
+    if (!n5 || !p4 || !p5 || !x4e) throw std::runtime_error("the trace lacks the edge steps of scanline " + std::to_string(y));
+    // World positions: the polygon's corners from its edge set-ups, the edge 1-2 from P4's operands.
+    std::vector<Vec3> corners;
+    for (const Event& e : t.events)
+        if (e.kind == EventKind::EdgeSetup && e.polygon == poly && e.Find("P1")) {
+            for (const char* k : {"P1", "P2"}) {
+                Vec3 p = Op(e, k).vec3();
+                bool seen = false;
+                for (const Vec3& c : corners) seen = seen || glm::length(c - p) < 1e-6f;
+                if (!seen) corners.push_back(p);
+            }
+        }
+    Vec3 P1 = Op(*p4, "P1").vec3(), P2 = Op(*p4, "P2").vec3();
     Value N1 = Op(*n4, "N1"), N2 = Op(*n4, "N2");
-    double yv = OpS(*n4, "y4"), x4 = x4e->result[0], x5 = x5e->result[0];
-    Mat4 view = tr.setup.scene.camera.ViewMatrix();
-    auto dir2 = [&](const Value& n) {  // the normal's direction on screen (view space x, -y)
-        Vec3 v = glm::mat3(view) * n.vec3();
-        return Vec2(v.x, -v.y);
-    };
-    std::vector<Vec2> pts = {top, bottom, rtop, rbottom};
+    Vec3 P4 = p4->result.vec3(), P5 = p5->result.vec3();
+    double yv = OpS(*n4, "y4");
+    const Camera& cam = tr.setup.scene.camera;
+    // Seen obliquely (orthographic): the polygon's normal tilted 60 degrees down, so normals show.
+    Vec3 Nf = glm::normalize(glm::cross(P2 - P1, P5 - P1));
+    if (glm::dot(Nf, cam.eye - P1) < 0) Nf = -Nf;
+    Vec3 up = glm::normalize(cam.up - glm::dot(cam.up, Nf) * Nf);
+    const float tilt = glm::radians(60.0f);
+    Vec3 view = glm::normalize(std::cos(tilt) * Nf - std::sin(tilt) * up);
+    Vec3 right = glm::normalize(glm::cross(up, view));
+    Vec3 upv = glm::normalize(glm::cross(view, right));
+    auto S = [&](Vec3 p) { return Vec2(glm::dot(p, right), -glm::dot(p, upv)); };
+    float edge_len = glm::length(P2 - P1);
+    float L = 0.3f * edge_len;
+    std::vector<Vec2> pts;
+    for (const Vec3& c : corners) pts.push_back(S(c));
+    for (auto [p, n] : {std::pair{P1, N1}, std::pair{P2, N2}, std::pair{P4, n4->result}, std::pair{P5, n5->result}})
+        pts.push_back(S(p + L * n.vec3()));
     out.drawing = Drawing(W, H, Color(1.0f));
     Drawing& d = out.drawing;
-    float geo_h = 0.58f * float(H);
-    Fit fit(pts, Vec2(0.0f), Vec2(float(W), geo_h), 44.0f);
-    float len = 0.16f * std::min(float(W), geo_h);
-    if (const TracePolygon* tp = PolygonOf(t, poly)) {
+    float geo_h = 0.6f * float(H);
+    Fit fit(pts, Vec2(0.0f), Vec2(float(W), geo_h), 30.0f);
+    auto F = [&](Vec3 p) { return fit(S(p)); };
+    if (!corners.empty()) {
         std::vector<Vec2> q;
-        for (const Vec3& v : tp->screen) q.push_back(fit(Vec2(v.x, v.y)));
-        Style s = Fill(Color(0.93f, 0.95f, 0.98f));
-        s.stroke = Color(0.7f);
+        for (const Vec3& c : corners) q.push_back(F(c));
+        Style s = Fill(Color(0.92f, 0.94f, 0.98f));
+        s.stroke = Color(0.65f);
         s.stroke_width = 1.0f;
         d.Polygon(q, s);
     }
-    d.Line(fit(top), fit(bottom), Stroke(kBlue, 2.0f));
-    Vec2 s4 = fit(Vec2(float(x4), float(yv))), s5 = fit(Vec2(float(x5), float(yv)));
-    d.Line(Vec2(8.0f, s4.y), Vec2(float(W) - 8.0f, s4.y), Stroke(kOrange, 1.2f, true));
-    auto normal_arrow = [&](Vec2 at, const Value& n, Color c, float w) { d.Arrow(at, at + dir2(n) * len, Stroke(c, w), 9.0f); };
-    // Normals along the span, from the pixel events (every few pixels).
+    d.Line(F(P1), F(P2), Stroke(kBlue, 2.2f));
+    Vec3 dir = glm::normalize(P5 - P4);
+    float ext = 0.15f * glm::length(P5 - P4);
+    d.Line(F(P4 - dir * ext), F(P5 + dir * ext), Stroke(kOrange, 1.2f, true));
+    auto arrow = [&](Vec3 at, const Value& n, Color c, float w) { d.Arrow(F(at), F(at + L * n.vec3()), Stroke(c, w), 9.0f); };
+    // Normals along the span, from the pixel events (every few pixels): unnormalized, as interpolated.
     std::vector<const Event*> px;
     for (const Event& e : t.events)
-        if (e.kind == EventKind::Pixel && e.y == y && e.polygon == poly && e.label == "Np") px.push_back(&e);
-    size_t stride = std::max<size_t>(1, px.size() / 8);
-    for (size_t i = stride / 2; i < px.size(); i += stride) {
-        Vec2 at = fit(Vec2(float(OpS(*px[i], "xp")), float(yv)));
-        normal_arrow(at, px[i]->result, kGreen, 1.0f);
-    }
-    normal_arrow(fit(top), N1, kBlue, 2.0f);
-    normal_arrow(fit(bottom), N2, kBlue, 2.0f);
-    normal_arrow(s4, n4->result, kRed, 2.2f);
-    normal_arrow(s5, n5->result, kRed, 1.6f);
-    Dot(d, fit(top), kBlue, 4.0f);
-    Dot(d, fit(bottom), kBlue, 4.0f);
-    Dot(d, s4, kRed, 4.0f);
-    Dot(d, s5, kRed, 3.0f);
-    Tag(d, fit(top), Vec2(-8.0f, 4.0f), "1  N1", kBlue, 11.0f);
-    Tag(d, fit(bottom), Vec2(-8.0f, 4.0f), "2  N2", kBlue, 11.0f);
-    Tag(d, s4, Vec2(-8.0f, 16.0f), "N (scan line y)", kRed, 11.0f);
-    Tag(d, s5, Vec2(8.0f, 16.0f), "N5", kRed, 10.0f, false);
+        if (e.kind == EventKind::Pixel && e.y == y && e.polygon == poly && e.label == "Np" && e.Find("P")) px.push_back(&e);
+    size_t stride = std::max<size_t>(1, px.size() / 7);
+    for (size_t i = stride / 2; i < px.size(); i += stride) arrow(Op(*px[i], "P").vec3(), px[i]->result, kGreen, 1.0f);
+    arrow(P1, N1, kBlue, 2.0f);
+    arrow(P2, N2, kBlue, 2.0f);
+    arrow(P4, n4->result, kRed, 2.4f);
+    arrow(P5, n5->result, kRed, 1.6f);
+    Dot(d, F(P1), kBlue, 4.0f);
+    Dot(d, F(P2), kBlue, 4.0f);
+    Dot(d, F(P4), kRed, 4.0f);
+    Dot(d, F(P5), kRed, 3.0f);
+    Tag(d, F(P1), Vec2(-10.0f, 14.0f), "1", kBlue, 12.0f);
+    Tag(d, F(P2), Vec2(-10.0f, 14.0f), "2", kBlue, 12.0f);
+    Tag(d, F(P1 + L * N1.vec3()), Vec2(6.0f, -2.0f), "N1", kBlue, 12.0f);
+    Tag(d, F(P2 + L * N2.vec3()), Vec2(6.0f, -2.0f), "N2", kBlue, 12.0f);
+    Tag(d, F(P4 + L * n4->result.vec3()), Vec2(-6.0f, -4.0f), "N", kRed, 13.0f);
+    Tag(d, F(P4), Vec2(-10.0f, 16.0f), "scan line y", kOrange, 10.0f, false);
+    Tag(d, F(P5 + L * n5->result.vec3()), Vec2(6.0f, -2.0f), "N5", kRed, 10.0f, false);
 
-    Lines L;
-    L.Add("Phong shading, polygon " + std::to_string(poly) + ", scan line y = " + Num(yv) +
-          "; arrows: normals on screen (view x, y); green: interpolated along the span", kGrey);
-    L.Add("[Eq 14-42]  N = (y - y2)/(y1 - y2) N1 + (y1 - y)/(y1 - y2) N2", kRed, true, 0.3f);
-    L.Add("N1 = " + VStr(N1) + " at y1 = " + Num(top.y) + ",   N2 = " + VStr(N2) + " at y2 = " + Num(bottom.y), kBlue);
-    L.Add("N = " + VStr(n4->result) + "   (direct " + VStr(n4->direct) + ")", kRed);
-    L.Add("it is normalized before the illumination model: N/|N| = " + Vec(glm::normalize(n4->result.vec3()), 4) +
-          "  (|N| = " + Num(glm::length(n4->result.vec3())) + ")", kGrey);
-    L.Add("then across the span: N5 = " + VStr(n5->result) + ", one illumination-model evaluation per pixel", kGreen,
-          false, 0.3f);
-    L.Draw(d, Vec2(10.0f, geo_h), float(W) - 20.0f, 12.0f);
+    Lines Lt;
+    Lt.Add("Phong shading, polygon " + std::to_string(poly) + ", scan line y = " + Num(yv) +
+           " (screen y = " + Num(OpS(*x4e, "y1")) + " at 1, " + Num(OpS(*x4e, "y2")) + " at 2); seen obliquely", kGrey);
+    Lt.Add("[Eq 14-42]  N = (y - y2)/(y1 - y2) N1 + (y1 - y)/(y1 - y2) N2", kRed, true, 0.3f);
+    Lt.Add("N1 = " + VStr(N1) + "    N2 = " + VStr(N2), kBlue);
+    Lt.Add("N = " + VStr(n4->result) + "   (incremental; the direct formula gives " + VStr(n4->direct) + ")", kRed);
+    Lt.Add("normalized before the illumination model: N/|N| = " + Vec(glm::normalize(n4->result.vec3()), 4) +
+           ",  |N| = " + Num(glm::length(n4->result.vec3())), kGrey);
+    Lt.Add("green: the normal interpolated along the span from N to N5 = " + VStr(n5->result) +
+           "; the model is applied at every pixel", kGreen, false, 0.3f);
+    Lt.Draw(d, Vec2(10.0f, geo_h), float(W) - 20.0f, 12.0f);
     PushValue(out, "N1", N1);
     PushValue(out, "N2", N2);
     PushValue(out, "N", n4->result);
@@ -641,14 +663,26 @@ FigureResult ForwardDifferences(const FigureSpec& spec, const FigureOptions& o) 
     const Event* setup = nullptr;
     for (size_t i = 0; i < first; ++i)
         if (t.events[i].kind == EventKind::FastPhongSetup) setup = &t.events[i];
-    std::vector<const Event*> steps;
-    for (size_t i = first; i < t.events.size() && int(steps.size()) < spec.steps; ++i) {
+    // Every run of consecutive forward-difference steps; the table shows the one whose value
+    // changes fastest (a span on the lit side), from its first pixel.
+    std::vector<std::vector<const Event*>> runs;
+    for (size_t i = first; i < t.events.size(); ++i) {
         const Event& e = t.events[i];
-        if (e.kind == EventKind::FastPhongStep && e.y == y) {
-            if (!steps.empty() && e.x != steps.back()->x + 1) break;
-            steps.push_back(&e);
-        }
+        if (e.kind != EventKind::FastPhongStep || e.y != y) continue;
+        if (runs.empty() || e.x != runs.back().back()->x + 1 || OpS(e, "i") == 0.0) runs.emplace_back();
+        runs.back().push_back(&e);
     }
+    size_t best = 0;
+    double best_slope = -1.0;
+    for (size_t r = 0; r < runs.size(); ++r) {
+        double slope = std::fabs(OpS(*runs[r].front(), "delta"));
+        if (runs[r].size() >= 3 && slope > best_slope + 1e-12) best_slope = slope, best = r;
+    }
+    std::vector<const Event*> steps(runs[best].begin(),
+                                    runs[best].begin() + std::min<size_t>(runs[best].size(), size_t(spec.steps)));
+    setup = nullptr;
+    for (size_t i = 0; i < t.events.size() && &t.events[i] != steps.front(); ++i)
+        if (t.events[i].kind == EventKind::FastPhongSetup) setup = &t.events[i];
     out.drawing = Drawing(W, H, Color(1.0f));
     Drawing& d = out.drawing;
     Lines head;
@@ -662,7 +696,7 @@ FigureResult ForwardDifferences(const FigureSpec& spec, const FigureOptions& o) 
     }
     float ty = head.Draw(d, Vec2(10.0f, 4.0f), float(W) - 20.0f, 12.0f);
     // The table.
-    const char* cols[] = {"x", "f (forward diff.)", "delta", "2 T5", "Eq 14-48 direct", "exact Phong", "error"};
+    const char* cols[] = {"x", "f (fwd diff)", "delta", "2 T5", "direct 14-48", "exact Phong", "f - exact"};
     const int ncol = 7;
     float x0 = 10.0f, x1 = float(W) - 10.0f, cw = (x1 - x0) / ncol;
     float row_h = std::min(22.0f, (float(H) - ty - 10.0f) / float(steps.size() + 1));
@@ -770,90 +804,112 @@ FigureResult RayPaths(const FigureSpec& spec, const FigureOptions& o) {
     RayData rd = TraceRays(spec, o, W, H);
     const Scene& s = rd.traced.setup.scene;
     const RayTree& tree = *rd.tree;
-    // The view from above: x along the camera's horizontal right, y along its horizontal forward.
+    // Two orthographic views: from above (camera right, camera forward) and from the side
+    // (camera forward, world up).
     Vec3 fwd = s.camera.target - s.camera.eye;
     fwd.y = 0.0f;
     fwd = glm::length(fwd) > 1e-6f ? glm::normalize(fwd) : Vec3(0, 0, -1);
     Vec3 right = glm::normalize(glm::cross(fwd, Vec3(0, 1, 0)));
-    auto top = [&](Vec3 p) { return Vec2(glm::dot(p - s.camera.eye, right), -glm::dot(p - s.camera.eye, fwd)); };
-    std::vector<Vec2> pts = {top(s.camera.eye)};
-    for (const Object& ob : s.objects)
-        if (ob.exact_sphere) {
-            Vec2 c = top(ob.exact_sphere->center);
-            float r = ob.exact_sphere->radius;
-            pts.push_back(c + Vec2(r));
-            pts.push_back(c - Vec2(r));
-        }
-    for (const Light& l : s.lights) pts.push_back(top(LightPos(l)));
+    const Vec3 eye = s.camera.eye;
+    auto above = [&](Vec3 p) { return Vec2(glm::dot(p - eye, right), -glm::dot(p - eye, fwd)); };
+    auto side = [&](Vec3 p) { return Vec2(glm::dot(p - eye, fwd), -(p.y - eye.y)); };
     float reach = 0.0f;
-    for (Vec2 p : pts) reach = std::max(reach, glm::length(p - pts[0]));
+    for (const Object& ob : s.objects)
+        if (ob.exact_sphere) reach = std::max(reach, glm::length(ob.exact_sphere->center - eye) + ob.exact_sphere->radius);
+    for (const Light& l : s.lights) reach = std::max(reach, glm::length(LightPos(l) - eye));
     auto end_of = [&](const RayNode& n) -> Vec3 {
         if (n.hit) return n.point;
         if (n.kind == RayKind::Shadow && n.light >= 0 && n.light < int(s.lights.size())) return LightPos(s.lights[size_t(n.light)]);
-        return n.origin + n.direction * (0.35f * reach);
+        return n.origin + n.direction * (0.3f * reach);
     };
-    for (size_t i = 0; i < tree.nodes.size(); ++i)
-        if (rd.keep[i]) pts.push_back(top(end_of(tree.nodes[i])));
     out.drawing = Drawing(W, H, Color(1.0f));
     Drawing& d = out.drawing;
-    d.Rect(Vec2(0.0f), Vec2(float(W), float(H)), Fill(Color(0.95f, 0.96f, 0.98f)));
-    Fit fit(pts, Vec2(0.0f, 36.0f), Vec2(float(W), float(H) - 28.0f), 24.0f);
-    d.Text(Vec2(10.0f, 18.0f), "The rays behind pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) +
-                                   "), seen from above (floor and heights left out)", Label(11.0f, kInk, Anchor::Start, true));
-    // Surfaces
-    for (size_t i = 0; i < s.objects.size(); ++i) {
-        const Object& ob = s.objects[i];
-        if (!ob.exact_sphere) continue;
-        Vec2 c = fit(top(ob.exact_sphere->center));
-        float r = ob.exact_sphere->radius * fit.scale;
-        Color col = glm::clamp(ob.material.color, Color(0.0f), Color(1.0f));
-        Style st = Fill(col * 0.5f + Color(0.5f), 0.9f);
-        st.stroke = col * 0.6f;
-        st.stroke_width = 1.2f;
-        d.Circle(c, r, st);
-        std::string what = ob.material.transparency > 0 ? " (glass)" : ob.material.reflectivity > 0 ? " (mirror)" : "";
-        d.Text(c + Vec2(0.0f, r + 12.0f), ObjectName(s, int(i)) + what, Label(10.0f, kInk, Anchor::Middle));
-    }
-    // Rays, parents first
-    for (size_t i = 0; i < tree.nodes.size(); ++i) {
-        if (!rd.keep[i]) continue;
-        const RayNode& n = tree.nodes[i];
-        Vec2 a = fit(top(n.origin)), b = fit(top(end_of(n)));
-        bool shadow = n.kind == RayKind::Shadow;
-        bool traced_shadow = !(shadow && !n.hit && n.visibility <= 0.0f);  // "not traced: light behind"
-        if (!traced_shadow) continue;
-        d.Arrow(a, b, Stroke(RayColor(n.kind), n.kind == RayKind::Primary ? 1.8f : 1.3f, shadow), 7.0f);
-        if (shadow && n.hit) {  // blocked: a cross at the blocker
-            d.Line(b + Vec2(-4, -4), b + Vec2(4, 4), Stroke(kRed, 2.0f));
-            d.Line(b + Vec2(-4, 4), b + Vec2(4, -4), Stroke(kRed, 2.0f));
+    d.Text(Vec2(10.0f, 16.0f), "The rays behind pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) + ")",
+           Label(11.0f, kInk, Anchor::Start, true));
+    auto view = [&](const std::function<Vec2(Vec3)>& P, Vec2 lo, Vec2 hi, const std::string& title, bool is_side) {
+        d.Rect(lo, hi, Fill(Color(0.95f, 0.96f, 0.98f)));
+        d.Text(lo + Vec2(6.0f, 13.0f), title, Label(10.0f, kGrey));
+        std::vector<Vec2> pts = {P(eye)};
+        for (const Object& ob : s.objects)
+            if (ob.exact_sphere) {
+                Vec2 c = P(ob.exact_sphere->center);
+                pts.push_back(c + Vec2(ob.exact_sphere->radius));
+                pts.push_back(c - Vec2(ob.exact_sphere->radius));
+            }
+        for (const Light& l : s.lights) pts.push_back(P(LightPos(l)));
+        for (size_t i = 0; i < tree.nodes.size(); ++i)
+            if (rd.keep[i]) pts.push_back(P(end_of(tree.nodes[i])));
+        Fit fit(pts, lo + Vec2(0.0f, 16.0f), hi, 18.0f);
+        if (is_side)  // planes seen edge-on
+            for (const Object& ob : s.objects)
+                if (ob.exact_plane && std::fabs(ob.exact_plane->normal.y) > 0.99f) {
+                    float fy = fit(P(ob.exact_plane->point)).y;
+                    d.Line(Vec2(lo.x, fy), Vec2(hi.x, fy), Stroke(Color(0.55f), 2.0f));
+                    d.Text(Vec2(hi.x - 6.0f, fy + 12.0f), ob.name.empty() ? "floor" : ob.name, Label(9.0f, kGrey, Anchor::End));
+                }
+        // Surfaces, farthest first in this view's depth
+        for (size_t i = 0; i < s.objects.size(); ++i) {
+            const Object& ob = s.objects[i];
+            if (!ob.exact_sphere) continue;
+            Vec2 c = fit(P(ob.exact_sphere->center));
+            float r = ob.exact_sphere->radius * fit.scale;
+            Color col = glm::clamp(ob.material.color, Color(0.0f), Color(1.0f));
+            Style st = Fill(col * 0.45f + Color(0.55f), 0.75f);
+            st.stroke = col * 0.6f;
+            st.stroke_width = 1.2f;
+            d.Circle(c, r, st);
         }
-        if (!shadow && n.hit) d.Circle(b, 2.5f, Fill(RayColor(n.kind)));
-    }
-    // Eye and lights
-    Vec2 eye = fit(top(s.camera.eye));
-    d.Circle(eye, 5.0f, Fill(kInk));
-    d.Text(eye + Vec2(8.0f, 4.0f), "eye", Label(11.0f, kInk, Anchor::Start, true));
-    for (size_t i = 0; i < s.lights.size(); ++i) {
-        Vec2 p = fit(top(LightPos(s.lights[i])));
-        Style st = Fill(Color(1.0f, 0.85f, 0.2f));
-        st.stroke = kOrange;
-        st.stroke_width = 1.0f;
-        std::vector<Vec2> star;
-        for (int k = 0; k < 10; ++k) {
-            double ang = M_PI / 2 + k * M_PI / 5;
-            float rr = k % 2 ? 4.0f : 9.0f;
-            star.push_back(p + Vec2(float(rr * std::cos(ang)), float(-rr * std::sin(ang))));
+        for (size_t i = 0; i < tree.nodes.size(); ++i) {
+            if (!rd.keep[i]) continue;
+            const RayNode& n = tree.nodes[i];
+            bool shadow = n.kind == RayKind::Shadow;
+            if (shadow && !n.hit && n.visibility <= 0.0f) continue;  // not traced: light behind the surface
+            Vec2 a = fit(P(n.origin)), b = fit(P(end_of(n)));
+            d.Arrow(a, b, Stroke(RayColor(n.kind), n.kind == RayKind::Primary ? 1.8f : 1.3f, shadow), 7.0f);
+            if (shadow && n.hit) {
+                d.Line(b + Vec2(-4, -4), b + Vec2(4, 4), Stroke(kRed, 2.0f));
+                d.Line(b + Vec2(-4, 4), b + Vec2(4, -4), Stroke(kRed, 2.0f));
+            }
+            if (!shadow && n.hit) d.Circle(b, 2.5f, Fill(RayColor(n.kind)));
         }
-        d.Polygon(star, st);
-        d.Text(p + Vec2(11.0f, 4.0f), "light " + std::to_string(i) + " (height " + FormatNumber(LightPos(s.lights[i]).y, 1) + ")",
-               Label(10.0f, kOrange));
-    }
-    RayLegend(d, Vec2(10.0f, float(H) - 10.0f));
+        for (size_t i = 0; i < s.objects.size(); ++i) {
+            const Object& ob = s.objects[i];
+            if (!ob.exact_sphere) continue;
+            Vec2 c = fit(P(ob.exact_sphere->center));
+            float r = ob.exact_sphere->radius * fit.scale;
+            std::string what = ob.material.transparency > 0 ? "glass" : ob.material.reflectivity > 0 ? "mirror" : "";
+            std::string name = ob.name.empty() ? "object " + std::to_string(i) : ob.name;
+            d.Text(c + Vec2(0.0f, -r - 4.0f), name, Label(9.0f, kInk, Anchor::Middle));
+            (void)what;
+        }
+        Vec2 e = fit(P(eye));
+        d.Circle(e, 5.0f, Fill(kInk));
+        Tag(d, e, Vec2(8.0f, 4.0f), "eye", kInk, 11.0f);
+        for (size_t i = 0; i < s.lights.size(); ++i) {
+            Vec2 p = fit(P(LightPos(s.lights[i])));
+            Style st = Fill(Color(1.0f, 0.85f, 0.2f));
+            st.stroke = kOrange;
+            st.stroke_width = 1.0f;
+            std::vector<Vec2> star;
+            for (int k = 0; k < 10; ++k) {
+                double ang = M_PI / 2 + k * M_PI / 5;
+                float rr = k % 2 ? 4.0f : 9.0f;
+                star.push_back(p + Vec2(float(rr * std::cos(ang)), float(-rr * std::sin(ang))));
+            }
+            d.Polygon(star, st);
+            Tag(d, p, Vec2(10.0f, 4.0f), "light " + std::to_string(i), kOrange, 10.0f, false);
+        }
+    };
+    float top = 24.0f, bottom = float(H) - 34.0f, mid = 0.5f * float(W);
+    view(above, Vec2(6.0f, top), Vec2(mid - 3.0f, bottom), "from above", false);
+    view(side, Vec2(mid + 3.0f, top), Vec2(float(W) - 6.0f, bottom), "from the side (eye at left)", true);
+    RayLegend(d, Vec2(10.0f, float(H) - 18.0f));
     int drawn = 0;
     for (bool k : rd.keep) drawn += k;
-    d.Text(Vec2(float(W) - 10.0f, float(H) - 10.0f),
-           std::to_string(drawn) + " of " + std::to_string(tree.nodes.size()) + " rays drawn (weight >= 0.05); x: shadow ray blocked",
-           Label(9.0f, kGrey, Anchor::End));
+    d.Text(Vec2(10.0f, float(H) - 5.0f),
+           std::to_string(drawn) + " of " + std::to_string(tree.nodes.size()) +
+               " rays drawn (weight >= 0.05); x = shadow ray blocked; pixel = " + IStr(Value(tree.pixel)),
+           Label(9.0f, kGrey));
     PushValue(out, "pixel", Value(tree.pixel));
     out.values.push_back({"rays", double(tree.nodes.size())});
     out.values.push_back({"rays_drawn", double(drawn)});
@@ -911,7 +967,10 @@ FigureResult RayTreeDiagram(const FigureSpec& spec, const FigureOptions& o) {
         std::string l2 = n.kind == RayKind::Shadow ? (n.hit ? "blocked by " + ObjectName(s, n.object) : n.visibility > 0 ? "reached the light" : "light behind")
                          : n.hit ? "hit " + ObjectName(s, n.object) + " t=" + FormatNumber(n.t, 2)
                                  : "miss: background";
-        std::string l3 = "adds " + IStr(Value(n.contribution));
+        const Color& cc = n.contribution;
+        std::string l3 = "adds " + (IsGrey(Value(cc)) ? Num(cc.x)
+                                                      : "(" + FormatNumber(cc.x, 2) + ", " + FormatNumber(cc.y, 2) + ", " +
+                                                            FormatNumber(cc.z, 2) + ")");
         float y0 = c.y - 0.5f * bh + fs * 1.2f;
         d.Text(Vec2(c.x, y0), l1, Label(fs, RayColor(n.kind), Anchor::Middle, true));
         d.Text(Vec2(c.x, y0 + fs * 1.25f), l2, Label(fs * 0.92f, kInk, Anchor::Middle));
@@ -974,9 +1033,10 @@ FigureResult RasterVsRay(const FigureSpec& spec, const FigureOptions& o) {
     }
     Color va = a.image->at(px, py), vb = b.image->at(px, py);
     Color diff = va - vb;
-    d.Text(Vec2(0.5f * float(DW), float(DH) - 12.0f),
-           "difference raster - ray = " + IStr(Value(diff)) + "   (the ray tracer adds shadows, reflection, refraction)",
-           Label(10.0f, kRed, Anchor::Middle));
+    Lines L;
+    L.Add("difference raster - ray = " + IStr(Value(diff)), kRed, true);
+    L.Add("the same illumination model; the ray tracer adds shadows, reflection and refraction", kGrey);
+    L.Draw(d, Vec2(10.0f, float(DH) - 44.0f), float(DW) - 20.0f, 11.0f);
     PushValue(out, "difference", Value(diff));
     return out;
 }

@@ -159,6 +159,7 @@ PanelSetup SetupPanel(const FigureSpec& spec, const Params& params, int width, i
             cam.fovy_degrees = float(glm::degrees(2.0 * half));
         }
         cam.near_plane = std::min(cam.near_plane, 0.05f * d);
+        cam.far_plane = std::max(cam.far_plane, 2.0f * d + 10.0f);
     }
     out.options.width = width;
     out.options.height = height;
@@ -262,6 +263,49 @@ void DrawPixelOverlay(Drawing& d, Vec2 origin, std::array<int, 2> px, Color colo
     d.Text(c + Vec2(7.0f, -6.0f), "(" + std::to_string(px[0]) + ", " + std::to_string(px[1]) + ")", t);
 }
 
+// Fast Phong's guard, polygon by polygon: from a trace of every scanline each
+// polygon's guard decision drawn over the render (the trace records every polygon the
+// scanlines touch; a pixel rectangle would drop the polygons outside it).
+void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
+    Params params = spec.set;
+    params["shading"] = ParamValue{false, 0.0, "fast-phong"};
+    PanelSetup ps = SetupPanel(spec, params, w, h);
+    Selection sel;
+    sel.scanline_min = 0;
+    sel.scanline_max = h - 1;
+    Trace t = RenderTrace(ps.scene, ps.options, sel);
+    int counts[3] = {0, 0, 0};  // accepted as is, accepted after subdivision, fell back
+    size_t poly = 0;
+    for (size_t i = 0; i < t.events.size(); ++i) {
+        const Event& e = t.events[i];
+        if (e.kind == EventKind::PolygonBegin) ++poly;
+        if (e.kind != EventKind::GuardDecision || poly == 0 || poly > t.polygons.size()) continue;
+        const TracePolygon& tp = t.polygons[poly - 1];
+        const Operand* depth = e.Find("depth");
+        int cls = e.label == "fallback" ? 2 : (depth && depth->value[0] > 0) ? 1 : 0;
+        if (e.label == "subdivide") continue;
+        ++counts[cls];
+        const Color colors[3] = {Color(0.1f, 0.75f, 0.25f), Color(0.2f, 0.45f, 1.0f), Color(1.0f, 0.2f, 0.15f)};
+        std::vector<Vec2> q;
+        for (const Vec3& v : tp.screen) q.push_back(Vec2(v.x, v.y));
+        Style st = Fill(colors[cls], 0.22f);
+        out.drawing.Polygon(q, st);
+        out.drawing.Polygon(q, Stroke(colors[cls], 0.7f));
+    }
+    TextStyle ts;
+    ts.size = 10.0f;
+    ts.color = Color(1.0f);
+    const char* names[3] = {"accepted", "accepted after subdividing", "fell back to exact Phong"};
+    const Color colors[3] = {Color(0.3f, 0.9f, 0.4f), Color(0.5f, 0.7f, 1.0f), Color(1.0f, 0.45f, 0.4f)};
+    for (int k = 0; k < 3; ++k) {
+        ts.color = colors[k];
+        out.drawing.Text(Vec2(6.0f, float(h) - 8.0f - 13.0f * float(2 - k)), std::to_string(counts[k]) + " " + names[k], ts);
+    }
+    out.values.push_back({"guard_accepted", counts[0]});
+    out.values.push_back({"guard_accepted_subdivided", counts[1]});
+    out.values.push_back({"guard_fallback", counts[2]});
+}
+
 FigureResult BuildRender(const FigureSpec& spec, const FigureOptions& o) {
     FigureResult out;
     int w = Scaled(spec.width, o), h = Scaled(spec.height, o);
@@ -311,6 +355,7 @@ FigureResult BuildRender(const FigureSpec& spec, const FigureOptions& o) {
             DrawPixelOverlay(out.drawing, Vec2(0.0f),
                              {ScaledCoord((*spec.pixel)[0], o), ScaledCoord((*spec.pixel)[1], o)}, kOrange);
         } else if (ov == "guard") {
+            DrawGuardOverlay(out, spec, w, h);
             out.values.push_back({"fast_phong_accepted", double(p.stats.fast_phong_accepted)});
             out.values.push_back({"fast_phong_subdivided", double(p.stats.fast_phong_subdivided)});
             out.values.push_back({"fast_phong_fallback", double(p.stats.fast_phong_fallback)});
