@@ -438,6 +438,23 @@ TEST(RayTracer, DegenerateRaysAndGeometryStayFinite) {
     for (const Color& c : r.framebuffer.color.pixels) ASSERT_TRUE(IsFinite(c));
 }
 
+TEST(RayTracer, NoHolesInBenchSphere256) {
+    // Embree with default flags leaks 2 pixels of bench-sphere 256 at 1024 x 1024 through
+    // shared edges. Here: no background pixel whose four neighbours are all covered.
+    Scene s = BenchSphere(256);
+    const int n = 1024;
+    RenderResult r = RayRender(s, Options(Shading::Raytrace, n, n, 2));
+    const std::vector<int32_t>& id = r.framebuffer.polygon;
+    int holes = 0;
+    for (int y = 1; y + 1 < n; ++y)
+        for (int x = 1; x + 1 < n; ++x) {
+            const size_t i = size_t(y) * n + size_t(x);
+            holes += id[i] < 0 && id[i - 1] >= 0 && id[i + 1] >= 0 && id[i - n] >= 0 && id[i + n] >= 0;
+        }
+    EXPECT_EQ(holes, 0);
+    EXPECT_GT(r.stats.pixels_shaded, 590000u);  // disc of radius 0.8536 * 512 px: 599 900 px
+}
+
 TEST(RayTracer, RejectsScanlineShadings) {
     Scene s = BenchSphere(8);
     EXPECT_THROW(RayRender(s, Options(Shading::Gouraud, 8, 8)), InputError);
