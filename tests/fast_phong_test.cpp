@@ -380,3 +380,34 @@ TEST(FastPhongGuard, SeesTheTerminatorKink) {
 
 }  // namespace
 }  // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+TEST(FastPhongErrorCurve, SpecularPrintAndOrdering) {
+    // The specular term alone (k_s = 1): printed for docs/fast-phong.md.
+    std::printf("specular  spread_deg gouraud vertex centroid quadratic\n");
+    for (SpecularModel model : {SpecularModel::Phong, SpecularModel::Blinn}) {
+        for (float n : {10.0f, 32.0f, 50.0f}) {
+            for (double r : {2.5, 5.0, 10.0}) {
+                const FastPhongErrorPoint e = MeasureFastPhongSpecularError(r, n, model);
+                std::printf("%s n=%2.0f %6.2f  %.4f %.4f %.4f %.4f\n",
+                            model == SpecularModel::Phong ? "phong" : "blinn", n, e.spread_deg,
+                            e.gouraud, e.vertex, e.centroid, e.quadratic);
+            }
+        }
+    }
+    // A sharp highlight: the Taylor polynomial of the base with a per-pixel power (centroid form)
+    // beats fitting the whole s^n with one quadratic; both beat Gouraud. Phong V.R, n = 32,
+    // 8.7 deg spread (bench-sphere 64 has ~5-8 deg).
+    const FastPhongErrorPoint e = MeasureFastPhongSpecularError(5.0, 32.0f, SpecularModel::Phong);
+    EXPECT_LT(e.centroid, e.quadratic);
+    EXPECT_LT(e.quadratic, e.gouraud);
+    EXPECT_GT(e.quadratic, 1.0 / 255);  // so the guard has work to do near highlights
+    // Error grows with n at a fixed spread (RESEARCH: the power magnifies the base's error).
+    EXPECT_LT(MeasureFastPhongSpecularError(5.0, 10.0f, SpecularModel::Blinn).centroid,
+              MeasureFastPhongSpecularError(5.0, 50.0f, SpecularModel::Blinn).centroid);
+}
+
+}  // namespace
+}  // namespace shadelab

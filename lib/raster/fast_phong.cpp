@@ -529,14 +529,12 @@ void MakeSpreadTriangle(double half_angle_deg, FastPhongVertex v[3], Scene& scen
     }
 }
 
-FastPhongErrorPoint MeasureFastPhongError(double half_angle_deg, int grid, double light_tilt_deg,
-                                          double light_azimuth_deg) {
-    FastPhongVertex v[3];
-    Scene scene;
-    Material m;
-    MakeSpreadTriangle(half_angle_deg, v, scene, m, light_tilt_deg, light_azimuth_deg);
+namespace {
+
+// Max error of each form (and Gouraud) against the exact function over a barycentric grid.
+FastPhongErrorPoint MeasureOn(const FastPhongVertex v[3], const Scene& scene, const Material& m,
+                              int grid) {
     FastPhongErrorPoint out;
-    out.half_angle_deg = half_angle_deg;
     out.spread_deg = SpreadDegrees(v);
     const float big = 1e9f;  // no subdivision decisions matter here, only the estimates
     const FastPhongTriangle tv = SetupFastPhong(v, scene, m, FastPhongForm::Vertex, big, 0);
@@ -562,20 +560,59 @@ FastPhongErrorPoint MeasureFastPhongError(double half_angle_deg, int grid, doubl
     return out;
 }
 
+void TakeMax(FastPhongErrorPoint& worst, const FastPhongErrorPoint& e) {
+    worst.half_angle_deg = e.half_angle_deg;
+    worst.spread_deg = e.spread_deg;
+    worst.gouraud = std::max(worst.gouraud, e.gouraud);
+    worst.vertex = std::max(worst.vertex, e.vertex);
+    worst.centroid = std::max(worst.centroid, e.centroid);
+    worst.quadratic = std::max(worst.quadratic, e.quadratic);
+    worst.guard_vertex = std::max(worst.guard_vertex, e.guard_vertex);
+    worst.guard_centroid = std::max(worst.guard_centroid, e.guard_centroid);
+    worst.guard_quadratic = std::max(worst.guard_quadratic, e.guard_quadratic);
+}
+
+}  // namespace
+
+FastPhongErrorPoint MeasureFastPhongError(double half_angle_deg, int grid, double light_tilt_deg,
+                                          double light_azimuth_deg) {
+    FastPhongVertex v[3];
+    Scene scene;
+    Material m;
+    MakeSpreadTriangle(half_angle_deg, v, scene, m, light_tilt_deg, light_azimuth_deg);
+    FastPhongErrorPoint out = MeasureOn(v, scene, m, grid);
+    out.half_angle_deg = half_angle_deg;
+    return out;
+}
+
+FastPhongErrorPoint MeasureFastPhongSpecularError(double half_angle_deg, float n,
+                                                  SpecularModel model, int grid) {
+    FastPhongErrorPoint worst;
+    for (double tilt : {0.0, 10.0, 20.0}) {
+        for (double az : {0.0, 90.0, 180.0, 270.0}) {
+            FastPhongVertex v[3];
+            Scene scene;
+            Material m;
+            MakeSpreadTriangle(half_angle_deg, v, scene, m, tilt, az);
+            scene.specular = model;
+            scene.camera.projection = Projection::Orthographic;  // V = +z, the cone's axis
+            m.k_d = 0.0f;
+            m.k_s = 1.0f;
+            m.n = n;
+            FastPhongErrorPoint e = MeasureOn(v, scene, m, grid);
+            e.half_angle_deg = half_angle_deg;
+            TakeMax(worst, e);
+            if (tilt == 0.0) break;
+        }
+    }
+    return worst;
+}
+
 FastPhongErrorPoint MeasureFastPhongErrorWorst(double half_angle_deg, int grid) {
     FastPhongErrorPoint worst;
     for (double tilt : {0.0, 20.0, 40.0, 60.0}) {
         for (double az : {0.0, 90.0, 180.0, 270.0}) {
-            const FastPhongErrorPoint e = MeasureFastPhongError(half_angle_deg, grid, tilt, az);
-            worst.half_angle_deg = e.half_angle_deg;
-            worst.spread_deg = e.spread_deg;
-            worst.gouraud = std::max(worst.gouraud, e.gouraud);
-            worst.vertex = std::max(worst.vertex, e.vertex);
-            worst.centroid = std::max(worst.centroid, e.centroid);
-            worst.quadratic = std::max(worst.quadratic, e.quadratic);
-            worst.guard_vertex = std::max(worst.guard_vertex, e.guard_vertex);
-            worst.guard_centroid = std::max(worst.guard_centroid, e.guard_centroid);
-            worst.guard_quadratic = std::max(worst.guard_quadratic, e.guard_quadratic);
+            TakeMax(worst, MeasureFastPhongError(half_angle_deg, grid, tilt, az));
             if (tilt == 0.0) break;  // the azimuth does not matter on the axis
         }
     }

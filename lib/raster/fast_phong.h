@@ -185,6 +185,11 @@ FastPhongErrorPoint MeasureFastPhongError(double half_angle_deg, int grid = 60,
 // The maximum of each column over light directions tilted 0, 20, 40, 60 degrees from the cone's
 // axis at azimuths 0, 90, 180, 270 degrees (all lights keep N.L > 0 up to half-angle 30).
 FastPhongErrorPoint MeasureFastPhongErrorWorst(double half_angle_deg, int grid = 60);
+// The same for the specular term alone (k_d = 0, k_s = 1, exponent n, `model`), orthographic
+// camera along the cone's axis, the light tilted 0, 10, 20 degrees at 4 azimuths so the
+// highlight moves across the triangle.
+FastPhongErrorPoint MeasureFastPhongSpecularError(double half_angle_deg, float n,
+                                                  SpecularModel model, int grid = 60);
 // The sample triangle itself (the scene has the one light and the material above).
 void MakeSpreadTriangle(double half_angle_deg, FastPhongVertex v[3], Scene& scene, Material& m,
                         double light_tilt_deg = 0.0, double light_azimuth_deg = 0.0);
