@@ -1,0 +1,194 @@
+// Lesson figures: numbers in the diagrams come from the trace, the lecture's sphere figures
+// behave as the illumination model says, the Mach-band profile is piecewise linear where
+// Gouraud's theory says, and exports are byte-identical from run to run.
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "export.h"
+#include "figures.h"
+#include "lesson.h"
+#include "render/render.h"
+#include "svg.h"
+
+namespace shadelab::lessons {
+namespace {
+
+const FigureSpec& Figure(const Lesson& l, const std::string& name) {
+    for (const FigureSpec& f : l.figures)
+        if (f.name == name) return f;
+    throw std::runtime_error("no figure " + name + " in " + l.path);
+}
+
+double ValueOf(const FigureResult& r, const std::string& key) {
+    for (const auto& [k, v] : r.values)
+        if (k == key) return v;
+    ADD_FAILURE() << "figure has no value " << key;
+    return std::nan("");
+}
+
+double MeanOf(const Image& img) {
+    double s = 0.0;
+    for (const Color& c : img.pixels) s += (double(c.x) + c.y + c.z) / 3.0;
+    return s / double(img.pixels.size());
+}
+
+const Event* Find(const Trace& t, EventKind kind, const std::string& label, int y) {
+    for (const Event& e : t.events)
+        if (e.kind == kind && e.label == label && e.y == y) return &e;
+    return nullptr;
+}
+
+// Fig 14-45: I1..I5, Ip, x4, x5 in the diagram are the trace's own numbers, and the printed
+// equations hold with the printed operands.
+TEST(LessonFigures, ScanlineDiagramShowsTheTracesValues) {
+    Lesson l = LoadLesson("03-gouraud");
+    const FigureSpec& spec = Figure(l, "scanline-interpolation");
+    FigureOptions o;
+    o.quick = true;
+    FigureResult fig = BuildFigure(l, spec, o);
+
+    // The same render traced independently of the figure code.
+    int W = int(std::lround(spec.width * 0.5)), H = int(std::lround(spec.height * 0.5));
+    int y = int(std::floor(*spec.scanline * 0.5));
+    PanelSetup ps = SetupPanel(spec, spec.set, W, H);
+    Trace t = RenderTrace(ps.scene, ps.options, Selection::Scanline(y));
+    const Event* i4 = Find(t, EventKind::EdgeStep, "I4", y);
+    const Event* i5 = Find(t, EventKind::EdgeStep, "I5", y);
+    const Event* x4 = Find(t, EventKind::EdgeStep, "x4", y);
+    const Event* x5 = Find(t, EventKind::EdgeStep, "x5", y);
+    ASSERT_TRUE(i4 && i5 && x4 && x5);
+    EXPECT_EQ(ValueOf(fig, "I4"), i4->result[0]);  // grey material: one number per intensity
+    EXPECT_EQ(ValueOf(fig, "I5"), i5->result[0]);
+    EXPECT_EQ(ValueOf(fig, "x4"), x4->result[0]);
+    EXPECT_EQ(ValueOf(fig, "x5"), x5->result[0]);
+    EXPECT_EQ(ValueOf(fig, "y4"), i4->Find("y4")->value[0]);
+    int px = int(ValueOf(fig, "pixel_x"));
+    const Event* pe = nullptr;
+    for (const Event& e : t.events)
+        if (e.kind == EventKind::Pixel && e.y == y && e.x == px) pe = &e;
+    ASSERT_TRUE(pe);
+    EXPECT_EQ(ValueOf(fig, "Ip"), pe->result[0]);
+
+    // The SVG prints them with 4 decimals.
+    std::string svg = ToSvg(fig.drawing, fig.title);
+    for (const char* k : {"I1", "I2", "I3", "I4", "I5", "Ip"})
+        EXPECT_NE(svg.find(std::string(k) + " = " + FormatNumber(ValueOf(fig, k), 4)), std::string::npos) << k;
+
+    // [Eq 14-38] with the diagram's labels: I4 = (y4 - y2)/(y1 - y2) I1 + (y1 - y4)/(y1 - y2) I2.
+    double y1 = ValueOf(fig, "y1"), y2 = ValueOf(fig, "y2"), y3 = ValueOf(fig, "y3"), y4 = ValueOf(fig, "y4");
+    double I1 = ValueOf(fig, "I1"), I2 = ValueOf(fig, "I2"), I3 = ValueOf(fig, "I3");
+    EXPECT_NEAR((y4 - y2) / (y1 - y2) * I1 + (y1 - y4) / (y1 - y2) * I2, ValueOf(fig, "I4"), 1e-5);
+    EXPECT_NEAR((y4 - y3) / (y2 - y3) * I2 + (y2 - y4) / (y2 - y3) * I3, ValueOf(fig, "I5"), 1e-5);
+    // [Eq 14-39] Ip = (x5 - xp)/(x5 - x4) I4 + (xp - x4)/(x5 - x4) I5.
+    double xa = ValueOf(fig, "x4"), xb = ValueOf(fig, "x5"), xp = ValueOf(fig, "xp");
+    EXPECT_NEAR((xb - xp) / (xb - xa) * ValueOf(fig, "I4") + (xp - xa) / (xb - xa) * ValueOf(fig, "I5"),
+                ValueOf(fig, "Ip"), 1e-5);
+}
+
+// The lecture's kd figure: ka = 0, so kd = 0 is black and brightness rises with kd.
+TEST(LessonFigures, KdRowBrightnessRisesWithKd) {
+    Lesson l = LoadLesson("01-illumination");
+    FigureOptions o;
+    o.quick = true;
+    FigureResult fig = BuildFigure(l, Figure(l, "kd-row"), o);
+    ASSERT_EQ(fig.panels.size(), 6u);
+    EXPECT_EQ(MeanOf(fig.panels[0]), 0.0);  // kd = 0 and ka = 0, ks = 0: nothing reflected
+    for (size_t i = 1; i < fig.panels.size(); ++i)
+        EXPECT_GT(MeanOf(fig.panels[i]), MeanOf(fig.panels[i - 1]) + 1e-3) << "kd column " << i;
+    // Diffuse only: the mean scales linearly with kd (I = kd Il max(N.L, 0)), 0.2 -> 1.0 is x5.
+    EXPECT_NEAR(MeanOf(fig.panels[5]) / MeanOf(fig.panels[1]), 5.0, 0.05);
+}
+
+// The ka x kd grid: brighter down the rows (ka) and along the columns (kd).
+TEST(LessonFigures, KaKdGridIsMonotonicBothWays) {
+    Lesson l = LoadLesson("01-illumination");
+    const FigureSpec& spec = Figure(l, "ka-kd-grid");
+    FigureOptions o;
+    o.quick = true;
+    FigureResult fig = BuildFigure(l, spec, o);
+    size_t rows = spec.rows->values.size(), cols = spec.cols->values.size();
+    ASSERT_EQ(fig.panels.size(), rows * cols);
+    for (size_t r = 0; r < rows; ++r)
+        for (size_t c = 0; c < cols; ++c) {
+            double m = ValueOf(fig, "panel[" + std::to_string(r) + "][" + std::to_string(c) + "].mean");
+            if (c > 0) {
+                EXPECT_GT(m, ValueOf(fig, "panel[" + std::to_string(r) + "][" + std::to_string(c - 1) + "].mean"))
+                    << r << "," << c;
+            }
+            if (r > 0) {
+                EXPECT_GT(m, ValueOf(fig, "panel[" + std::to_string(r - 1) + "][" + std::to_string(c) + "].mean"))
+                    << r << "," << c;
+            }
+        }
+}
+
+// Mach bands: along the scanline, Gouraud's intensity is linear inside each polygon (Eq 14-39)
+// and its slope jumps at the polygon edges.
+TEST(LessonFigures, MachBandProfileIsPiecewiseLinear) {
+    Lesson l = LoadLesson("03-gouraud");
+    const FigureSpec& spec = Figure(l, "mach-profile");
+    FigureOptions o;
+    o.quick = true;
+    FigureResult fig = BuildFigure(l, spec, o);
+    std::map<int, double> I;
+    std::vector<int> edges;
+    for (const auto& [k, v] : fig.values) {
+        if (k.rfind("gouraud.I[", 0) == 0) I[std::stoi(k.substr(10))] = v;
+        if (k == "edge_crossing_x") edges.push_back(int(v));
+    }
+    ASSERT_GT(I.size(), 40u);
+    ASSERT_GE(edges.size(), 2u) << "the coarse cylinder should show several polygons along the scanline";
+    auto near_edge = [&](int x) {
+        for (int e : edges)
+            if (x >= e - 1 && x <= e + 1) return true;
+        return false;
+    };
+    int kinks = 0;
+    for (auto it = std::next(I.begin()); std::next(it) != I.end(); ++it) {
+        int x = it->first;
+        if (!I.count(x - 1) || !I.count(x + 1)) continue;
+        double second = I[x + 1] - 2.0 * I[x] + I[x - 1];
+        if (x == I.begin()->first + 1 || x == std::prev(I.end())->first - 1) continue;  // silhouette pixels
+        if (near_edge(x)) {
+            kinks += std::fabs(second) > 1e-4;
+        } else {
+            EXPECT_NEAR(second, 0.0, 2e-6) << "not linear inside a polygon at x = " << x;
+        }
+    }
+    EXPECT_GE(kinks, 2) << "the slope should jump at the polygon edges";
+}
+
+// Every figure of every lesson builds, and twice gives the same bytes (PNG and SVG).
+class LessonExport : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LessonExport, FiguresAreDeterministic) {
+    FigureOptions o;
+    o.quick = true;
+    Lesson l = LoadLesson(GetParam());
+    for (const FigureSpec& spec : l.figures) {
+        auto a = EncodeFigure(l, spec, BuildFigure(l, spec, o));
+        auto b = EncodeFigure(l, spec, BuildFigure(l, spec, o));
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t i = 0; i < a.size(); ++i) {
+            EXPECT_EQ(a[i].first, b[i].first);
+            EXPECT_TRUE(a[i].second == b[i].second) << a[i].first << " differs between two builds";
+            EXPECT_GT(a[i].second.size(), 100u) << a[i].first;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllLessons, LessonExport,
+                         ::testing::Values("01-illumination", "02-flat-shading", "03-gouraud", "04-phong",
+                                           "05-fast-phong", "06-ray-tracing", "07-speed-vs-error"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                             std::string n = info.param;
+                             for (char& c : n)
+                                 if (c == '-') c = '_';
+                             return "L" + n;
+                         });
+
+}  // namespace
+}  // namespace shadelab::lessons

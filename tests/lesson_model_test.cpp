@@ -1,0 +1,148 @@
+// The lesson model: every lesson file parses, and malformed files give one clear line naming the
+// file and the field.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "lesson.h"
+
+namespace shadelab::lessons {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A minimal valid lesson with one render figure; tests break one thing at a time.
+std::string Minimal(const std::string& figure_body) {
+    return R"({"title": "t", "steps": [{"title": "s", "text": "x"}], "figures": [{)" + figure_body + "}]}";
+}
+const char* kGoodFigure = R"("name": "f", "kind": "render", "scene": "bench-sphere", "width": 64, "height": 64)";
+
+std::string ErrorOf(const std::string& text, const std::string& path = "/tmp/shadelab-lesson-test/bad.json") {
+    try {
+        ParseLesson(text, path);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(LessonModel, EveryLessonFileParses) {
+    std::vector<std::string> files = ListLessons();
+    ASSERT_GE(files.size(), 7u) << "lessons 01..07 expected in " << LessonsDir();
+    for (const std::string& f : files) {
+        Lesson l = LoadLesson(f);
+        EXPECT_FALSE(l.title.empty()) << f;
+        EXPECT_FALSE(l.steps.empty()) << f;
+        EXPECT_FALSE(l.figures.empty()) << f;
+        for (const LessonStep& s : l.steps)
+            if (!s.figure.empty()) {
+                bool found = false;
+                for (const FigureSpec& fig : l.figures) found = found || fig.name == s.figure;
+                EXPECT_TRUE(found) << f << ": step figure " << s.figure;
+            }
+    }
+}
+
+TEST(LessonModel, NamesResolveInTheLessonsFolder) {
+    Lesson a = LoadLesson("03-gouraud");
+    Lesson b = LoadLesson(DefaultLessonPath());
+    EXPECT_EQ(a.id, "03-gouraud");
+    EXPECT_EQ(a.title, b.title);
+    EXPECT_EQ(a.steps.size(), b.steps.size());
+    // The default lesson demonstrates one scanline of a Gouraud-shaded polygon.
+    bool scanline_step = false;
+    for (const LessonStep& s : a.steps) scanline_step = scanline_step || (s.scanline && s.shading == "gouraud");
+    EXPECT_TRUE(scanline_step);
+}
+
+TEST(LessonModel, GoodMinimalLesson) {
+    Lesson l = ParseLesson(Minimal(kGoodFigure), "x.json");
+    ASSERT_EQ(l.figures.size(), 1u);
+    EXPECT_EQ(l.figures[0].formats, (std::vector<std::string>{"png", "svg"}));
+    EXPECT_EQ(l.figures[0].shading, "gouraud");
+}
+
+TEST(LessonModel, BadJsonNamesFileAndLine) {
+    std::string e = ErrorOf("{\n  \"title\": \"t\",\n  \"steps\": [\n", "/x/bad.json");
+    EXPECT_EQ(e.rfind("/x/bad.json:4: not valid JSON", 0), 0u) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(LessonModel, UnknownFigureKind) {
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "pie", "width": 64, "height": 64)"), "a.json"),
+              "a.json: figures[0].kind: unknown figure kind 'pie' (render, grid, diagram, plot)");
+}
+
+TEST(LessonModel, MissingScene) {
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "render", "width": 64, "height": 64)"), "a.json"),
+              "a.json: figures[0].scene: missing (required)");
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "render", "scene": "no-such-scene", "width": 64, "height": 64)"),
+                      "/nowhere/a.json"),
+              "/nowhere/a.json: figures[0].scene: 'no-such-scene' is neither a built-in scene nor a file");
+}
+
+TEST(LessonModel, OutOfRangeParameter) {
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"kd": 1.5})"), "a.json"),
+              "a.json: figures[0].set.kd: 1.5 is out of range [0, 1]");
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "render", "scene": "bench-sphere", "width": 8, "height": 64)"),
+                      "a.json"),
+              "a.json: figures[0].width: 8 is out of range [16, 4096]");
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "scanline": 64)"), "a.json"),
+              "a.json: figures[0].scanline: 64 is outside the image (height 64)");
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "grid", "scene": "bench-sphere", "width": 64, "height": 64,
+                                 "cols": {"param": "slices", "values": [8, 2]})"),
+                      "a.json"),
+              "a.json: figures[0].cols.values[1]: 2 is out of range [3, 1024]");
+}
+
+TEST(LessonModel, UnknownKeysAndWrongTypes) {
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "colour": 1)"), "a.json").rfind(
+                  "a.json: figures[0].colour: unknown key (expected one of: ", 0),
+              0u);
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "render", "scene": "bench-sphere", "width": "64", "height": 64)"),
+                      "a.json"),
+              "a.json: figures[0].width: expected an integer, found string");
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"shininess": 3})"), "a.json").rfind(
+                  "a.json: figures[0].set.shininess: unknown parameter 'shininess'", 0),
+              0u);
+    EXPECT_EQ(ErrorOf(R"({"title": "t", "steps": [{"text": "x"}]})", "a.json"), "a.json: steps[0].title: missing (required)");
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "diagram", "diagram": "scanline-interpolation",
+                                 "scene": "gouraud-demo", "width": 64, "height": 64)"),
+                      "a.json"),
+              "a.json: figures[0].scanline: missing (required for scanline-interpolation)");
+}
+
+TEST(LessonModel, ErrorsAreOneLine) {
+    for (const std::string& text :
+         {std::string("not json"), Minimal(R"("name": "f", "kind": "pie", "width": 64, "height": 64)"),
+          Minimal(std::string(kGoodFigure) + R"(, "set": {"kd": -1})")}) {
+        std::string e = ErrorOf(text, "a.json");
+        EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+        EXPECT_EQ(e.rfind("a.json", 0), 0u) << e;
+    }
+}
+
+TEST(LessonModel, SceneFilesResolveRelativeToTheLesson) {
+    fs::path dir = fs::temp_directory_path() / "shadelab-lesson-model-test";
+    fs::create_directories(dir / "scenes");
+    { std::ofstream(dir / "scenes" / "s.json") << "{}"; }
+    Lesson l = ParseLesson(
+        Minimal(R"("name": "f", "kind": "render", "scene": "scenes/s.json", "width": 64, "height": 64)"),
+        (dir / "lesson.json").string());
+    EXPECT_EQ(l.figures[0].scene, (dir / "scenes" / "s.json").string());
+    fs::remove_all(dir);
+}
+
+TEST(LessonFormat, NumbersAreFixed) {
+    EXPECT_EQ(FormatNumber(0.5), "0.5");
+    EXPECT_EQ(FormatNumber(12.0), "12");
+    EXPECT_EQ(FormatNumber(-0.00001), "0");
+    EXPECT_EQ(FormatNumber(0.123456, 4), "0.1235");
+    EXPECT_EQ(FormatNumber(-2.25, 1), "-2.2");  // %.1f rounds half to even in binary: 2.25 is exact
+}
+
+}  // namespace
+}  // namespace shadelab::lessons
