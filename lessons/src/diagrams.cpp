@@ -609,7 +609,7 @@ FigureResult NormalInterpolation(const FigureSpec& spec, const FigureOptions& o)
     Dot(d, F(P2), kBlue, 4.0f);
     Dot(d, F(P4), kRed, 4.0f);
     Dot(d, F(P5), kRed, 3.0f);
-    Tag(d, F(P1), Vec2(-10.0f, 14.0f), "1", kBlue, 12.0f);
+    Tag(d, F(P1), Vec2(9.0f, 14.0f), "1", kBlue, 12.0f);
     Tag(d, F(P2), Vec2(-10.0f, 14.0f), "2", kBlue, 12.0f);
     Tag(d, F(P1 + L * N1.vec3()), Vec2(6.0f, -2.0f), "N1", kBlue, 12.0f);
     Tag(d, F(P2 + L * N2.vec3()), Vec2(6.0f, -2.0f), "N2", kBlue, 12.0f);
