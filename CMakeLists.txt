@@ -37,7 +37,10 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)   # libstb.so holds the impl
 
 # Warnings for our own targets only (OpenMesh's headers warn under GCC 12 -O2).
 add_library(shadelab_warnings INTERFACE)
-target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# -Wno-restrict: GCC 12's known false positive inside libstdc++'s std::string concatenation at
+# -O2 (GCC bug 105329, "accessing 9223372036854775810 or more bytes"); our code has no memcpy.
+target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_subdirectory(lib)
 add_subdirectory(lessons)
