@@ -403,64 +403,47 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     //  origin, so the vertices alone.
     //  Quadratic (exact at the six fit points): the residual of a P2 fit vanishes at the six
     //  nodes; along an edge it is t (t - 1/2) (t - 1) (alpha + beta t) to leading orders, largest
-    //  near t = 1/2 +- 1/(2 sqrt 3): two checks per edge there, and one at the centroid. The
-    //  cubic part of the residual, c01 l0 l1 (l0 - l1) + c12 ... + cb l0 l1 l2, is then known
-    //  and its maximum over interior points is added to the estimate without further exact
-    //  evaluations.
+    //  near t = 1/2 +- 1/(2 sqrt 3). First one check per edge there and one at the centroid; unless
+    //  all four are far below the tolerance, a second check per edge at the mirror point. The
+    //  cubic part of the residual, c01 l0 l1 (l0 - l1) + c12 ... + cb l0 l1 l2, is then known and
+    //  its maximum over interior points is added without further exact evaluations. Where a
+    //  light's N.L changes sign along an edge (the terminator) the exact function has a kink,
+    //  max(N.L, 0), that no quadratic follows and whose error shrinks only linearly with the
+    //  triangle: one check at each such crossing (N.L taken as linear along the edge).
     static constexpr float kQ = 0.78867513f;  // 1/2 + 1/(2 sqrt 3)
     static constexpr float kVertexChecks[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0.5f, 0.5f}};
     static constexpr float kCentroidChecks[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     static constexpr float kQuadraticChecks[7][3] = {
-        {kQ, 1 - kQ, 0}, {0, kQ, 1 - kQ}, {1 - kQ, 0, kQ}, {1 - kQ, kQ, 0},
-        {0, 1 - kQ, kQ}, {kQ, 0, 1 - kQ}, {1.0f / 3, 1.0f / 3, 1.0f / 3}};
-    const float(*checks)[3] = kQuadraticChecks;
-    int count = 7;
-    if (form == FastPhongForm::Vertex) checks = kVertexChecks, count = 4;
-    if (form == FastPhongForm::Centroid) checks = kCentroidChecks, count = 3;
+        {kQ, 1 - kQ, 0}, {0, kQ, 1 - kQ}, {1 - kQ, 0, kQ}, {1.0f / 3, 1.0f / 3, 1.0f / 3},
+        {1 - kQ, kQ, 0}, {0, 1 - kQ, kQ}, {kQ, 0, 1 - kQ}};
+    // The second round is skipped when the first four residuals are below this fraction of the
+    // tolerance (measured on bench-sphere: the true maximum stays within 2x of the first
+    // round's estimate there, so such triangles are far inside the tolerance).
+    static constexpr double kEarlyAccept = 0.25;
     double worst = 0.0;
-    Color residual[7];
-    for (int k = 0; k < count; ++k) {
-        const float* w = checks[k];
+    int count = 0;
+    auto check = [&](const float w[3]) {
         const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
-        // The Quadratic form's value there straight from its Lagrange form (the same quadratic
-        // as T0..T5, without the monomials); the Taylor forms through Evaluate.
+        // The Quadratic form's value straight from its Lagrange form (the same quadratic as
+        // T0..T5, without the monomials); the Taylor forms through Evaluate.
         const Color approx = form == FastPhongForm::Quadratic ? P2At(info.sample_I, w)
                                                                : t.Evaluate(p.x, p.y);
-        residual[k] = approx - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
-        const double err = std::max({std::abs(double(residual[k].r)),
-                                     std::abs(double(residual[k].g)),
-                                     std::abs(double(residual[k].b))});
+        const Color r = approx - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
+        ++count;
+        const double err =
+            std::max({std::abs(double(r.r)), std::abs(double(r.g)), std::abs(double(r.b))});
         if (!(err <= worst)) {  // NaN counts as the worst
             worst = err;
             info.worst_point = p;
         }
-    }
-    if (form == FastPhongForm::Quadratic) {
-        // Interior points (i, j, k) / 6 with i, j, k >= 1: the cubic model's values there.
-        static constexpr double kEdge = double(kQ) * (1.0 - kQ) * (2.0 * kQ - 1.0);
-        // Edge ij's cubic coefficient from the antisymmetric part of its two checks.
-        const float k2 = float(2.0 * kEdge);
-        const Color c01 = (residual[0] - residual[3]) / k2, c12 = (residual[1] - residual[4]) / k2;
-        const Color c20 = (residual[2] - residual[5]) / k2, cb = residual[6] * 27.0f;
-        for (int i = 1; i <= 4; ++i) {
-            for (int j = 1; i + j <= 5; ++j) {
-                const float l0 = i / 6.0f, l1 = j / 6.0f, l2 = 1.0f - l0 - l1;
-                const Color e = c01 * (l0 * l1 * (l0 - l1)) + c12 * (l1 * l2 * (l1 - l2)) +
-                                c20 * (l2 * l0 * (l2 - l0)) + cb * (l0 * l1 * l2);
-                const double err = std::max(
-                    {std::abs(double(e.r)), std::abs(double(e.g)), std::abs(double(e.b))});
-                if (err > worst) {
-                    worst = err;
-                    info.worst_point = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
-                }
-            }
-        }
-    }
-    if (form == FastPhongForm::Quadratic) {
-        // The terminator: where a light's N.L changes sign along an edge the exact function has
-        // a kink (max(N.L, 0)) that no quadratic follows; the error peaks at the kink, between the
-        // fixed checks, and shrinks only linearly with the triangle. One more check at each such
-        // crossing (N.L taken as linear along the edge to place it).
+        return r;
+    };
+    if (form == FastPhongForm::Vertex) {
+        for (const auto& w : kVertexChecks) check(w);
+    } else if (form == FastPhongForm::Centroid) {
+        for (const auto& w : kCentroidChecks) check(w);
+    } else {
+        bool kink = false;
         for (const Light& light : scene.lights) {
             float NL[3];
             for (int k = 0; k < 3; ++k) {
@@ -474,13 +457,33 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 float w[3] = {0.0f, 0.0f, 0.0f};
                 w[a] = 1.0f - s;
                 w[b] = s;
-                const Color r = P2At(info.sample_I, w) - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
-                ++count;
+                check(w);
+                kink = true;
+            }
+        }
+        Color r[7];
+        for (int k = 0; k < 4; ++k) r[k] = check(kQuadraticChecks[k]);
+        // Edge ij's cubic coefficient: from its one check, or the antisymmetric part of two.
+        static constexpr double kEdge = double(kQ) * (1.0 - kQ) * (2.0 * kQ - 1.0);
+        Color c[3];
+        if (kink || !(worst <= kEarlyAccept * tolerance)) {
+            for (int k = 4; k < 7; ++k) r[k] = check(kQuadraticChecks[k]);
+            for (int e = 0; e < 3; ++e) c[e] = (r[e] - r[e + 4]) / float(2.0 * kEdge);
+        } else {
+            for (int e = 0; e < 3; ++e) c[e] = r[e] / float(kEdge);
+        }
+        const Color cb = r[3] * 27.0f;
+        // Interior points (i, j, k) / 6 with i, j, k >= 1: the cubic model's values there.
+        for (int i = 1; i <= 4; ++i) {
+            for (int j = 1; i + j <= 5; ++j) {
+                const float l0 = i / 6.0f, l1 = j / 6.0f, l2 = 1.0f - l0 - l1;
+                const Color e = c[0] * (l0 * l1 * (l0 - l1)) + c[1] * (l1 * l2 * (l1 - l2)) +
+                                c[2] * (l2 * l0 * (l2 - l0)) + cb * (l0 * l1 * l2);
                 const double err = std::max(
-                    {std::abs(double(r.r)), std::abs(double(r.g)), std::abs(double(r.b))});
-                if (!(err <= worst)) {
+                    {std::abs(double(e.r)), std::abs(double(e.g)), std::abs(double(e.b))});
+                if (err > worst) {
                     worst = err;
-                    info.worst_point = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+                    info.worst_point = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
                 }
             }
         }
