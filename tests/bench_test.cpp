@@ -27,6 +27,7 @@ BenchRecord Rec(const std::string& scene, int slices, const std::string& method,
     r.threads = 1;
     r.available = true;
     r.timing = Timing{ms, ms * 0.9, ms * 1.2, 5};
+    r.cpu = r.timing;
     r.rms_error = rms;
     r.max_error = max_err;
     r.psnr = 20 * std::log10(1 / rms);

@@ -1,6 +1,8 @@
 // The benchmark runs: scenes, timed renders, errors against the reference, the skip table.
 #include "bench/bench.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -86,6 +88,12 @@ std::vector<BenchCase> DefaultBenchCases(bool quick, const std::string& large_me
 // ---------------------------------------------------------------------------------------------
 // Timing and error
 // ---------------------------------------------------------------------------------------------
+
+double ProcessCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 Timing SummarizeTimes(std::vector<double> ms) {
     Timing t;
@@ -200,7 +208,7 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
         std::optional<Framebuffer> fast_phong;
         const size_t first = records.size();
         std::vector<RenderOptions> options;
-        std::vector<std::vector<double>> times(config.methods.size());
+        std::vector<std::vector<double>> times(config.methods.size()), cpu(config.methods.size());
         for (Shading s : config.methods) {
             report(label + ": " + std::string(ShadingName(s)) + " (warm-up)");
             BenchRecord rec = make_record(s);
@@ -238,7 +246,9 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
                 const int repeats = IsRayMethod(config.methods[m]) ? config.ray_repeats : config.repeats;
                 if (!rec.available || round >= repeats) continue;
                 try {
+                    const double c0 = ProcessCpuMs();
                     RenderResult r = Render(scene, options[m]);
+                    cpu[m].push_back(ProcessCpuMs() - c0);
                     times[m].push_back(r.stats.ms);
                     rec.stats = r.stats;
                 } catch (const std::exception& e) {  // should not happen after a good warm-up
@@ -251,6 +261,7 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
         for (size_t m = 0; m < config.methods.size(); ++m) {
             BenchRecord& rec = records[first + m];
             rec.timing = SummarizeTimes(times[m]);
+            rec.cpu = SummarizeTimes(cpu[m]);
             if (config.methods[m] == Shading::FastPhong && phong && fast_phong) {
                 const ErrorStats e = CompareToReference(*fast_phong, *phong, scene.background);
                 rec.rms_vs_phong = e.rms;
@@ -295,18 +306,21 @@ SkipRun Traced(const Scene& scene, const RenderOptions& options, const Selection
 // processes hit both alike. `note` receives statistics of the last runs.
 void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warmups, SkipRecord& rec,
               RenderStats* before_stats = nullptr, RenderStats* after_stats = nullptr) {
-    std::vector<double> b, a;
-    auto once = [](const SkipRun& run, RenderStats* stats) {
+    std::vector<double> b, a, bc, ac;
+    auto once = [](const SkipRun& run, RenderStats* stats, std::vector<double>* cpu) {
+        const double c0 = ProcessCpuMs();
         RenderResult r;
         if (run.custom) r = run.custom();
         else if (run.selection) RenderTrace(run.scene, run.options, *run.selection, &r);
         else r = Render(run.scene, run.options);
         if (stats) *stats = r.stats;
+        if (cpu) cpu->push_back(ProcessCpuMs() - c0);
         return r.stats.ms;
     };
     for (int i = 0; i < warmups + repeats; ++i) {
-        const double tb = once(before, before_stats);
-        const double ta = once(after, after_stats);
+        const bool timed = i >= warmups;
+        const double tb = once(before, before_stats, timed ? &bc : nullptr);
+        const double ta = once(after, after_stats, timed ? &ac : nullptr);
         if (i >= warmups) {
             b.push_back(tb);
             a.push_back(ta);
@@ -314,6 +328,9 @@ void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warm
     }
     rec.before_ms = SummarizeTimes(std::move(b));
     rec.after_ms = SummarizeTimes(std::move(a));
+    rec.before_cpu = SummarizeTimes(std::move(bc));
+    rec.after_cpu = SummarizeTimes(std::move(ac));
+    rec.cpu_meaningful = before.options.threads == after.options.threads;
     rec.available = true;
 }
 

@@ -92,7 +92,9 @@ struct BenchRecord {
     int width = 0, height = 0, threads = 1;
     bool available = false;             // false: the method threw (note says why)
     std::string note;
-    Timing timing;                      // ms per frame
+    Timing timing;                      // ms per frame (RenderStats::ms, wall clock)
+    Timing cpu;                         // process CPU ms per Render() call (robust under load
+                                        // for 1 thread; includes the result's allocation)
     size_t pixels_shaded = 0;
     // Against `--shading reference` (NaN when there is no reference).
     double rms_error = 0.0, max_error = 0.0, psnr = 0.0;
@@ -117,9 +119,12 @@ struct SkipRecord {
     std::string before, after;          // the two configurations
     bool available = false;
     std::string note;                   // why unavailable, or counts that show the skip worked
-    Timing before_ms, after_ms;
+    Timing before_ms, after_ms;         // RenderStats::ms (wall clock)
+    Timing before_cpu, after_cpu;       // process CPU ms per call
+    bool cpu_meaningful = true;         // false where threads differ (CPU time adds up)
     double ratio() const { return after_ms.median > 0 ? before_ms.median / after_ms.median : 0.0; }
     double min_ratio() const { return after_ms.min > 0 ? before_ms.min / after_ms.min : 0.0; }
+    double cpu_ratio() const { return after_cpu.median > 0 ? before_cpu.median / after_cpu.median : 0.0; }
 };
 
 // The skip table on bench-sphere 64 slices (quick: fewer repeats): ks = 0 vs ks > 0, attenuation
@@ -157,8 +162,12 @@ std::string FormatSkipTable(const std::vector<SkipRecord>& skips);
 struct TargetCheck {
     std::string target;   // "phong <= 2x gouraud (bench-sphere 64)"
     std::string measured; // "1.62x"
-    std::optional<bool> met;  // empty: not measurable in this run
+    std::optional<bool> met;      // on wall-clock medians; empty: not measurable in this run
+    std::optional<bool> met_cpu;  // on CPU-time medians, where that means the same thing
 };
+
+// Process CPU time in ms (all threads), for timing single-threaded work on a loaded machine.
+double ProcessCpuMs();
 std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
                                       const std::vector<SkipRecord>& skips);
 std::string FormatTargets(const std::vector<TargetCheck>& checks);

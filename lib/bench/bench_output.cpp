@@ -67,7 +67,7 @@ std::string XmlEscape(const std::string& s) {
 std::string FormatBenchTable(const std::vector<BenchRecord>& records) {
     std::ostringstream out;
     out << Pad("scene", 18, false) << Pad("triangles", 10) << "  " << Pad("method", 10, false)
-        << Pad("ms_med", 9) << Pad("ms_min", 9) << Pad("ms_max", 9) << Pad("runs", 5)
+        << Pad("ms_med", 9) << Pad("ms_min", 9) << Pad("ms_max", 9) << Pad("cpu_med", 9) << Pad("runs", 5)
         << Pad("pixels", 9) << Pad("rms_err", 10) << Pad("max_err", 10) << Pad("only m/r", 11) << "\n";
     std::string last_scene;
     for (const BenchRecord& r : records) {
@@ -81,7 +81,7 @@ std::string FormatBenchTable(const std::vector<BenchRecord>& records) {
             continue;
         }
         out << Pad(Ms(r.timing.median), 9) << Pad(Ms(r.timing.min), 9) << Pad(Ms(r.timing.max), 9)
-            << Pad(std::to_string(r.timing.runs), 5) << Pad(std::to_string(r.pixels_shaded), 9)
+            << Pad(r.cpu.runs ? Ms(r.cpu.median) : "-", 9) << Pad(std::to_string(r.timing.runs), 5) << Pad(std::to_string(r.pixels_shaded), 9)
             << Pad(Err(r.rms_error), 10) << Pad(Err(r.max_error), 10)
             << Pad(std::isnan(r.rms_error)
                        ? std::string("-")
@@ -99,7 +99,8 @@ std::string FormatBenchTable(const std::vector<BenchRecord>& records) {
 std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
     const std::vector<std::string> methods = {"flat", "phong", "fast-phong", "raytrace"};
     std::ostringstream out;
-    out << "Time over Gouraud's, same scene, same run: median (min in brackets, the least disturbed run):\n";
+    out << "Time over Gouraud's, same scene, same run: wall-clock medians (RenderStats::ms), and in\n"
+           "brackets CPU-time medians (what the code costs when other processes share the cores):\n";
     out << Pad("scene", 18, false) << Pad("gouraud ms", 11);
     for (const auto& m : methods) out << Pad(m, 17);
     out << "\n";
@@ -113,9 +114,9 @@ std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
             << Pad(g ? Ms(g->timing.median) : "-", 11);
         for (const auto& m : methods) {
             const BenchRecord* r = Find(records, scene, slices, m);
-            out << Pad(g && r && g->timing.median > 0 && g->timing.min > 0
+            out << Pad(g && r && g->timing.median > 0 && g->cpu.median > 0
                            ? Format("%.2fx", r->timing.median / g->timing.median) +
-                                 Format(" (%.2f)", r->timing.min / g->timing.min)
+                                 Format(" (%.2f)", r->cpu.median / g->cpu.median)
                            : "-",
                        17);
         }
@@ -130,9 +131,10 @@ std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
 
 std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
     std::ostringstream out;
-    out << "Each skip: median ms doing the work (before) and skipping it (after), same run, interleaved.\n";
+    out << "Each skip: median wall ms doing the work (before) and skipping it (after), same run,\n"
+           "interleaved; ratio = before / after on wall-clock medians, cpu = the same on CPU time.\n";
     out << Pad("skip", 46, false) << Pad("before", 30, false) << Pad("ms", 8) << "   "
-        << Pad("after", 30, false) << Pad("ms", 8) << Pad("ratio", 8) << Pad("(min)", 8) << "\n";
+        << Pad("after", 30, false) << Pad("ms", 8) << Pad("ratio", 8) << Pad("cpu", 8) << "\n";
     for (const SkipRecord& s : skips) {
         out << Pad(s.skip, 46, false) << Pad(s.before, 30, false);
         if (!s.available) {
@@ -141,7 +143,7 @@ std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
         }
         out << Pad(Ms(s.before_ms.median), 8) << "   " << Pad(s.after, 30, false)
             << Pad(Ms(s.after_ms.median), 8) << Pad(Format("%.2fx", s.ratio()), 8)
-            << Pad(Format("(%.2f)", s.min_ratio()), 8);
+            << Pad(s.cpu_meaningful ? Format("%.2fx", s.cpu_ratio()) : std::string("-"), 8);
         if (!s.note.empty()) out << "  " << s.note;
         out << "\n";
     }
@@ -176,12 +178,16 @@ std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
     const BenchRecord* g = Find(records, "bench-sphere", 64, "gouraud");
     auto ratio = [&](const std::string& method, double limit, const std::string& text) {
         const BenchRecord* r = Find(records, "bench-sphere", 64, method);
-        TargetCheck c{text + " (bench-sphere 64)", "-", std::nullopt};
+        TargetCheck c{text + " (bench-sphere 64)", "-", std::nullopt, std::nullopt};
         if (g && r && g->timing.median > 0) {
             const double x = r->timing.median / g->timing.median;
             c.measured = Format("%.2fx", x);
-            if (g->timing.min > 0) c.measured += Format(" (min %.2fx)", r->timing.min / g->timing.min);
             c.met = x <= limit;
+            if (g->cpu.median > 0) {
+                const double xc = r->cpu.median / g->cpu.median;
+                c.measured += Format(" (cpu %.2fx)", xc);
+                c.met_cpu = xc <= limit;
+            }
         }
         checks.push_back(c);
     };
@@ -189,50 +195,57 @@ std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
     ratio("fast-phong", 1.3, "fast-phong <= 1.3x gouraud");
     {
         const BenchRecord* f = Find(records, "bench-sphere", 64, "fast-phong");
-        TargetCheck c{"fast-phong max error <= 2/255 vs exact phong (bench-sphere 64)", "-", std::nullopt};
+        TargetCheck c{"fast-phong max error <= 2/255 vs exact phong (bench-sphere 64)", "-", std::nullopt,
+                      std::nullopt};
         if (f && !std::isnan(f->max_vs_phong)) {
             c.measured = Format("%.2f/255", f->max_vs_phong * 255.0);
-            c.met = f->max_vs_phong <= 2.0 / 255.0;
+            c.met = c.met_cpu = f->max_vs_phong <= 2.0 / 255.0;
         }
         checks.push_back(c);
     }
     ratio("flat", 0.8, "flat <= 0.8x gouraud");
-    auto skip = [&](const std::string& name, const std::string& text, auto pass, auto show) {
+    auto skip = [&](const std::string& name, const std::string& text, auto pass, auto show, bool cpu,
+                    double cpu_limit = 0.0) {
         const SkipRecord* s = FindSkip(skips, name);
-        TargetCheck c{text, "-", std::nullopt};
+        TargetCheck c{text, "-", std::nullopt, std::nullopt};
         if (s) {
             c.measured = show(*s);
             c.met = pass(*s);
+            if (cpu && s->cpu_ratio() > 0) c.met_cpu = s->cpu_ratio() <= cpu_limit;
         }
         checks.push_back(c);
     };
     for (const char* m : {"gouraud", "phong", "raytrace"}) {
         skip(std::string("2 threads (") + m + ")", std::string("2 threads >= 1.7x 1 thread (") + m + ")",
              [](const SkipRecord& s) { return s.ratio() >= 1.7; },
-             [](const SkipRecord& s) { return Format("%.2fx", s.ratio()) + Format(" (min %.2fx)", s.min_ratio()); });
+             [](const SkipRecord& s) { return Format("%.2fx", s.ratio()) + Format(" (min %.2fx)", s.min_ratio()); },
+             false);
     }
     skip("recorder present, nothing selected (gouraud)", "recording off within 2% of compiled out",
          [](const SkipRecord& s) { return s.ratio() <= 1.02; },
          [](const SkipRecord& s) {
-             return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0) + Format(" (min %+.1f%%)", (s.min_ratio() - 1.0) * 100.0);
-         });
+             return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0) + Format(" (cpu %+.1f%%)", (s.cpu_ratio() - 1.0) * 100.0);
+         },
+         true, 1.02);
     for (const char* m : {"gouraud", "phong"}) {
         skip(std::string("one recorded scanline (") + m + ")",
              std::string("one recorded scanline <= 5% over a plain frame (") + m + ")",
              [](const SkipRecord& s) { return s.ratio() <= 1.05; },
              [](const SkipRecord& s) {
                  return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0) +
-                        Format(" (min %+.1f%%)", (s.min_ratio() - 1.0) * 100.0);
-             });
+                        Format(" (cpu %+.1f%%)", (s.cpu_ratio() - 1.0) * 100.0);
+             },
+             true, 1.05);
     }
     return checks;
 }
 
 std::string FormatTargets(const std::vector<TargetCheck>& checks) {
     std::ostringstream out;
-    out << "Targets:\n";
+    out << "Targets (first column on wall-clock medians, second on CPU time where that applies):\n";
+    auto word = [](const std::optional<bool>& m) { return m ? (*m ? "PASS" : "MISS") : "n/a"; };
     for (const TargetCheck& c : checks) {
-        out << "  " << Pad(c.met ? (*c.met ? "PASS" : "MISS") : "n/a", 4, false) << "  "
+        out << "  " << Pad(word(c.met), 4, false) << " " << Pad(word(c.met_cpu), 4, false) << "  "
             << Pad(c.target, 66, false) << " " << c.measured << "\n";
     }
     return out.str();

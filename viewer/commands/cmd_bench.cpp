@@ -1,4 +1,5 @@
 // `shadelab bench`: run time against error for every shading method (lib/bench does the work).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -61,6 +62,11 @@ int RunBench(const BenchArgs& args) {
         std::fputs(StressSummary().c_str(), stdout);
         return 0;
     }
+
+    // Keep freed framebuffers in the heap (below glibc's 32 MB mmap ceiling) so each render reuses
+    // pages instead of faulting fresh ones in: the timings then measure rendering, not the kernel.
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
 
     BenchConfig config;
     config.quick = args.quick;
