@@ -124,6 +124,7 @@ void SetStatus(AppState& s, const std::string& message) {
 void MarkSceneChanged(AppState& s) {
     if (!s.render_dirty) s.dirty_since = Clock::now();
     s.render_dirty = true;
+    s.methods_dirty = true;
     s.last_change_frame = s.frame_index;
 }
 
@@ -451,6 +452,7 @@ void ApplyMainResult(AppState& s, MainResult result) {
 }
 
 void ApplyMethodResult(AppState& s, MethodResult result) {
+    if (result.id < s.methods_request) return;  // an older request's, arriving late
     if (result.id != s.methods_request) {
         s.methods.clear();
         s.methods_request = result.id;

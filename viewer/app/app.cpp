@@ -8,6 +8,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <time.h>
+
 #include <cfloat>
 #include <chrono>
 #include <cstdio>
@@ -30,6 +32,13 @@ namespace {
 constexpr double kInteractiveFps = 60.0;
 constexpr double kBatchFps = 120.0;     // scripted runs: frame-count driven, so only faster
 constexpr int kMaxBatchFrames = 200000; // a scripted run that never settles ends here
+
+// CPU time of this thread (with LP_NUM_THREADS=0 llvmpipe rasterizes in it too).
+double ThreadCpuMs() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
+}
 
 double MsBetween(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
@@ -141,7 +150,8 @@ int RunViewerWindow(const cli::ViewArgs& args) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
 
-    auto worker = std::make_unique<RenderWorker>();
+    auto worker = std::make_unique<RenderWorker>([] { glfwPostEmptyEvent(); });
+    int quiet_frames = 0;  // frames in a row in which nothing moved
     std::vector<uint8_t> rgba;
     int exit_code = 0;
     bool final_frame = false;
@@ -151,8 +161,11 @@ int RunViewerWindow(const cli::ViewArgs& args) {
 
     // ---- Loop ----
     while (!glfwWindowShouldClose(window)) {
+        // Interactive and nothing moving: sleep until an event (input, or a worker's result)
+        if (!batch && quiet_frames >= 3) glfwWaitEventsTimeout(0.5);
+        else glfwPollEvents();
         const Clock::time_point t0 = Clock::now();
-        glfwPollEvents();
+        const double cpu0 = ThreadCpuMs();
 
         // Results from the background renders
         for (WorkerOutput& out : worker->Drain()) {
@@ -168,7 +181,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         // Script, then playback
         if (runner && !final_frame) {
             try {
-                runner->Tick(s, idle && !s.render_dirty);
+                runner->Tick(s, idle && !s.render_dirty && !s.methods_dirty);
             } catch (const InputError& e) {
                 std::fprintf(stderr, "shadelab: %s\n", e.what());
                 exit_code = 1;
@@ -179,7 +192,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
 
         // Batch runs end when everything asked for is on screen
         if (batch && !final_frame) {
-            const bool settled = (!runner || runner->Done()) && worker->Idle() && !s.render_dirty &&
+            const bool settled = (!runner || runner->Done()) && worker->Idle() && !s.render_dirty && !s.methods_dirty &&
                                  s.frame_index >= min_frames && s.frame_index - s.last_change_frame >= 3 &&
                                  s.pending_screenshot.empty();
             if (settled || s.quit || s.frame_index >= kMaxBatchFrames) {
@@ -239,7 +252,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         int fb_w = 0, fb_h = 0;
         glfwGetFramebufferSize(window, &fb_w, &fb_h);
         glViewport(0, 0, fb_w, fb_h);
-        glClearColor(0.08f, 0.09f, 0.10f, 1.0f);
+        glClearColor(0.11f, 0.12f, 0.14f, 1.0f);  // the panels' background (see ApplyStyle)
         glClear(GL_COLOR_BUFFER_BIT);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         if (!s.pending_screenshot.empty()) {
@@ -274,7 +287,6 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             req.scanline = s.scanline;
             req.pick_x = s.pick_x;
             req.pick_y = s.pick_y;
-            req.methods = s.want_methods;
             req.submitted = s.dirty_since == Clock::time_point{} ? Clock::now() : s.dirty_since;
             s.latency_request = req.id;
             latency_start = req.submitted;
@@ -282,12 +294,28 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             s.render_dirty = false;
             s.dirty_since = Clock::time_point{};
         }
+        // Every method at the pick, once the scene has been still for a few frames (so dragging a
+        // slider never queues ray-traced images behind it)
+        if (s.methods_dirty && !s.render_dirty && s.scene && s.frame_index - s.last_change_frame >= s.methods_quiet_frames) {
+            RenderRequest req;
+            req.id = s.next_request - 1;  // the same scene as the last main request
+            req.scene = std::make_shared<const Scene>(*s.scene);
+            req.options = s.options;
+            req.options.threads = 1;
+            req.scanline = s.scanline;
+            req.pick_x = s.pick_x;
+            req.pick_y = s.pick_y;
+            req.submitted = Clock::now();
+            worker->SubmitMethods(std::move(req));
+            s.methods_dirty = false;
+        }
 
         // Timing: the frame's work (not the cap's sleep); latency: change -> its image swapped
         const Clock::time_point t1 = Clock::now();
         const double ms = MsBetween(t0, t1);
         s.timing.frames += 1;
         s.timing.sum_ms += ms;
+        s.timing.sum_cpu_ms += ThreadCpuMs() - cpu0;
         s.timing.max_ms = std::max(s.timing.max_ms, ms);
         s.timing.recent.push_back(ms);
         if (s.timing.recent.size() > 60) s.timing.recent.erase(s.timing.recent.begin());
@@ -297,6 +325,15 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         }
         ++s.frame_index;
         ++s.status_frames;
+        {
+            bool input = io.MouseWheel != 0.0f || io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f ||
+                         !io.InputQueueCharacters.empty();
+            for (bool down : io.MouseDown) input |= down;
+            for (bool down : io.KeysDown) input |= down;
+            const bool moving = input || s.playing || !worker->Idle() || s.render_dirty || s.methods_dirty ||
+                                s.image_dirty || s.frame_index - s.last_change_frame < 3 || ImGui::IsAnyItemActive();
+            quiet_frames = moving ? 0 : quiet_frames + 1;
+        }
         if (final_frame) break;
         const double left = frame_budget_ms - MsBetween(t0, Clock::now());
         if (left > 0.5) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
@@ -310,8 +347,9 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             std::fprintf(stderr, "shadelab: %s\n", e.what());
             exit_code = 1;
         }
-        std::printf("shadelab: %d frames, average UI frame %.2f ms (max %.2f ms)\n", s.timing.frames,
-                    s.timing.frames ? s.timing.sum_ms / s.timing.frames : 0.0, s.timing.max_ms);
+        std::printf("shadelab: %d frames, average UI frame %.2f ms (max %.2f ms, UI thread CPU %.2f ms)\n",
+                    s.timing.frames, s.timing.frames ? s.timing.sum_ms / s.timing.frames : 0.0, s.timing.max_ms,
+                    s.timing.frames ? s.timing.sum_cpu_ms / s.timing.frames : 0.0);
     }
     worker.reset();
     DeleteTexture(s.image_tex);

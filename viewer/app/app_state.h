@@ -51,6 +51,7 @@ struct OrbitCamera {
 struct FrameTiming {
     int frames = 0;
     double sum_ms = 0.0, max_ms = 0.0;
+    double sum_cpu_ms = 0.0;  // the UI thread's CPU time (wall time includes waiting for a busy machine)
     std::vector<double> recent;  // last frames, for the status bar
     std::vector<double> latencies_ms;  // request submitted -> its image on screen
     // Summed per phase: events+results, textures, panels (ImGui), GL draw, swap.
@@ -91,7 +92,7 @@ struct AppState {
     bool fit_pending = true;
     bool show_grid = true, show_edges = true, show_wireframe = false, dim_unreplayed = true;
     bool view_error = false;                 // show the error heat map instead of the image
-    float heat_scale = 0.1f;
+    float heat_scale = 0.02f;
     std::vector<std::vector<Vec2>> wire;     // every polygon projected (for the wireframe)
 
     // Panels
@@ -108,7 +109,8 @@ struct AppState {
 
     // Work to do (set by panels and actions, done by the main loop)
     bool render_dirty = true;                // submit a new render request
-    bool want_methods = true;                // with every method at the pick
+    bool methods_dirty = true;               // render every method at the pick (once the changes settle)
+    int methods_quiet_frames = 10;           // frames without a change before they are rendered
     Clock::time_point dirty_since{};         // when the first change since the last submit was made
     bool measuring_latency = false;
     uint64_t latency_request = 0;

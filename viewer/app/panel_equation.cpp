@@ -49,7 +49,17 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
     }
     const Event* e = s.replay.current();
     if (!e) {
-        ImGui::TextDisabled("No step yet: the trace of scanline %d is on its way.", s.scanline);
+        ImGui::PushTextWrapPos(0.0f);
+        if (s.frame && s.frame->trace && !IsScanline(s.options.shading))
+            ImGui::TextDisabled("%s is not a scanline method: there are no scanline steps. Pick a pixel and see its "
+                                "rays in the Ray paths tab.",
+                                std::string(ShadingName(s.options.shading)).c_str());
+        else if (s.frame && s.frame->trace)
+            ImGui::TextDisabled("Scanline %d crosses no polygon: nothing was recorded. Pick a pixel on the surface.",
+                                s.scanline);
+        else
+            ImGui::TextDisabled("No step yet: the trace of scanline %d is on its way.", s.scanline);
+        ImGui::PopTextWrapPos();
         ImGui::End();
         return;
     }
@@ -74,8 +84,13 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
         ImGui::TextUnformatted(U(s, "  " + t.numeric).c_str());
         ImGui::PopFont();
     }
+    const bool narrative = e->eq == Eq::None && (e->kind == EventKind::PolygonBegin ||
+                                                 e->kind == EventKind::PolygonEnd ||
+                                                 e->kind == EventKind::GuardDecision);
     ImGui::PushFont(UiFonts().big);
-    if (hide)
+    if (narrative)
+        ;  // the sentence above already says it
+    else if (hide)
         ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s = ?   (classroom: predict, then reveal with R)",
                            e->label.c_str());
     else

@@ -29,7 +29,7 @@ void DrawErrorView(AppState& s) {
         s.heat_dirty = true;
     // Thumbnail of the heat map
     if (s.heat_tex.id) {
-        const float w = std::min(ImGui::GetContentRegionAvail().x * 0.45f, 180.0f);
+        const float w = std::min(ImGui::GetContentRegionAvail().x * 0.45f, 120.0f);
         const float h = w * float(s.heat_tex.height) / float(std::max(1, s.heat_tex.width));
         ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(s.heat_tex.id)), ImVec2(w, h));
         ImGui::SameLine();
@@ -51,10 +51,10 @@ void DrawErrorView(AppState& s) {
     }
     if (pts.empty()) return;
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    const ImVec2 size(ImGui::GetContentRegionAvail().x, std::max(120.0f, ImGui::GetContentRegionAvail().y - 8));
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, 170.0f);
     ImGui::Dummy(size);
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(14, 16, 20, 255));
+    dl->AddRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(60, 66, 78, 255));
     double t0 = 1e30, t1 = 0, e0 = 1e30, e1 = 0;
     for (const Point& p : pts) {
         t0 = std::min(t0, p.ms); t1 = std::max(t1, p.ms);

@@ -26,7 +26,8 @@ constexpr Shortcut kShortcuts[] = {
     {"C / R", "classroom mode / reveal the predicted value"},
     {"E", "export the view as shadelab-view.png"},
     {"F1 or ?", "this help; Esc closes it"},
-    {"mouse", "click: pick a pixel; wheel: zoom; drag: pan (orbit in the ray view)"},
+    {"mouse", "click: pick a pixel; wheel: zoom; drag: pan"},
+    {"mouse in the ray view", "drag: orbit; wheel: closer / farther"},
 };
 }  // namespace
 
@@ -70,12 +71,14 @@ void DrawHelpOverlay(AppState& s) {
     if (!s.show_help) return;
     const ImVec2 ds = ImGui::GetIO().DisplaySize;
     ImGui::SetNextWindowPos(ImVec2(ds.x * 0.5f, ds.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-    ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(640, 0), ImGuiCond_Always);
     ImGui::SetNextWindowBgAlpha(0.96f);
     if (ImGui::Begin("Keyboard shortcuts", &s.show_help,
                      ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
                          ImGuiWindowFlags_NoSavedSettings)) {
-        if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+        if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+            ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, 230.0f);
+            ImGui::TableSetupColumn("what", ImGuiTableColumnFlags_WidthStretch);
             for (const Shortcut& k : kShortcuts) {
                 ImGui::TableNextRow();
                 ImGui::TableNextColumn();

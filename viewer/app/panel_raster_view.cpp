@@ -122,7 +122,6 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
 
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
-    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(18, 20, 24, 255));
     const ImVec2 i0 = map(0, 0), i1 = map(float(W), float(H));
     const Texture& tex = (s.view_error && s.heat_tex.id) ? s.heat_tex : s.image_tex;
     if (tex.id) {
@@ -171,7 +170,7 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
                 const Vec3& b = tp.screen[(k + 1) % n];
                 dl->AddLine(map(a.x, a.y), map(b.x, b.y), c, cur ? 2.0f : 1.0f);
             }
-            if (cur && s.zoom >= 2.0f) {  // vertex numbers, as in the lecture's figure
+            if (cur) {  // vertex numbers, as in the lecture's figure
                 for (size_t k = 0; k < n; ++k) {
                     const ImVec2 v = map(tp.screen[k].x, tp.screen[k].y);
                     dl->AddCircleFilled(v, 3.5f, c);

@@ -37,8 +37,12 @@ void OrbitView(AppState& s, const RayTree* tree) {
     }
     const Vec3 centre = b.Center();
     float radius = std::max(0.5f * glm::length(b.max - b.min), 0.5f);
+    // Fit the eye and the lights too, so the primary and shadow rays are seen whole.
+    float reach = glm::length(sc.camera.eye - centre);
+    for (const Light& l : sc.lights)
+        if (l.kind != LightKind::Directional) reach = std::max(reach, glm::length(l.position - centre));
     if (s.orbit.distance <= 0.0f) {
-        s.orbit.distance = std::max(3.2f * radius, glm::length(sc.camera.eye - centre) * 1.4f);
+        s.orbit.distance = std::max(3.2f * radius, reach * 2.3f);
         const Vec3 d = glm::normalize(sc.camera.eye - centre);
         s.orbit.yaw = std::atan2(d.x, d.z) + 0.7f;
         s.orbit.pitch = std::asin(std::clamp(d.y, -1.0f, 1.0f)) + 0.35f;
@@ -73,7 +77,7 @@ void OrbitView(AppState& s, const RayTree* tree) {
 
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
-    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(14, 16, 20, 255));
+    dl->AddRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(60, 66, 78, 255));
     // The scene as a light wireframe (at most ~3000 polygons drawn)
     size_t faces = 0;
     for (const Object& o : sc.objects) faces += o.mesh.FaceCount();
@@ -118,14 +122,16 @@ void OrbitView(AppState& s, const RayTree* tree) {
     }
     // Legend
     float lx = p0.x + 8;
-    for (RayKind k : {RayKind::Primary, RayKind::Shadow, RayKind::Reflection, RayKind::Refraction}) {
-        dl->AddLine(ImVec2(lx, p0.y + size.y - 10), ImVec2(lx + 16, p0.y + size.y - 10), RayColor(k), 2.0f);
-        const std::string name(RayKindName(k));
-        dl->AddText(ImVec2(lx + 20, p0.y + size.y - 18), IM_COL32(200, 200, 200, 255), name.c_str());
-        lx += 34 + ImGui::CalcTextSize(name.c_str()).x;
+    const std::pair<ImU32, const char*> legend[] = {{RayColor(RayKind::Primary), "primary"},
+                                                    {RayColor(RayKind::Shadow), "shadow"},
+                                                    {RayColor(RayKind::Reflection), "reflect"},
+                                                    {RayColor(RayKind::Refraction), "refract"},
+                                                    {IM_COL32(255, 70, 70, 255), "blocked"}};
+    for (const auto& [col, name] : legend) {
+        dl->AddLine(ImVec2(lx, p0.y + size.y - 10), ImVec2(lx + 12, p0.y + size.y - 10), col, 2.0f);
+        dl->AddText(ImVec2(lx + 15, p0.y + size.y - 18), IM_COL32(200, 200, 200, 255), name);
+        lx += 26 + ImGui::CalcTextSize(name).x;
     }
-    dl->AddLine(ImVec2(lx, p0.y + size.y - 10), ImVec2(lx + 16, p0.y + size.y - 10), IM_COL32(255, 70, 70, 255), 2.0f);
-    dl->AddText(ImVec2(lx + 20, p0.y + size.y - 18), IM_COL32(200, 200, 200, 255), "blocked");
     dl->AddText(ImVec2(p0.x + 8, p0.y + 6), IM_COL32(150, 150, 150, 255), "drag: orbit   wheel: zoom");
     dl->PopClipRect();
 }
@@ -142,7 +148,7 @@ void DrawRayPath(AppState& s) {
         ImGui::SameLine();
         ImGui::Text("%s %s", std::string(ShadingName(s.options.shading)).c_str(), FormatColor(*raster).c_str());
     }
-    if (ray) {
+    if (ray && s.options.shading != Shading::Raytrace) {
         ColorSwatch("ray", *ray);
         ImGui::SameLine();
         ImGui::Text("raytrace %s", FormatColor(*ray).c_str());

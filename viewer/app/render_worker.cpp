@@ -17,7 +17,8 @@ const std::vector<Shading>& AllMethods() {
     return kAll;
 }
 
-RenderWorker::RenderWorker() : thread_([this] { Loop(); }) {}
+RenderWorker::RenderWorker(std::function<void()> notify)
+    : notify_(std::move(notify)), main_thread_([this] { MainLoop(); }), methods_thread_([this] { MethodsLoop(); }) {}
 
 RenderWorker::~RenderWorker() {
     {
@@ -25,13 +26,23 @@ RenderWorker::~RenderWorker() {
         quit_ = true;
     }
     cv_.notify_all();
-    thread_.join();
+    main_thread_.join();
+    methods_thread_.join();
 }
 
 void RenderWorker::Submit(RenderRequest request) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         pending_ = std::move(request);
+    }
+    cv_.notify_all();
+}
+
+void RenderWorker::SubmitMethods(RenderRequest request) {
+    if (request.pick_x < 0) return;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_methods_ = std::move(request);
     }
     cv_.notify_all();
 }
@@ -45,20 +56,22 @@ std::vector<WorkerOutput> RenderWorker::Drain() {
 
 bool RenderWorker::Idle() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return !pending_ && !running_ && outputs_.empty();
+    return !pending_ && !pending_methods_ && !running_ && !running_methods_ && outputs_.empty();
 }
 
 std::string RenderWorker::Progress() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return progress_;
+    if (!progress_.empty() && !methods_progress_.empty()) return progress_ + "; " + methods_progress_;
+    return progress_.empty() ? methods_progress_ : progress_;
 }
 
-bool RenderWorker::Superseded() const {
+bool RenderWorker::MethodsSuperseded() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return pending_.has_value() || quit_;
+    return pending_methods_.has_value() || quit_;
 }
 
-void RenderWorker::Loop() {
+// The current method, recording the scanline the replay steps through.
+void RenderWorker::MainLoop() {
     for (;;) {
         RenderRequest req;
         {
@@ -71,9 +84,6 @@ void RenderWorker::Loop() {
             progress_ = "rendering " + std::string(ShadingName(req.options.shading)) + " " +
                         std::to_string(req.options.width) + "x" + std::to_string(req.options.height);
         }
-        progress_fraction_ = 0.0f;
-
-        // 1. The current method, recording the scanline the replay steps through.
         MainResult main;
         main.id = req.id;
         main.submitted = req.submitted;
@@ -88,49 +98,65 @@ void RenderWorker::Loop() {
             main.error = e.what();
         }
         main.job_ms = MsSince(t0);
-        const bool main_ok = main.error.empty();
         {
             std::lock_guard<std::mutex> lock(mutex_);
             outputs_.push_back(WorkerOutput{std::move(main), std::nullopt});
-        }
-
-        // 2. Every method at the picked pixel, unless a newer request is already waiting.
-        if (main_ok && req.methods && req.pick_x >= 0) {
-            const auto& methods = AllMethods();
-            for (size_t i = 0; i < methods.size(); ++i) {
-                if (Superseded()) break;
-                {
-                    std::lock_guard<std::mutex> lock(mutex_);
-                    progress_ = "every method at (" + std::to_string(req.pick_x) + ", " +
-                                std::to_string(req.pick_y) + "): " +
-                                std::string(ShadingName(methods[i])) + " (" +
-                                std::to_string(i + 1) + "/" + std::to_string(methods.size()) + ")";
-                }
-                progress_fraction_ = float(i) / float(methods.size());
-                MethodResult m;
-                m.id = req.id;
-                m.shading = methods[i];
-                try {
-                    RenderOptions o = req.options;
-                    o.shading = methods[i];
-                    RenderResult rr;
-                    Trace trace = RenderTrace(*req.scene, o, Selection::Pixel(req.pick_x, req.pick_y), &rr);
-                    m.framebuffer = std::make_shared<Framebuffer>(std::move(rr.framebuffer));
-                    m.stats = rr.stats;
-                    m.trace = std::make_shared<Trace>(std::move(trace));
-                } catch (const std::exception& e) {
-                    m.error = e.what();
-                }
-                std::lock_guard<std::mutex> lock(mutex_);
-                outputs_.push_back(WorkerOutput{std::nullopt, std::move(m)});
-            }
-        }
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
             running_ = false;
             progress_.clear();
         }
-        progress_fraction_ = 1.0f;
+        if (notify_) notify_();
+    }
+}
+
+// Every method at the picked pixel, one after another, until a newer request arrives.
+void RenderWorker::MethodsLoop() {
+    for (;;) {
+        RenderRequest req;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            cv_.wait(lock, [this] { return quit_ || pending_methods_.has_value(); });
+            if (quit_) return;
+            req = std::move(*pending_methods_);
+            pending_methods_.reset();
+            running_methods_ = true;
+        }
+        const auto& methods = AllMethods();
+        for (size_t i = 0; i < methods.size(); ++i) {
+            if (MethodsSuperseded()) break;
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                methods_progress_ = "every method at (" + std::to_string(req.pick_x) + ", " +
+                                    std::to_string(req.pick_y) + "): " + std::string(ShadingName(methods[i])) +
+                                    " (" + std::to_string(i + 1) + "/" + std::to_string(methods.size()) + ")";
+            }
+            progress_fraction_ = float(i) / float(methods.size());
+            MethodResult m;
+            m.id = req.id;
+            m.shading = methods[i];
+            try {
+                RenderOptions o = req.options;
+                o.shading = methods[i];
+                RenderResult rr;
+                Trace trace = RenderTrace(*req.scene, o, Selection::Pixel(req.pick_x, req.pick_y), &rr);
+                m.framebuffer = std::make_shared<Framebuffer>(std::move(rr.framebuffer));
+                m.stats = rr.stats;
+                m.trace = std::make_shared<Trace>(std::move(trace));
+            } catch (const std::exception& e) {
+                m.error = e.what();
+            }
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                outputs_.push_back(WorkerOutput{std::nullopt, std::move(m)});
+            }
+            if (notify_) notify_();
+        }
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            running_methods_ = false;
+            methods_progress_.clear();
+            progress_fraction_ = 1.0f;
+        }
+        if (notify_) notify_();
     }
 }
 

@@ -1,13 +1,15 @@
-// Renders in a background std::thread so the interface never freezes. The app submits a
-// request (the scene, options, scanline and picked pixel); the worker renders the current method
-// while recording the scanline's trace, then, when asked, every other method at the picked pixel
-// (and the exact reference for the error view). A newer request replaces a pending one and
+// Renders in background std::threads so the interface never freezes. The app submits a request
+// (the scene, options, scanline and picked pixel). One thread renders the current method while
+// recording the scanline's trace; a second renders, when asked, every method at the picked pixel
+// (and the exact reference for the error view), so a slow ray-traced image never delays the
+// current method's re-render after a slider moves. A newer request replaces a pending one and
 // cancels the remaining method renders of a running one. Results come back through Drain().
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -29,7 +31,6 @@ struct RenderRequest {
     RenderOptions options;       // options.shading is the current method
     int scanline = 0;            // recorded for the replay
     int pick_x = -1, pick_y = -1;
-    bool methods = false;        // also render every method (pixel traces) and the reference
     Clock::time_point submitted;
 };
 
@@ -61,12 +62,14 @@ struct WorkerOutput {
 
 class RenderWorker {
 public:
-    RenderWorker();
+    // `notify` is called from a worker thread whenever a result is ready (it wakes the UI).
+    explicit RenderWorker(std::function<void()> notify = {});
     ~RenderWorker();
     RenderWorker(const RenderWorker&) = delete;
     RenderWorker& operator=(const RenderWorker&) = delete;
 
-    void Submit(RenderRequest request);
+    void Submit(RenderRequest request);         // the current method and the scanline's trace
+    void SubmitMethods(RenderRequest request);  // every method at the picked pixel
     std::vector<WorkerOutput> Drain();
     // Nothing pending, nothing running, nothing left to drain.
     bool Idle() const;
@@ -75,18 +78,20 @@ public:
     float ProgressFraction() const { return progress_fraction_.load(); }
 
 private:
-    void Loop();
-    bool Superseded() const;  // a newer request is waiting
+    void MainLoop();
+    void MethodsLoop();
+    bool MethodsSuperseded() const;  // a newer methods request is waiting
 
     mutable std::mutex mutex_;
     std::condition_variable cv_;
-    std::optional<RenderRequest> pending_;
-    bool running_ = false;
+    std::optional<RenderRequest> pending_, pending_methods_;
+    bool running_ = false, running_methods_ = false;
     bool quit_ = false;
     std::vector<WorkerOutput> outputs_;
-    std::string progress_;
+    std::string progress_, methods_progress_;
     std::atomic<float> progress_fraction_{0.0f};
-    std::thread thread_;
+    std::function<void()> notify_;
+    std::thread main_thread_, methods_thread_;
 };
 
 // The methods of the "one pixel, every method" panel, in display order.

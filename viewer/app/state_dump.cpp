@@ -78,6 +78,7 @@ std::string DumpState(const AppState& s) {
     t["frames"] = s.timing.frames;
     t["ui_frame_ms_avg"] = s.timing.frames ? s.timing.sum_ms / s.timing.frames : 0.0;
     t["ui_frame_ms_max"] = s.timing.max_ms;
+    t["ui_frame_cpu_ms_avg"] = s.timing.frames ? s.timing.sum_cpu_ms / s.timing.frames : 0.0;
     t["render_ms"] = s.frame ? s.frame->stats.ms : 0.0;
     t["render_job_ms"] = s.frame ? s.frame->job_ms : 0.0;
     t["render_latency_ms"] = s.timing.latencies_ms;

@@ -64,8 +64,12 @@ void ApplyStyle() {
     st.WindowPadding = ImVec2(8, 6);
     st.ScrollbarSize = 12.0f;
     ImVec4* c = st.Colors;
-    c[ImGuiCol_WindowBg] = ImVec4(0.11f, 0.12f, 0.14f, 1.0f);
-    c[ImGuiCol_ChildBg] = ImVec4(0.09f, 0.10f, 0.12f, 1.0f);
+    // Panels tile the whole window, so their background is the cleared framebuffer (kClearColor in
+    // app.cpp): with alpha 0 ImGui draws no background quads, and llvmpipe is spared ~1M blended
+    // pixels a frame (measured: a full-window background costs ~9 ms of CPU per frame).
+    c[ImGuiCol_WindowBg] = ImVec4(0.11f, 0.12f, 0.14f, 0.0f);
+    c[ImGuiCol_ChildBg] = ImVec4(0.09f, 0.10f, 0.12f, 0.0f);
+    c[ImGuiCol_PopupBg] = ImVec4(0.13f, 0.14f, 0.17f, 0.97f);
     c[ImGuiCol_TitleBg] = ImVec4(0.16f, 0.18f, 0.22f, 1.0f);
     c[ImGuiCol_TitleBgActive] = ImVec4(0.18f, 0.24f, 0.34f, 1.0f);
     c[ImGuiCol_MenuBarBg] = ImVec4(0.14f, 0.15f, 0.18f, 1.0f);
