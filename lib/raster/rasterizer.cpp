@@ -26,6 +26,7 @@
 // recording instantiation of the same span code.
 #include "raster/rasterizer.h"
 
+
 #include <algorithm>
 #include <atomic>
 #include <barrier>
@@ -39,6 +40,9 @@
 #include <string>
 #include <thread>
 #include <vector>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "core/error.h"
 #include "raster/fast_phong.h"
@@ -138,6 +142,21 @@ inline float PowInt(float base, unsigned e) {
     return result;
 }
 
+// Four float lanes (GCC/Clang vector extensions; SSE on x86-64).
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+inline F4 Splat(float v) { return F4{v, v, v, v}; }
+inline F4 Load(const float* p) { F4 v; std::memcpy(&v, p, sizeof v); return v; }
+inline void Store(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
+inline F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
+inline F4 Sqrt(F4 v) {
+#if defined(__SSE__)
+    return _mm_sqrt_ps(v);
+#else
+    return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+#endif
+}
+
 // The illumination model per pixel, for Phong spans: exactly Illuminate()'s arithmetic
 // (shade/illumination.cpp) with the per-light constants hoisted out of the span.
 struct PixelShader {
@@ -183,6 +202,90 @@ struct PixelShader {
         Vec3 d = eye - P;
         float len = glm::length(d);
         return len > 0.0f ? d / len : fallback_V;
+    }
+
+    // The same model for kChunk pixels at once, four lanes at a time (GCC vector extensions:
+    // the compiler would not vectorize float compares under -ftrapping-math). Every division
+    // and square root is unconditional on a safe operand, selects come after; the arithmetic
+    // is Illuminate()'s, lane by lane. N is renormalized here (a zero normal stays zero) and
+    // the unit normals are returned in Nu.
+    static constexpr int kChunk = 16;
+    bool vectorizable() const { return n == 0.0f || int_n > 0; }
+    void ShadeChunk(int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx,
+                    const float* Ny, const float* Nz, float* Nux, float* Nuy, float* Nuz,
+                    float* r, float* g, float* b) const {
+        for (int j = 0; j < lanes; j += 4)
+            Shade4(Px + j, Py + j, Pz + j, Nx + j, Ny + j, Nz + j, Nux + j, Nuy + j, Nuz + j, r + j, g + j, b + j);
+    }
+    void Shade4(const float* Px, const float* Py, const float* Pz, const float* Nx, const float* Ny,
+                const float* Nz, float* Nux, float* Nuy, float* Nuz, float* r, float* g, float* b) const {
+        const F4 px = Load(Px), py = Load(Py), pz = Load(Pz);
+        const F4 one = Splat(1.0f), zero = Splat(0.0f);
+        // Renormalized interpolated normal.
+        F4 nx = Load(Nx), ny = Load(Ny), nz = Load(Nz);
+        {
+            const F4 len2 = nx * nx + ny * ny + nz * nz;
+            const F4 inv = one / Sqrt(Select(len2 > zero, len2, one));
+            nx *= inv; ny *= inv; nz *= inv;
+        }
+        Store(Nux, nx); Store(Nuy, ny); Store(Nuz, nz);
+        // V: toward the eye (Camera::ToEye).
+        F4 vx = Splat(ortho_V.x), vy = Splat(ortho_V.y), vz = Splat(ortho_V.z);
+        if (!ortho) {
+            const F4 dx = Splat(eye.x) - px, dy = Splat(eye.y) - py, dz = Splat(eye.z) - pz;
+            const F4 len2 = dx * dx + dy * dy + dz * dz;
+            const I4 ok = len2 > zero;
+            const F4 len = Sqrt(Select(ok, len2, one));
+            vx = Select(ok, dx / len, vx); vy = Select(ok, dy / len, vy); vz = Select(ok, dz / len, vz);
+        }
+        F4 R = Splat(ambient.r), G = Splat(ambient.g), B = Splat(ambient.b);
+        for (const PointLight& l : lights) {
+            F4 lx = Splat(l.L_dir.x), ly = Splat(l.L_dir.y), lz = Splat(l.L_dir.z), f = one;
+            if (!l.directional) {
+                const F4 dx = Splat(l.position.x) - px, dy = Splat(l.position.y) - py, dz = Splat(l.position.z) - pz;
+                const F4 d2 = dx * dx + dy * dy + dz * dz;
+                const I4 ok = d2 > zero;
+                const F4 d = Sqrt(Select(ok, d2, one));
+                lx = Select(ok, dx / d, zero);  // a light exactly on the surface lights nothing
+                ly = Select(ok, dy / d, zero);
+                lz = Select(ok, dz / d, zero);
+                if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
+                    const F4 dd = Select(ok, d, zero);
+                    const F4 denom = Splat(l.att.a0) + dd * (Splat(l.att.a1) + dd * Splat(l.att.a2));
+                    f = Select(denom <= one, one, one / Select(denom <= one, one, denom));
+                }
+            }
+            const F4 NdotL = nx * lx + ny * ly + nz * lz;
+            const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
+            const F4 Ir = Splat(l.I_l.r) * f, Ig = Splat(l.I_l.g) * f, Ib = Splat(l.I_l.b) * f;
+            const F4 diff = Select(lit, Splat(k_d) * NdotL, zero);
+            R += Ir * diff * Splat(kd_Od.r);
+            G += Ig * diff * Splat(kd_Od.g);
+            B += Ib * diff * Splat(kd_Od.b);
+            if (k_s == 0.0f) continue;
+            F4 base;
+            if (!blinn) {  // V.R, R = 2 (N.L) N - L
+                const F4 two = Splat(2.0f);
+                const F4 rx = two * NdotL * nx - lx, ry = two * NdotL * ny - ly, rz = two * NdotL * nz - lz;
+                base = vx * rx + vy * ry + vz * rz;
+            } else {  // N.H, H = (L + V)/|L + V|
+                const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
+                const F4 len2 = hx * hx + hy * hy + hz * hz;
+                const I4 ok = len2 > zero;
+                base = Select(ok, (nx * hx + ny * hy + nz * hz) / Sqrt(Select(ok, len2, one)), zero);
+            }
+            base = Select(base > zero, base, zero);
+            F4 spec = one;
+            for (unsigned e = unsigned(int_n); e; e >>= 1u) {  // base^n by repeated squaring
+                if (e & 1u) spec *= base;
+                base *= base;
+            }
+            const F4 ks = Select(lit, Splat(k_s) * spec, zero);
+            R += Ir * ks * Splat(ks_Os.r);
+            G += Ig * ks * Splat(ks_Os.g);
+            B += Ib * ks * Splat(ks_Os.b);
+        }
+        Store(r, R); Store(g, G); Store(b, B);
     }
 
     // Illuminate(scene, m, P, N, V): ambient + per light diffuse and specular.
@@ -719,6 +822,63 @@ struct Scanner {
             counters.pixels_tested += size_t(n);
             counters.pixels_shaded += shaded;
             return;
+        }
+
+        if constexpr (K == Kind::Phong) {
+            if (shader->vectorizable()) {
+                // Phong, kChunk pixels at a time: interpolate N and P ([Eq 14-39] for each
+                // component), renormalize N, the illumination model per pixel; then the depth
+                // test and the writes.
+                constexpr int C = PixelShader::kChunk;
+                for (int i0 = 0; i0 < n; i0 += C) {
+                    const int m = std::min(C, n - i0);
+                    const int lanes = (m + 3) & ~3;  // whole groups of four lanes
+                    float raw[kMaxAttr][C], a[6][C], z[C];
+                    if constexpr (Incr) {
+                        for (int k = 0; k < NA; ++k) {
+                            float v = inc[k];
+                            for (int j = 0; j < lanes; ++j) { raw[k][j] = v; v += s.dadx[k]; }  // I += dI/dx
+                            inc[k] = m < lanes ? raw[k][m] : v;
+                        }
+                    }
+                    for (int j = 0; j < lanes; j += 4) {
+                        const F4 idx = F4{float(i0 + j), float(i0 + j + 1), float(i0 + j + 2), float(i0 + j + 3)};
+                        Store(z + j, Splat(s.z0) + idx * Splat(s.dzdx));  // depth: linear in screen space
+                        if constexpr (!Incr)
+                            for (int k = 0; k < NA; ++k)  // [Eq 14-39] I0 + i dI/dx, I0 at the first centre
+                                Store(raw[k] + j, Splat(s.a0[k]) + idx * Splat(s.dadx[k]));
+                        F4 w = Splat(1.0f);
+                        if constexpr (Persp) w = Splat(1.0f) / Load(raw[NA - 1] + j);  // (a/w) / (1/w)
+                        for (int k = 0; k < 6; ++k) Store(a[k] + j, Persp ? Load(raw[k] + j) * w : Load(raw[k] + j));
+                    }
+                    float Nu[3][C], col[3][C];
+                    shader->ShadeChunk(lanes, a[3], a[4], a[5], a[0], a[1], a[2], Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
+                    for (int j = 0; j < m; ++j) {
+                        const int x = x0 + i0 + j;
+                        const float zbuf = drow[x];
+                        const bool pass = z[j] < zbuf;  // z-buffer
+                        const Color c(col[0][j], col[1][j], col[2][j]);
+                        if (pass) {
+                            drow[x] = z[j];
+                            crow[x] = c;
+                            prow[x] = id;
+                            ++shaded;
+                        }
+                        if constexpr (Record) {
+                            if (rec.WantsPixel(x, y)) {
+                                float rv[kMaxAttr], av[kMaxAttr];
+                                for (int k = 0; k < NA; ++k) rv[k] = raw[k][j];
+                                for (int k = 0; k < 6; ++k) av[k] = a[k][j];
+                                RecordPixel<K, Persp>(p, s, i0 + j, rv, av, Vec3(Nu[0][j], Nu[1][j], Nu[2][j]), c,
+                                                      z[j], zbuf, pass);
+                            }
+                        }
+                    }
+                }
+                counters.pixels_tested += size_t(n);
+                counters.pixels_shaded += shaded;
+                return;
+            }
         }
 
         for (int i = 0; i < n; ++i) {
