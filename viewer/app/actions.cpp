@@ -420,7 +420,16 @@ void ApplyMainResult(AppState& s, MainResult result) {
     s.frame = std::move(result);
     s.replay.Reset(s.frame->trace.get());
     switch (s.after_trace) {
-        case AppState::AfterTrace::Start: break;
+        case AppState::AfterTrace::Start:
+            // A lesson step that names an equation starts at its first evaluation.
+            if (!s.equation_focus.empty()) {
+                for (int i = 0; i < s.replay.size(); ++i)
+                    if (EqName(s.replay.trace()->events[size_t(i)].eq) == s.equation_focus) {
+                        s.replay.Seek(i);
+                        break;
+                    }
+            }
+            break;
         case AppState::AfterTrace::End: s.replay.Seek(s.replay.size() - 1); break;
         case AppState::AfterTrace::Pixel: {
             const int i = s.replay.FindPixel(s.pick_x, s.pick_y);

@@ -22,10 +22,10 @@ std::string Compact(const Event& e, size_t max_ops = 8) {
     if (e.operands.size() > max_ops) out += "  ...";
     return out;
 }
-std::string Num(const Event* e, std::initializer_list<const char*> names) {
+std::string Num(const Event* e, std::initializer_list<const char*> names, int digits = 5) {
     if (!e) return "";
     for (const char* n : names)
-        if (const Operand* o = e->Find(n)) return FormatValue(o->value, 5);
+        if (const Operand* o = e->Find(n)) return FormatValueCompact(o->value, digits);
     return "";
 }
 }  // namespace
@@ -43,9 +43,9 @@ void DrawEdgeTable(AppState& s) {
     }
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY |
                                   ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollX;
-    if (!ImGui::BeginTable("aet", 8, flags, ImVec2(0, ImGui::GetContentRegionAvail().y * 0.62f))) return;
+    if (!ImGui::BeginTable("aet", 7, flags, ImVec2(0, ImGui::GetContentRegionAvail().y * 0.62f))) return;
     ImGui::TableSetupScrollFreeze(0, 1);
-    for (const char* h : {"poly", "edge", "y1 .. y2", "x", "dx/dy", "value", "d/dy", "incr - direct"})
+    for (const char* h : {"poly.edge", "y1 .. y2", "x", "dx/dy", "value", "d/dy", "incr-direct"})
         ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     ImGui::PushFont(UiFonts().mono);
@@ -61,21 +61,19 @@ void DrawEdgeTable(AppState& s) {
             ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.6f, 0.6f, 0.6f, 1.0f));
         }
         ImGui::TableNextColumn();
-        ImGui::Text("%d", a.polygon);
-        ImGui::TableNextColumn();
-        ImGui::Text("%d", a.edge);
+        ImGui::Text("%d.%d", a.polygon, a.edge);
         ImGui::TableNextColumn();
         const Event* geo = a.setup ? a.setup : a.x_step;
-        if (geo) ImGui::TextUnformatted((Num(geo, {"y1"}) + " .. " + Num(geo, {"y2"})).c_str());
+        if (geo) ImGui::TextUnformatted((Num(geo, {"y1"}, 4) + ".." + Num(geo, {"y2"}, 4)).c_str());
         ImGui::TableNextColumn();
         if (a.x_step) ImGui::Text("%s %s", a.x_step->label.c_str(), FormatValue(a.x_step->result, 6).c_str());
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(Num(a.setup, {"dxdy"}).c_str());
+        ImGui::TextUnformatted(Num(a.setup, {"dxdy"}, 4).c_str());
         ImGui::TableNextColumn();
-        if (a.step) ImGui::Text("%s %s", a.step->label.c_str(), FormatValue(a.step->result, 4).c_str());
+        if (a.step) ImGui::Text("%s %s", a.step->label.c_str(), FormatValueCompact(a.step->result, 3).c_str());
         ImGui::TableNextColumn();
-        std::string d = Num(a.setup, {"dIdy", "dNdy"});
-        if (d.empty()) d = Num(a.step, {"dIdy", "dNdy", "dPdy"});
+        std::string d = Num(a.setup, {"dIdy", "dNdy"}, 3);
+        if (d.empty()) d = Num(a.step, {"dIdy", "dNdy", "dPdy"}, 3);
         ImGui::TextUnformatted(d.c_str());
         ImGui::TableNextColumn();
         if (a.step && a.step->has_direct) {

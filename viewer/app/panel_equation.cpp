@@ -70,10 +70,8 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
     ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "%s", U(s, t.title).c_str());
     ImGui::PopTextWrapPos();
     ImGui::PopFont();
-    if (!s.equation_focus.empty() && std::string(EqName(e->eq)) == s.equation_focus) {
-        ImGui::SameLine();
-        ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "(this lesson step's equation)");
-    }
+    if (!s.equation_focus.empty() && std::string(EqName(e->eq)) == s.equation_focus)
+        ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "this lesson step's equation");
     ImGui::Separator();
     ImGui::PushTextWrapPos(0.0f);
     ImGui::PushFont(UiFonts().big);

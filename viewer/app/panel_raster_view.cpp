@@ -170,15 +170,28 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
                 const Vec3& b = tp.screen[(k + 1) % n];
                 dl->AddLine(map(a.x, a.y), map(b.x, b.y), c, cur ? 2.0f : 1.0f);
             }
-            if (cur) {  // vertex numbers, as in the lecture's figure
-                for (size_t k = 0; k < n; ++k) {
-                    const ImVec2 v = map(tp.screen[k].x, tp.screen[k].y);
-                    dl->AddCircleFilled(v, 3.5f, c);
-                    char lbl[24];
-                    std::snprintf(lbl, sizeof lbl, "%zu", k + 1);
-                    dl->AddText(ImVec2(v.x + 5, v.y - 16), IM_COL32(255, 230, 140, 255), lbl);
-                }
+            if (cur)
+                for (size_t k = 0; k < n; ++k) dl->AddCircleFilled(map(tp.screen[k].x, tp.screen[k].y), 3.5f, c);
+        }
+    }
+
+    // The edge the current event works on, its end points named 1 and 2 as in its equation
+    if (const Event* e = s.replay.current(); s.show_edges && e && e->edge >= 0) {
+        for (const ActiveEdge& a : s.replay.ActiveEdges()) {
+            if (!a.current) continue;
+            const Event* geo = a.setup ? a.setup : a.x_step;
+            if (!geo) break;
+            auto x1 = OperandNumber(*geo, {"x1"}), y1 = OperandNumber(*geo, {"y1"});
+            auto x2 = OperandNumber(*geo, {"x2"}), y2 = OperandNumber(*geo, {"y2"});
+            if (!(x1 && y1 && x2 && y2)) break;
+            const ImVec2 v1 = map(float(*x1), float(*y1)), v2 = map(float(*x2), float(*y2));
+            dl->AddLine(v1, v2, IM_COL32(255, 140, 60, 255), 3.0f);
+            for (const auto& [v, name] : {std::pair{v1, "1"}, std::pair{v2, "2"}}) {
+                dl->AddCircleFilled(v, 5.0f, IM_COL32(255, 140, 60, 255));
+                dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + 7, v.y - 20),
+                            IM_COL32(255, 180, 110, 255), name);
             }
+            break;
         }
     }
 
@@ -193,7 +206,8 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
             const ImVec2 c = map(float(x), yc);
             dl->AddCircleFilled(c, 5.0f, IM_COL32(80, 220, 255, 255));
             dl->AddCircle(c, 5.0f, IM_COL32(0, 0, 0, 255));
-            dl->AddText(ImVec2(c.x - 4, c.y + 6), IM_COL32(120, 230, 255, 255), name);
+            dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(c.x - 5, c.y + 6),
+                        IM_COL32(120, 230, 255, 255), name);
         };
         for (const auto& [x, name] : SpanEnds(s)) point(x, name.c_str());
     }
