@@ -208,6 +208,7 @@ const std::vector<ParamRule>& ParamRules() {
         {"light_size", true, 0.0, 100.0, {}},
         {"light_samples", true, 1.0, 32.0, {}},
         {"supersample", true, 1.0, 8.0, {}},
+        {"guard_tolerance", true, 1e-6, 1.0, {}},
         {"shading", false, 0, 0, {"flat", "gouraud", "phong", "fast-phong", "raytrace", "reference", "wireframe"}},
         {"specular", false, 0, 0, {"phong", "blinn"}},
         {"light", false, 0, 0, {"point", "area"}},

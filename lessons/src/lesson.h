@@ -48,7 +48,8 @@ struct GridAxis {
 //            color (0..1: every material grey at that level, so intensities are one number),
 //            slices (3..1024), light_distance (0.05..1000, the light moved along its direction
 //            from the scene's centre), eye_distance (0.05..1000, the eye likewise),
-//            light_size (0..100, area light edge), light_samples (1..32), supersample (1..8)
+//            light_size (0..100, area light edge), light_samples (1..32), supersample (1..8),
+//            guard_tolerance (1e-6..1: fast Phong's guard; 1 lets every triangle through)
 //   words:   shading (flat, gouraud, phong, fast-phong, raytrace, reference, wireframe),
 //            specular (phong, blinn), light (point, area), fast_phong (vertex, centroid,
 //            quadratic), weighting (unweighted, area, angle)
