@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 
 #include "shade/illumination.h"
 
@@ -407,6 +409,46 @@ TEST(FastPhongErrorCurve, SpecularPrintAndOrdering) {
     // Error grows with n at a fixed spread (RESEARCH: the power magnifies the base's error).
     EXPECT_LT(MeasureFastPhongSpecularError(5.0, 10.0f, SpecularModel::Blinn).centroid,
               MeasureFastPhongSpecularError(5.0, 50.0f, SpecularModel::Blinn).centroid);
+}
+
+}  // namespace
+}  // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+bool AllFinite(const FastPhongTriangle& t) {
+    for (const Quadratic& q : t.I)
+        for (double c : q.T)
+            if (!std::isfinite(c)) return false;
+    return true;
+}
+
+TEST(FastPhongGuard, HostileInputNeverAcceptsNonFiniteQuadratics) {
+    const Scene s = TwoLightScene(true, SpecularModel::Phong);
+    const Material m = Shiny();
+    for (FastPhongForm form : {FastPhongForm::Vertex, FastPhongForm::Centroid, FastPhongForm::Quadratic}) {
+        FastPhongVertex v[3];
+        MakeTriangle(v);
+        // Zero vertex normal: Eq 14-46's denominator vanishes there.
+        v[1].N = Vec3(0.0f);
+        FastPhongTriangle t = SetupFastPhong(v, s, m, form, 1.0f / 255, 0);
+        EXPECT_TRUE(t.decision != FastPhongDecision::Accept || AllFinite(t)) << int(form);
+        // Infinite normal component.
+        MakeTriangle(v);
+        v[2].N.x = std::numeric_limits<float>::infinity();
+        t = SetupFastPhong(v, s, m, form, 1.0f / 255, 0);
+        EXPECT_EQ(t.decision, FastPhongDecision::Fallback) << int(form);
+        // Far from the origin (1e7 px): the frame is relative to the triangle, values stay sane.
+        MakeTriangle(v);
+        for (auto& c : v) c.p += Vec2(1e7f, -1e7f);
+        t = SetupFastPhong(v, s, m, form, 1.0f / 255, 0);
+        EXPECT_TRUE(AllFinite(t)) << int(form);
+        if (t.decision == FastPhongDecision::Accept) {
+            const Vec2 c = (v[0].p + v[1].p + v[2].p) / 3.0f;
+            EXPECT_LT(MaxDiff(t.Evaluate(c.x, c.y), ExactPhongAt(v, s, m, c.x, c.y)), 1.0 / 255);
+        }
+    }
 }
 
 }  // namespace

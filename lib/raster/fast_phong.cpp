@@ -432,8 +432,8 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         ++count;
         const double err =
             std::max({std::abs(double(r.r)), std::abs(double(r.g)), std::abs(double(r.b))});
-        if (!(err <= worst)) {  // NaN counts as the worst
-            worst = err;
+        if (std::isnan(err) || err > worst) {  // NaN counts as the worst, and stays
+            if (!std::isnan(worst)) worst = err;
             info.worst_point = p;
         }
         return r;
