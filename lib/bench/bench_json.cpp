@@ -31,6 +31,8 @@ std::string BenchJson(const std::vector<BenchRecord>& records) {
         j["ms_min"] = r.available ? Number(r.timing.min) : json(nullptr);
         j["ms_max"] = r.available ? Number(r.timing.max) : json(nullptr);
         j["repeats"] = r.timing.runs;
+        j["cpu_ms_median"] = r.available && r.cpu.runs ? Number(r.cpu.median) : json(nullptr);
+        j["cpu_ms_min"] = r.available && r.cpu.runs ? Number(r.cpu.min) : json(nullptr);
         j["rms_error"] = Number(r.rms_error);
         j["max_error"] = Number(r.max_error);
         j["psnr"] = Number(r.psnr);
@@ -76,6 +78,9 @@ std::string SkipJson(const std::vector<SkipRecord>& skips) {
         j["after_ms_median"] = s.available ? Number(s.after_ms.median) : json(nullptr);
         j["after_ms_min"] = s.available ? Number(s.after_ms.min) : json(nullptr);
         j["ratio"] = s.available ? Number(s.ratio()) : json(nullptr);
+        j["before_cpu_ms_median"] = s.available ? Number(s.before_cpu.median) : json(nullptr);
+        j["after_cpu_ms_median"] = s.available ? Number(s.after_cpu.median) : json(nullptr);
+        j["cpu_ratio"] = s.available && s.cpu_meaningful ? Number(s.cpu_ratio()) : json(nullptr);
         j["repeats"] = s.before_ms.runs;
         if (!s.note.empty()) j["note"] = s.note;
         list.push_back(std::move(j));
