@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "scene/generators.h"
+#include "scene/mesh_topology.h"
 
 namespace shadelab {
 namespace {
@@ -77,6 +79,40 @@ TEST(Mesh, ValidateRejectsBrokenInvariants) {
     Mesh f = QuadAndTriangle();
     f.face_start.back() = 5;
     ExpectInvalid(f, "face table");
+}
+
+TEST(HalfEdges, ClosedSurfaces) {
+    // Cube: V - E + F = 8 - 12 + 6 = 2. Torus 16 x 8: 128 - 256 + 128 = 0 (genus 1).
+    HalfEdgeReport cube = AnalyzeHalfEdges(Cube());
+    EXPECT_EQ(cube.faces_kept, 6u);
+    EXPECT_EQ(cube.faces_rejected, 0u);
+    EXPECT_EQ(cube.edges, 12u);
+    EXPECT_EQ(cube.boundary_loops, 0u);
+    EXPECT_EQ(cube.euler, 2);
+    HalfEdgeReport torus = AnalyzeHalfEdges(Torus(16, 8));
+    EXPECT_EQ(torus.edges, 256u);
+    EXPECT_EQ(torus.euler, 0);
+}
+
+TEST(HalfEdges, HolesAndRejectedFaces) {
+    // A cube without its +z face: one hole, 8 - 12 + 5 = 1.
+    Mesh box = Cube();
+    box.indices.resize(box.face_start[5]);
+    box.face_start.resize(6);
+    HalfEdgeReport open = AnalyzeHalfEdges(box);
+    EXPECT_EQ(open.boundary_loops, 1u);
+    EXPECT_EQ(open.euler, 1);
+    // Three triangles on edge 0-1: the half-edge structure keeps two, refuses the third.
+    Mesh fin;
+    fin.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+    fin.AddFace({0, 1, 2});
+    fin.AddFace({1, 0, 3});
+    fin.AddFace({0, 1, 4});
+    HalfEdgeReport r = AnalyzeHalfEdges(fin);
+    EXPECT_EQ(r.faces_kept, 2u);
+    EXPECT_EQ(r.faces_rejected, 1u);
+    // Cylinder: the side's two rims and the two caps' rims are four loops (caps have own vertices).
+    EXPECT_EQ(AnalyzeHalfEdges(Cylinder(8)).boundary_loops, 4u);
 }
 
 }  // namespace

@@ -824,7 +824,7 @@ struct VertexKeyHash {
 
 class StlMerger {
 public:
-    explicit StlMerger(Builder& b) : b_(b) {}
+    StlMerger(Builder& b, size_t expected_vertices) : b_(b) { map_.reserve(expected_vertices); }
     // A facet's corners; a corner equal to an earlier one of the same facet gets its own vertex
     // (the facet is then a zero-area polygon, which is data: kept, not dropped).
     void Facet(const Vec3* p, size_t n) {
@@ -856,7 +856,7 @@ Mesh ParseStlBinary(const std::string& bytes, uint32_t n, const Where& where) {
     b.mesh.positions.reserve(size_t(n) / 2 + 3);
     b.mesh.indices.reserve(size_t(n) * 3);
     b.mesh.face_start.reserve(size_t(n) + 1);
-    StlMerger merge(b);
+    StlMerger merge(b, size_t(n) / 2 + 3);  // a closed triangle mesh has about n / 2 vertices
     BinaryReader in(bytes, 84, false, where);
     Vec3 p[3];
     for (uint32_t t = 0; t < n; ++t) {
@@ -877,7 +877,7 @@ Mesh ParseStlBinary(const std::string& bytes, uint32_t n, const Where& where) {
 
 Mesh ParseStlAscii(const std::string& bytes, const Where& where) {
     Builder b;
-    StlMerger merge(b);
+    StlMerger merge(b, bytes.size() / 400);  // an ascii facet takes about 200 bytes
     LineReader reader(bytes, 0, 1, where);
     std::string_view line;
     std::vector<std::string_view> tok;

@@ -9,6 +9,7 @@
 #include "commands/commands.h"
 #include "core/error.h"
 #include "scene/mesh_io.h"
+#include "scene/mesh_topology.h"
 #include "scene/scene_loader.h"
 
 namespace shadelab::cli {
@@ -69,6 +70,11 @@ void PrintMeshStats(const Mesh& mesh, const std::string& indent) {
     std::printf("%sduplicate faces: %zu\n", indent.c_str(), DuplicateFaces(mesh));
     std::printf("%sisolated vertices: %zu\n", indent.c_str(), in.isolated_vertices);
     std::printf("%sduplicate vertices: %zu\n", indent.c_str(), in.duplicate_vertices);
+    const HalfEdgeReport he = AnalyzeHalfEdges(mesh);
+    std::printf("%shalf-edge mesh (OpenMesh): %zu faces kept, %zu rejected, %zu edges, %zu holes, "
+                "%zu non-manifold vertices, Euler characteristic %ld\n",
+                indent.c_str(), he.faces_kept, he.faces_rejected, he.edges, he.boundary_loops,
+                he.non_manifold_vertices, he.euler);
     std::printf("%snormals: %s\n", indent.c_str(),
                 mesh.normals.empty()      ? "none"
                 : in.has_file_normals     ? "given (from the file or analytic; they differ from Eq 14-37)"
