@@ -53,7 +53,12 @@ done
 run 0 "$bin" info "$data/cube_normals.obj" && expect_line "normals" "normals: given (from the file or analytic; they differ from Eq 14-37)"
 
 # --- odd but legal meshes load and are described
-run 0 "$bin" info "$data/odd/nonmanifold.obj" && expect_line "nonmanifold" "non-manifold edges: 1"
+run 0 "$bin" info "$data/odd/nonmanifold.obj" && {
+    expect_line "nonmanifold" "non-manifold edges: 1"
+    expect_line "nonmanifold" "half-edge mesh (OpenMesh): 2 faces kept, 1 rejected, 5 edges, 1 holes, 0 non-manifold vertices, Euler characteristic 2"
+}
+run 0 "$bin" info "$data/cube.off" &&
+    expect_line "cube half-edge" "half-edge mesh (OpenMesh): 6 faces kept, 0 rejected, 12 edges, 0 holes, 0 non-manifold vertices, Euler characteristic 2"
 run 0 "$bin" info "$data/odd/open_box.obj" && { expect_line "open box" "boundary edges: 4"; expect_line "open box" "closed: no"; }
 run 0 "$bin" info "$data/odd/isolated_vertices.obj" && expect_line "isolated" "isolated vertices: 2"
 run 0 "$bin" info "$data/odd/duplicate_vertices.obj" && expect_line "duplicate v" "duplicate vertices: 1"
