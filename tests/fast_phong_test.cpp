@@ -211,6 +211,11 @@ TEST(FastPhongForwardDiff, MatchesDirectEvaluationOver4096Pixels) {
     // Bound: each step rounds f and d by ~eps |value|; the d error accumulates k eps |d| and
     // f sums it: ~ n^2/2 eps |d| + n eps |f| ~ 8e6 * 1.1e-16 * 1e-3 + 4096 * 1.1e-16 * 2 < 1e-11.
     EXPECT_LT(worst, 1e-11) << "forward differences drift " << worst;
+    // The direct span form agrees with the quadratic too (no accumulation: rounding only).
+    const SpanPoly sp = SpanPolynomial(q, x0, y);
+    double worst_direct = 0.0;
+    for (int k = 0; k < 4096; ++k) worst_direct = std::max(worst_direct, std::abs(sp(k) - q(x0 + k, y)));
+    EXPECT_LT(worst_direct, 1e-13);
     // The first step is exactly q(x0 + 1) - q(x0) in exact arithmetic.
     const ForwardDiff s = SpanStart(q, x0, y);
     EXPECT_NEAR(s.f + s.d, q(x0 + 1, y), 1e-15);

@@ -342,6 +342,12 @@ ForwardDiff SpanStart(const Quadratic& q, double x0, double y) {
     return fd;
 }
 
+SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y) {
+    const double dx = x0 - q.ox, dy = y - q.oy;
+    // [Eq 14-48] on scanline y about x0: T5 (dx + i)^2 + T4 (dx + i) dy + T2 (dx + i) + ...
+    return {q(x0, y), q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx, q.T[5]};
+}
+
 Color ExactPhongAt(const FastPhongVertex v[3], const Scene& scene, const Material& m, double x,
                    double y) {
     const Barycentric b = MakeBarycentric(v, x, y);

@@ -148,6 +148,13 @@ struct ForwardDiff {
     }
 };
 ForwardDiff SpanStart(const Quadratic& q, double x0, double y);
+// The same span evaluated directly (no loop-carried chain, so it vectorizes):
+// q(x0 + i, y) = a + i (b + i c).
+struct SpanPoly {
+    double a, b, c;
+    double operator()(double i) const { return a + i * (b + i * c); }
+};
+SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y);
 
 // x^n for x in [0, 1] by a table with linear interpolation (Bishop & Weimer's "one memory
 // reference"), for the per-pixel specular power of has_spec triangles. Absolute error below
