@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <utility>
 
 #pragma GCC diagnostic push
@@ -205,8 +206,9 @@ void DrawText(Canvas& cv, const Primitive& p) {
     Mask m = MaskFor(cv, origin - Vec2(2.0f), origin + Vec2(width * kSuper + 4.0f, 14.0f * k), 2.0f);
     float bold = p.text_style.bold ? 0.45f * k : 0.0f;
     for (int q = 0; q < quads; ++q) {
-        const float* v = reinterpret_cast<const float*>(buf.data() + size_t(q) * 64);
-        float qx0 = v[0], qy0 = v[1], qx1 = v[8], qy1 = v[9];  // vertices 0 and 2 (16-byte stride)
+        float v[16];  // the quad's four vertices: x, y, z and a packed colour, 16 bytes each
+        std::memcpy(v, buf.data() + size_t(q) * 64, sizeof v);
+        float qx0 = v[0], qy0 = v[1], qx1 = v[8], qy1 = v[9];  // vertices 0 and 2
         Vec2 a = origin + Vec2(qx0, qy0) * k, b = origin + Vec2(qx1, qy1) * k;
         FillPolygon(m, {a, Vec2(b.x + bold, a.y), Vec2(b.x + bold, b.y), Vec2(a.x, b.y)});
     }
