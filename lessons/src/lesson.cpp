@@ -492,9 +492,12 @@ std::vector<std::string> ListLessons() {
 Lesson LoadLesson(const std::string& path_or_name) {
     std::string path = path_or_name;
     std::error_code ec;
-    bool looks_like_name = path.find('/') == std::string::npos && fs::path(path).extension() != ".json";
-    if (looks_like_name && !fs::is_regular_file(path, ec)) {
-        path = (fs::path(LessonsDir()) / (path_or_name + ".json")).string();
+    // A bare name ("03-gouraud" or "03-gouraud.json") that is not a file here is looked up in
+    // the lessons folder.
+    bool bare = path.find('/') == std::string::npos;
+    if (bare && !fs::is_regular_file(path, ec)) {
+        std::string file = fs::path(path).extension() == ".json" ? path_or_name : path_or_name + ".json";
+        path = (fs::path(LessonsDir()) / file).string();
         if (!fs::is_regular_file(path, ec)) {
             std::string names;
             for (const std::string& p : ListLessons()) names += (names.empty() ? "" : ", ") + fs::path(p).stem().string();
