@@ -88,7 +88,7 @@ for e in t["events"]:
 json.dump(t, open(sys.argv[2], "w"))
 PY
 check "diff differ" 1 "$bin" diff "$tmp/t1.json" "$tmp/t2.json"
-grep -q "scanline 80, span start .* operand x4: .* against 12" "$tmp/out" || { echo "FAIL diff: unexpected report:"; cat "$tmp/out"; fail=1; }
+grep -q "scanline 80, span start x4: [0-9.]* against 12 (operand of dIdx)" "$tmp/out" || { echo "FAIL diff: unexpected report:"; cat "$tmp/out"; fail=1; }
 check "diff bad file" 1 "$bin" diff "$tmp/t1.json" "$tmp/trunc.json"
 one_line_naming "diff bad file" "$tmp/trunc.json"
 

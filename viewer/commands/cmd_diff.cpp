@@ -77,7 +77,8 @@ std::optional<std::string> CompareEvents(const Event& a, const Event& b, double 
         const Operand* ob = b.Find(oa.name);
         if (!ob) return What(a) + ": operand " + oa.name + " missing in B";
         if (!Same(oa.value, ob->value, tol))
-            return What(a) + " operand " + oa.name + ": " + ValueText(oa.value) + " against " + ValueText(ob->value);
+            return Where(a) + ", " + KindWords(a.kind) + " " + oa.name + ": " + ValueText(oa.value) + " against " +
+                   ValueText(ob->value) + " (operand of " + a.label + ")";
     }
     for (const Operand& ob : b.operands)
         if (!a.Find(ob.name)) return What(a) + ": operand " + ob.name + " missing in A";
