@@ -111,7 +111,7 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene,
 
 // The same, with the exact intensities at the three vertices already known (the rasterizer shades
 // each mesh vertex once; sub-triangles reuse their parent's info.sample_I). They must be
-// ExactPhongAtVertex's values. Saves three of the Quadratic form's thirteen exact evaluations.
+// ExactPhongAtVertex's values. Saves three of the Quadratic form's 10 to 13 exact evaluations.
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
                                  const Scene& scene, const Material& m, FastPhongForm form,
                                  float tolerance, int depth);
