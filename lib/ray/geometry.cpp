@@ -114,7 +114,8 @@ TraceGeometry::TraceGeometry(const Scene& scene, GeometryMode mode) : scene_(sce
             for (uint32_t k = 1; k + 1 < m.FaceSize(f); ++k) {
                 BvhTriangle t{m.positions[c[0]], m.positions[c[k]], m.positions[c[k + 1]]};
                 Vec3 cr = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
-                if (cr.x == 0.0f && cr.y == 0.0f && cr.z == 0.0f) {  // zero area: data, skip it
+                const float area2 = glm::dot(cr, cr);
+                if (!(area2 > 0.0f) || !IsFinite(area2)) {  // zero (or unrepresentable) area: skip it
                     ++degenerate_;
                     continue;
                 }
