@@ -483,21 +483,23 @@ FigureResult IncrementalStep(const FigureSpec& spec, const FigureOptions& o) {
     d.Rect(pa - Vec2(12.0f), pa + Vec2(12.0f), Stroke(kOrange, 1.0f));
     // Zoom: 6 x 4 pixels around the crossing.
     Vec2 zlo(half + 20.0f, 20.0f), zhi(float(W) - 12.0f, geo_h - 10.0f);
-    float cx = float(std::floor(xA)) + 0.5f, cy = float(y) + 1.0f;
-    float span_x = 6.0f, span_y = 3.0f;
+    // The pixel grid: 6 columns around the crossing, scan lines y - 1 .. y + 2.
+    const float gx0 = float(std::floor(xA)) - 3.0f, gx1 = gx0 + 6.0f, gy0 = float(y) - 1.0f, gy1 = float(y) + 3.0f;
+    float cx = 0.5f * (gx0 + gx1), cy = 0.5f * (gy0 + gy1);
+    float span_x = gx1 - gx0, span_y = gy1 - gy0;
     float k = std::min((zhi.x - zlo.x) / span_x, (zhi.y - zlo.y) / span_y);
     Vec2 zc = 0.5f * (zlo + zhi);
     auto Z = [&](Vec2 p) { return zc + (p - Vec2(cx, cy)) * k; };
-    for (float gx = std::floor(cx - span_x / 2); gx <= cx + span_x / 2 + 0.01f; gx += 1.0f)
-        d.Line(Z(Vec2(gx, cy - span_y / 2)), Z(Vec2(gx, cy + span_y / 2)), Stroke(Color(0.85f), 1.0f));
-    for (float gy = std::floor(cy - span_y / 2); gy <= cy + span_y / 2 + 0.01f; gy += 1.0f)
-        d.Line(Z(Vec2(cx - span_x / 2, gy)), Z(Vec2(cx + span_x / 2, gy)), Stroke(Color(0.85f), 1.0f));
+    for (float gx = gx0; gx <= gx1 + 0.01f; gx += 1.0f)
+        d.Line(Z(Vec2(gx, gy0)), Z(Vec2(gx, gy1)), Stroke(Color(0.85f), 1.0f));
+    for (float gy = gy0; gy <= gy1 + 0.01f; gy += 1.0f)
+        d.Line(Z(Vec2(gx0, gy)), Z(Vec2(gx1, gy)), Stroke(Color(0.85f), 1.0f));
     // The edge through the zoom window.
-    float ytop = cy - span_y / 2, ybot = cy + span_y / 2;
+    float ytop = gy0, ybot = gy1;
     Vec2 e0(float(xA + dxdy * (ytop - ya)), ytop), e1(float(xA + dxdy * (ybot - ya)), ybot);
     d.Line(Z(e0), Z(e1), Stroke(kBlue, 2.0f));
     for (double yy : {ya, yb})
-        d.Line(Z(Vec2(cx - span_x / 2, float(yy))), Z(Vec2(cx + span_x / 2, float(yy))), Stroke(kOrange, 1.0f, true));
+        d.Line(Z(Vec2(gx0, float(yy))), Z(Vec2(gx1, float(yy))), Stroke(kOrange, 1.0f, true));
     Vec2 qa = Z(Vec2(float(xA), float(ya))), qb = Z(Vec2(float(xB), float(yb)));
     Dot(d, qa, kRed, 4.5f);
     Dot(d, qb, kRed, 4.5f);
