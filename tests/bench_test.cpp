@@ -199,13 +199,12 @@ TEST(BenchPlot, OneLinePerMethodOnLogAxes) {
         pts.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
     // 4 data points (multi-light is not on the tessellation lines) + 2 legend markers.
     ASSERT_EQ(pts.size(), 6u);
-    // Gouraud's two points are one decade apart in x and in y. The axes span whole decades:
-    // time 1..100 ms (1.5 and 30 ms are not within 0.05 decades of a boundary), error
-    // 1e-4..1e-1 (5e-4 .. 5e-2). One decade is then half the plot's width and a third of its
-    // height; lower error is lower on the page (SVG y grows downwards).
+    // Gouraud's two points are one decade apart in x and in y. The axes span the data's range
+    // plus 0.08 decades each side: time log10(30 / 1.5) + 0.16 = 1.461 decades, error
+    // log10(5e-2 / 5e-4) + 0.16 = 2.16 decades. Lower error is lower on the page (y grows down).
     const double dx = pts[1].first - pts[0].first, dy = pts[1].second - pts[0].second;
-    EXPECT_NEAR(dx, (1200.0 - 130 - 250) / 2, 1e-3);
-    EXPECT_NEAR(dy, (800.0 - 80 - 110) / 3, 1e-3);
+    EXPECT_NEAR(dx, (1200.0 - 130 - 250) / (std::log10(20.0) + 0.16), 1e-2);
+    EXPECT_NEAR(dy, (800.0 - 80 - 110) / 2.16, 1e-2);
     EXPECT_NE(svg.find("bench-sphere 8 to 64 slices"), std::string::npos);
     EXPECT_NE(svg.find(">gouraud</text>"), std::string::npos);
     EXPECT_NE(svg.find("time per frame, ms"), std::string::npos);

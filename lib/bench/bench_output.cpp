@@ -298,44 +298,42 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
         return s.str();
     }
     // Axes span whole decades around the data.
-    // A little room so no point sits on the frame.
-    const double lx0 = std::floor(std::log10(xmin) - 0.05);
-    const double lx1 = std::max(lx0 + 1, std::ceil(std::log10(xmax) + 0.05));
-    const double ly0 = std::floor(std::log10(ymin) - 0.05);
-    const double ly1 = std::max(ly0 + 1, std::ceil(std::log10(ymax) + 0.05));
+    // The data's range with a little room (0.08 decades) so no point sits on the frame, at least
+    // one decade wide; grid lines at 1, 2 and 5 times the powers of ten, all labelled.
+    double lx0 = std::log10(xmin) - 0.08, lx1 = std::log10(xmax) + 0.08;
+    double ly0 = std::log10(ymin) - 0.08, ly1 = std::log10(ymax) + 0.08;
+    if (lx1 - lx0 < 1) lx0 = lx1 - 1;
+    if (ly1 - ly0 < 1) ly0 = ly1 - 1;
     auto X = [&](double ms) { return left + (std::log10(ms) - lx0) / (lx1 - lx0) * pw; };
     auto Y = [&](double e) { return top + ph - (std::log10(e) - ly0) / (ly1 - ly0) * ph; };
-    auto decade = [](double p) {
+    auto label = [](double v) {
         char buf[32];
-        if (p >= 0 && p <= 4) std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, p));
-        else if (p < 0 && p >= -3) std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, p));
-        else std::snprintf(buf, sizeof buf, "1e%d", int(p));
+        if (v >= 1e-3 && v < 1e5) std::snprintf(buf, sizeof buf, "%g", v);
+        else std::snprintf(buf, sizeof buf, "%.0e", v);
         return std::string(buf);
     };
-    // Grid: decades solid, 2 and 5 dotted.
-    for (double p = lx0; p <= lx1 + 1e-9; p += 1) {
-        for (int m : {1, 2, 5}) {
-            const double v = m * std::pow(10.0, p);
-            if (std::log10(v) > lx1 + 1e-9) break;
-            const double x = X(v);
-            s << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << top + ph
-              << "\" stroke=\"#ccc\" stroke-width=\"1\"" << (m == 1 ? "" : " stroke-dasharray=\"3,4\"")
-              << "/>\n";
-        }
-        s << "<text x=\"" << X(std::pow(10.0, p)) << "\" y=\"" << top + ph + 32
-          << "\" font-size=\"22\" text-anchor=\"middle\">" << decade(p) << "</text>\n";
+    auto ticks = [](double l0, double l1) {
+        std::vector<std::pair<double, bool>> t;  // value, is a power of ten
+        for (double p = std::floor(l0); p <= std::ceil(l1); p += 1)
+            for (int m : {1, 2, 5}) {
+                const double v = m * std::pow(10.0, p);
+                if (std::log10(v) >= l0 && std::log10(v) <= l1) t.emplace_back(v, m == 1);
+            }
+        return t;
+    };
+    for (const auto& [v, decade] : ticks(lx0, lx1)) {
+        const double x = X(v);
+        s << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << top + ph
+          << "\" stroke=\"#ccc\" stroke-width=\"1\"" << (decade ? "" : " stroke-dasharray=\"3,4\"") << "/>\n";
+        s << "<text x=\"" << x << "\" y=\"" << top + ph + 32 << "\" font-size=\"" << (decade ? 22 : 16)
+          << "\" text-anchor=\"middle\">" << label(v) << "</text>\n";
     }
-    for (double p = ly0; p <= ly1 + 1e-9; p += 1) {
-        for (int m : {1, 2, 5}) {
-            const double v = m * std::pow(10.0, p);
-            if (std::log10(v) > ly1 + 1e-9) break;
-            const double y = Y(v);
-            s << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << left + pw << "\" y2=\"" << y
-              << "\" stroke=\"#ccc\" stroke-width=\"1\"" << (m == 1 ? "" : " stroke-dasharray=\"3,4\"")
-              << "/>\n";
-        }
-        s << "<text x=\"" << left - 12 << "\" y=\"" << Y(std::pow(10.0, p)) + 8
-          << "\" font-size=\"22\" text-anchor=\"end\">" << decade(p) << "</text>\n";
+    for (const auto& [v, decade] : ticks(ly0, ly1)) {
+        const double y = Y(v);
+        s << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << left + pw << "\" y2=\"" << y
+          << "\" stroke=\"#ccc\" stroke-width=\"1\"" << (decade ? "" : " stroke-dasharray=\"3,4\"") << "/>\n";
+        s << "<text x=\"" << left - 12 << "\" y=\"" << y + 7 << "\" font-size=\"" << (decade ? 22 : 16)
+          << "\" text-anchor=\"end\">" << label(v) << "</text>\n";
     }
     s << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
       << "\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
