@@ -194,6 +194,8 @@ TEST(Generators, BadParametersAreInputErrors) {
     EXPECT_THROW(Cylinder(2), InputError);
     EXPECT_THROW(Torus(3, 2), InputError);
     EXPECT_THROW(PlaneGrid(0, 3), InputError);
+    EXPECT_THROW(PlaneGrid(10000, 10000), InputError);  // 1e8 faces
+    EXPECT_THROW(Torus(100000, 100000), InputError);
 }
 
 }  // namespace

@@ -251,6 +251,7 @@ Mesh PlaneGrid(int nx, int nz, float size, Vec3 center) {
     CheckCount(nx, 1, 10000, "plane grid", "nx");
     CheckCount(nz, 1, 10000, "plane grid", "nz");
     CheckSize(size, "plane grid", "size");
+    if (double(nx) * double(nz) > 50e6) throw InputError("plane grid", "more than 50 million faces");
     Mesh m;
     for (int k = 0; k <= nz; ++k)
         for (int i = 0; i <= nx; ++i) {
