@@ -97,6 +97,25 @@ TEST(FastPhongTaylor, CoefficientsMatchFiniteDifferencesOfEq14_46) {
     }
 }
 
+TEST(FastPhongTaylor, DotProductsEq14_47ByHand) {
+    // [Eq 14-47] L = (0, 0, 1), A = (1, 2, 3), B = (0, 1, 0), C = (0, 0, 2):
+    // a = L.A = 3, b = L.B = 0, c = L.C = 2, d = A.A = 1 + 4 + 9 = 14, e = 2 A.B = 4,
+    // f = B.B = 1, g = 2 A.C = 12, h = 2 B.C = 0, i = C.C = 4.
+    const RationalCoeffs k = DotProducts(DVec3(0, 0, 1), DVec3(1, 2, 3), DVec3(0, 1, 0), DVec3(0, 0, 2));
+    EXPECT_DOUBLE_EQ(k.a, 3.0);
+    EXPECT_DOUBLE_EQ(k.b, 0.0);
+    EXPECT_DOUBLE_EQ(k.c, 2.0);
+    EXPECT_DOUBLE_EQ(k.d, 14.0);
+    EXPECT_DOUBLE_EQ(k.e, 4.0);
+    EXPECT_DOUBLE_EQ(k.f, 1.0);
+    EXPECT_DOUBLE_EQ(k.g, 12.0);
+    EXPECT_DOUBLE_EQ(k.h, 0.0);
+    EXPECT_DOUBLE_EQ(k.i, 4.0);
+    // [Eq 14-46] at (x, y) = (1, 0): (3 + 2) / sqrt(14 + 12 + 4) = 5 / sqrt(30), which is
+    // [Eq 14-45] L.N / |N| for N = A + C = (1, 2, 5): 5 / sqrt(1 + 4 + 25).
+    EXPECT_DOUBLE_EQ(RationalDiffuse(k, 1.0, 0.0), 5.0 / std::sqrt(30.0));
+}
+
 TEST(FastPhongTaylor, HandComputedCoefficients) {
     // a = 0, b = 0, c = 1, d = 0, e = 0, f = 0, g = 2, h = 0, i = 1: f(x) = 1 / sqrt(1 + 2x)
     // = 1 - x + 3/2 x^2 - ...: T0 = 1, T2 = -1, T5 = 3/2 (from 3cg^2/8 = 12/8), the rest 0.

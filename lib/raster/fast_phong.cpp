@@ -91,6 +91,7 @@ Barycentric MakeBarycentric(const FastPhongVertex v[3], double ox, double oy) {
 // The exact function at barycentric (l0, l1, l2): the heart of ExactPhongAt and of the guard.
 Color ExactAtBary(const FastPhongVertex v[3], const Scene& scene, const Material& m, float l0,
                   float l1, float l2) {
+    // [Eq 14-45] the interpolated normal, renormalized: Illuminate's diffuse is L.N / (|L| |N|).
     Vec3 N = l0 * v[0].N + l1 * v[1].N + l2 * v[2].N;
     const float len = glm::length(N);
     N = len > 0.0f ? N / len : Vec3(0.0f, 0.0f, 1.0f);
