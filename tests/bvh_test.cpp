@@ -16,7 +16,8 @@ std::vector<BvhTriangle> RandomTriangles(std::mt19937& rng, int count) {
     for (int i = 0; i < count; ++i) {
         Vec3 c(pos(rng), pos(rng), pos(rng));
         float s = size(rng);
-        tris.push_back({c + s * Vec3(unit(rng), unit(rng), unit(rng)), c + s * Vec3(unit(rng), unit(rng), unit(rng)),
+        tris.push_back({c + s * Vec3(unit(rng), unit(rng), unit(rng)),
+                        c + s * Vec3(unit(rng), unit(rng), unit(rng)),
                         c + s * Vec3(unit(rng), unit(rng), unit(rng))});
     }
     // A few clusters of equal centroids and exact duplicates: the build must cope.
@@ -33,9 +34,14 @@ Ray RandomRay(std::mt19937& rng) {
     while (glm::length(d) < 0.1f);
     // Some rays along the axes (zero direction components: infinite inverse directions).
     switch (rng() % 8) {
-        case 0: d = Vec3(d.x, 0.0f, 0.0f); break;
-        case 1: d = Vec3(0.0f, d.y, d.z); break;
-        default: break;
+        case 0:
+            d = Vec3(d.x, 0.0f, 0.0f);
+            break;
+        case 1:
+            d = Vec3(0.0f, d.y, d.z);
+            break;
+        default:
+            break;
     }
     if (glm::length(d) == 0.0f) d = Vec3(0, 0, 1);
     r.direction = glm::normalize(d);
@@ -60,7 +66,8 @@ TEST(Bvh, NearestHitMatchesBruteForceOnRandomScenes) {
             std::vector<uint32_t> at_best;
             for (uint32_t k = 0; k < tris.size(); ++k) {
                 TriangleHit h;
-                if (IntersectTriangle(pr, tris[k].p0, tris[k].p1, tris[k].p2, ray.t_min, ray.t_max, h) &&
+                if (IntersectTriangle(pr, tris[k].p0, tris[k].p1, tris[k].p2, ray.t_min, ray.t_max,
+                                      h) &&
                     h.t <= bf_t) {
                     if (h.t < bf_t) at_best.clear();
                     bf_t = h.t;
@@ -76,7 +83,8 @@ TEST(Bvh, NearestHitMatchesBruteForceOnRandomScenes) {
             // The binary traversal (the readable one) agrees with the wide one.
             TriangleHit hit2;
             uint32_t index2 = 0;
-            ASSERT_EQ(bvh.ClosestBinary(ray, hit2, index2), bf_found) << "scene " << scene << " ray " << i;
+            ASSERT_EQ(bvh.ClosestBinary(ray, hit2, index2), bf_found)
+                << "scene " << scene << " ray " << i;
             ASSERT_EQ(bvh.AnyBinary(ray), bf_found) << "scene " << scene << " ray " << i;
             if (bf_found) {
                 ASSERT_EQ(hit2.t, bf_t) << "scene " << scene << " ray " << i;
@@ -86,7 +94,8 @@ TEST(Bvh, NearestHitMatchesBruteForceOnRandomScenes) {
             ASSERT_EQ(hit.t, bf_t) << "scene " << scene << " ray " << i;
             const uint32_t input = bvh.order()[index];
             EXPECT_NE(std::find(at_best.begin(), at_best.end(), input), at_best.end())
-                << "scene " << scene << " ray " << i << ": triangle " << input << " is not among the nearest";
+                << "scene " << scene << " ray " << i << ": triangle " << input
+                << " is not among the nearest";
         }
         if (count > 100) {
             EXPECT_GT(hits, 100) << "scene " << scene << ": too few hits to mean anything";
@@ -108,7 +117,8 @@ TEST(Bvh, TreeInvariants) {
                 seen[bvh.order()[i]]++;
                 const BvhTriangle& t = bvh.triangles()[i];
                 for (const Vec3& p : {t.p0, t.p1, t.p2})
-                    EXPECT_TRUE(glm::all(glm::lessThanEqual(n.bmin, p)) && glm::all(glm::lessThanEqual(p, n.bmax)));
+                    EXPECT_TRUE(glm::all(glm::lessThanEqual(n.bmin, p)) &&
+                                glm::all(glm::lessThanEqual(p, n.bmax)));
             }
         } else {
             for (uint32_t c : {n.first, n.first + 1}) {
@@ -124,9 +134,11 @@ TEST(Bvh, TreeInvariants) {
     for (const Bvh4Node& n : bvh.nodes4())
         for (int lane = 0; lane < 4; ++lane)
             for (uint32_t i = 0; i < n.count[lane]; ++i) seen4[bvh.order()[n.child[lane] + i]]++;
-    for (size_t i = 0; i < seen4.size(); ++i) ASSERT_EQ(seen4[i], 1) << "triangle " << i << " (wide tree)";
+    for (size_t i = 0; i < seen4.size(); ++i)
+        ASSERT_EQ(seen4[i], 1) << "triangle " << i << " (wide tree)";
     // Stored triangles are the input ones in leaf order.
-    for (size_t i = 0; i < tris.size(); ++i) EXPECT_EQ(bvh.triangles()[i].p0, tris[bvh.order()[i]].p0);
+    for (size_t i = 0; i < tris.size(); ++i)
+        EXPECT_EQ(bvh.triangles()[i].p0, tris[bvh.order()[i]].p0);
     EXPECT_LE(bvh.build_stats().max_depth, size_t(Bvh::kStackSize - 1));
 }
 

@@ -59,8 +59,8 @@ TEST(RaySpeed, DISABLED_BenchSphereAndLargeMesh) {
     std::vector<Case> cases;
     cases.push_back({"bench-sphere --slices 256", BenchSphere(256)});
     cases.push_back({"bench-sphere --slices 512", BenchSphere(512)});
-    std::printf("%-28s %8s %3s | %9s %6s | %8s %8s %7s | %8s %8s %7s\n", "scene", "tris", "thr", "build ms", "(cpu)",
-                "prim ms", "Mray/s", "(cpu)", "+shad ms", "Mray/s", "(cpu)");
+    std::printf("%-28s %8s %3s | %9s %6s | %8s %8s %7s | %8s %8s %7s\n", "scene", "tris", "thr",
+                "build ms", "(cpu)", "prim ms", "Mray/s", "(cpu)", "+shad ms", "Mray/s", "(cpu)");
     for (const Case& c : cases) {
         for (int threads : {1, 2}) {
             const Timing skip = Measure(c.scene, threads, true, 3);
@@ -68,13 +68,15 @@ TEST(RaySpeed, DISABLED_BenchSphereAndLargeMesh) {
             const double prim_ms = skip.wall - skip.build, prim_cpu = skip.cpu - skip.build_cpu;
             const double extra_rays = double(all.stats.shadow_rays - skip.stats.shadow_rays);
             const double shad_ms = all.wall - skip.wall, shad_cpu = all.cpu - skip.cpu;
-            std::printf("%-28s %8zu %3d | %9.1f %6.1f | %8.1f %8.2f %7.2f | %8.1f %8.2f %7.2f\n", c.name.c_str(),
-                        skip.stats.triangles, threads, skip.build, skip.build_cpu, prim_ms,
-                        double(skip.stats.primary_rays) / prim_ms * 1e-3,
-                        threads == 1 ? double(skip.stats.primary_rays) / prim_cpu * 1e-3 : 0.0, shad_ms,
-                        extra_rays / shad_ms * 1e-3, threads == 1 ? extra_rays / shad_cpu * 1e-3 : 0.0);
-            std::printf("%-28s %8s %3s   one shadow ray per hit: %.1f ms wall, %.1f ms cpu (incl. build)\n", "", "",
-                        "", all.wall, threads == 1 ? all.cpu : 0.0);
+            std::printf("%-28s %8zu %3d | %9.1f %6.1f | %8.1f %8.2f %7.2f | %8.1f %8.2f %7.2f\n",
+                        c.name.c_str(), skip.stats.triangles, threads, skip.build, skip.build_cpu,
+                        prim_ms, double(skip.stats.primary_rays) / prim_ms * 1e-3,
+                        threads == 1 ? double(skip.stats.primary_rays) / prim_cpu * 1e-3 : 0.0,
+                        shad_ms, extra_rays / shad_ms * 1e-3,
+                        threads == 1 ? extra_rays / shad_cpu * 1e-3 : 0.0);
+            std::printf(
+                "%-28s %8s %3s   one shadow ray per hit: %.1f ms wall, %.1f ms cpu (incl. build)\n",
+                "", "", "", all.wall, threads == 1 ? all.cpu : 0.0);
         }
     }
 }

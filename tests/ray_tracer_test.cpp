@@ -97,7 +97,7 @@ TEST(RayReference, BenchSphereOnAxisSilhouette) {
     // far less than a pixel.
     EXPECT_GE(r.framebuffer.polygon[500 * 1000 + 926], 0);
     EXPECT_EQ(r.framebuffer.polygon[500 * 1000 + 927], -1);
-    EXPECT_GE(r.framebuffer.polygon[500 * 1000 + 73], 0);   // 1000 - 1 - 926: symmetric
+    EXPECT_GE(r.framebuffer.polygon[500 * 1000 + 73], 0);  // 1000 - 1 - 926: symmetric
     EXPECT_EQ(r.framebuffer.polygon[500 * 1000 + 72], -1);
 }
 
@@ -152,7 +152,8 @@ TEST(Refraction, GlassSlabExitRayIsParallelToIncoming) {
         const RayNode* out = nullptr;
         for (const RayNode& node : n) {
             if (node.kind == RayKind::Refraction && node.parent == 0) inside = &node;
-            if (inside && node.kind == RayKind::Refraction && node.parent == inside->id) out = &node;
+            if (inside && node.kind == RayKind::Refraction && node.parent == inside->id)
+                out = &node;
         }
         ASSERT_TRUE(inside && out) << "angle " << angle;
         // Snell inside: sin t = sin i / 1.5.
@@ -173,7 +174,8 @@ Scene InsideGlass(float angle) {
     s.name = "inside glass";
     s.source = "inside glass";
     float a = glm::radians(angle);
-    s.camera = Ortho(Vec3(0.0f, -3.0f * std::cos(a), -3.0f * std::sin(a)), Vec3(0.0f), Vec3(1, 0, 0));
+    s.camera =
+        Ortho(Vec3(0.0f, -3.0f * std::cos(a), -3.0f * std::sin(a)), Vec3(0.0f), Vec3(1, 0, 0));
     Material glass = Black();
     glass.transparency = 0.8f;
     glass.reflectivity = 0.1f;
@@ -185,7 +187,8 @@ Scene InsideGlass(float angle) {
 TEST(Refraction, TotalInternalReflectionPastTheCriticalAngle) {
     // Critical angle asin(1 / 1.5) = 41.81 deg.
     for (float angle : {30.0f, 41.0f, 42.5f, 60.0f}) {
-        Trace t = RayTraceRecord(InsideGlass(angle), Options(Shading::Raytrace, 5, 5), Selection::Pixel(2, 2), nullptr);
+        Trace t = RayTraceRecord(InsideGlass(angle), Options(Shading::Raytrace, 5, 5),
+                                 Selection::Pixel(2, 2), nullptr);
         ASSERT_EQ(t.rays.size(), 1u);
         const std::vector<RayNode>& n = t.rays[0].nodes;
         int refracted = 0, reflected = 0;
@@ -260,7 +263,8 @@ TEST(RayShadows, NoAcneOnALitSphere) {
         Scene s = LitSphere(exact);
         RayOptions ro;
         ro.skip_unblockable_shadows = false;
-        Trace t = RayTraceRecord(s, Options(Shading::Raytrace, 64, 64), Selection::Rect(0, 0, 63, 63), nullptr, ro);
+        Trace t = RayTraceRecord(s, Options(Shading::Raytrace, 64, 64),
+                                 Selection::Rect(0, 0, 63, 63), nullptr, ro);
         int tested = 0;
         for (const RayTree& tree : t.rays) {
             const RayNode& p = tree.nodes[0];
@@ -270,8 +274,9 @@ TEST(RayShadows, NoAcneOnALitSphere) {
                 const Vec3 L = glm::normalize(s.lights[size_t(n.light)].position - p.point);
                 if (glm::dot(p.normal, L) <= 0.05f) continue;
                 ++tested;
-                EXPECT_EQ(n.visibility, 1.0f) << (exact ? "exact" : "mesh") << " sphere, pixel " << tree.x << ","
-                                              << tree.y << " light " << n.light << ": self-shadowed (acne)";
+                EXPECT_EQ(n.visibility, 1.0f)
+                    << (exact ? "exact" : "mesh") << " sphere, pixel " << tree.x << "," << tree.y
+                    << " light " << n.light << ": self-shadowed (acne)";
             }
         }
         EXPECT_GT(tested, 2000);
@@ -299,9 +304,9 @@ TEST(RayShadows, ConvexityTest) {
     EXPECT_TRUE(IsConvexClosedMesh(UvSphere(32, 16)));
     EXPECT_TRUE(IsConvexClosedMesh(Icosphere(2)));
     EXPECT_TRUE(IsConvexClosedMesh(Cube()));
-    EXPECT_FALSE(IsConvexClosedMesh(Torus(24, 12)));            // closed, not convex
-    EXPECT_FALSE(IsConvexClosedMesh(PlaneGrid(4, 4)));          // open
-    Mesh two = UvSphere(16, 8);                                 // two disjoint spheres
+    EXPECT_FALSE(IsConvexClosedMesh(Torus(24, 12)));    // closed, not convex
+    EXPECT_FALSE(IsConvexClosedMesh(PlaneGrid(4, 4)));  // open
+    Mesh two = UvSphere(16, 8);                         // two disjoint spheres
     Mesh other = UvSphere(16, 8, 1.0f, Vec3(5, 0, 0));
     const uint32_t base = uint32_t(two.positions.size());
     for (const Vec3& p : other.positions) two.positions.push_back(p);
@@ -319,7 +324,8 @@ TEST(RayShadows, AreaLightGivesAPenumbra) {
     Scene s = LoadScene("soft-shadow");
     // The floor point under the sphere's edge: a row of pixels through the shadow's middle.
     RenderResult r;
-    Trace t = RayTraceRecord(s, Options(Shading::Raytrace, 160, 120), Selection::Rect(0, 85, 159, 85), &r);
+    Trace t = RayTraceRecord(s, Options(Shading::Raytrace, 160, 120),
+                             Selection::Rect(0, 85, 159, 85), &r);
     int umbra = 0, penumbra = 0, lit = 0;
     for (const RayTree& tree : t.rays) {
         if (!tree.nodes[0].hit || tree.nodes[0].object != 0) continue;  // the floor
@@ -331,9 +337,12 @@ TEST(RayShadows, AreaLightGivesAPenumbra) {
                 ++samples;
             }
         EXPECT_EQ(samples, 36);  // 6 x 6 stratified samples
-        if (seen == 0.0f) ++umbra;
-        else if (seen == float(samples)) ++lit;
-        else ++penumbra;
+        if (seen == 0.0f)
+            ++umbra;
+        else if (seen == float(samples))
+            ++lit;
+        else
+            ++penumbra;
     }
     EXPECT_GT(umbra, 0);
     EXPECT_GT(penumbra, 4);
@@ -349,8 +358,9 @@ TEST(RayTree, ContributionsSumToThePixel) {
         const char* scene;
         int supersample;
     };
-    for (const Case& c : {Case{"glass-sphere", 1}, Case{"mirror-sphere", 1}, Case{"soft-shadow", 1},
-                          Case{"shadows-two-lights", 1}, Case{"glass-sphere", 2}, Case{"bench-sphere", 3}}) {
+    for (const Case& c :
+         {Case{"glass-sphere", 1}, Case{"mirror-sphere", 1}, Case{"soft-shadow", 1},
+          Case{"shadows-two-lights", 1}, Case{"glass-sphere", 2}, Case{"bench-sphere", 3}}) {
         Scene s = LoadScene(c.scene);
         RenderOptions o = Options(Shading::Raytrace, 80, 60);
         o.supersample = c.supersample;
@@ -363,7 +373,8 @@ TEST(RayTree, ContributionsSumToThePixel) {
         EXPECT_TRUE(t.y_down);
         for (const RayTree& tree : t.rays) {
             // The recorded pixel is the rendered one, bit for bit.
-            ASSERT_EQ(tree.pixel, Pixel(r, tree.x, tree.y)) << c.scene << " " << tree.x << "," << tree.y;
+            ASSERT_EQ(tree.pixel, Pixel(r, tree.x, tree.y))
+                << c.scene << " " << tree.x << "," << tree.y;
             glm::dvec3 sum(0.0);
             for (const RayNode& n : tree.nodes) sum += glm::dvec3(n.contribution);
             for (int k = 0; k < 3; ++k)
@@ -386,7 +397,8 @@ TEST(RayTracer, BitIdenticalForAnyThreadCount) {
         for (int threads : {2, 3, 8}) {
             o.threads = threads;
             RenderResult many = RayRender(s, o);
-            EXPECT_EQ(one.framebuffer.color.pixels, many.framebuffer.color.pixels) << name << " threads " << threads;
+            EXPECT_EQ(one.framebuffer.color.pixels, many.framebuffer.color.pixels)
+                << name << " threads " << threads;
             EXPECT_EQ(one.framebuffer.depth, many.framebuffer.depth);
             EXPECT_EQ(one.framebuffer.polygon, many.framebuffer.polygon);
             EXPECT_EQ(one.stats.shadow_rays, many.stats.shadow_rays);
@@ -404,13 +416,15 @@ TEST(RayTracer, NoNaNOrInfinitePixelInAnyBuiltinScene) {
             RenderResult r = RayRender(s, o);
             size_t covered = 0;
             for (size_t i = 0; i < r.framebuffer.color.pixels.size(); ++i) {
-                ASSERT_TRUE(IsFinite(r.framebuffer.color.pixels[i])) << b.name << " " << ShadingName(sh) << " pixel " << i;
+                ASSERT_TRUE(IsFinite(r.framebuffer.color.pixels[i]))
+                    << b.name << " " << ShadingName(sh) << " pixel " << i;
                 ASSERT_GE(r.framebuffer.color.pixels[i].r, 0.0f);
                 if (r.framebuffer.polygon[i] >= 0) {
                     ++covered;
                     ASSERT_GT(r.framebuffer.depth[i], 0.0f);
                     ASSERT_LT(r.framebuffer.depth[i], 1.0f);
-                    ASSERT_LT(size_t(r.framebuffer.polygon[i]), std::max<size_t>(1, s.PolygonCount()));
+                    ASSERT_LT(size_t(r.framebuffer.polygon[i]),
+                              std::max<size_t>(1, s.PolygonCount()));
                 }
             }
             EXPECT_EQ(covered, r.stats.pixels_shaded);
@@ -449,7 +463,8 @@ TEST(RayTracer, NoHolesInBenchSphere256) {
     for (int y = 1; y + 1 < n; ++y)
         for (int x = 1; x + 1 < n; ++x) {
             const size_t i = size_t(y) * n + size_t(x);
-            holes += id[i] < 0 && id[i - 1] >= 0 && id[i + 1] >= 0 && id[i - n] >= 0 && id[i + n] >= 0;
+            holes +=
+                id[i] < 0 && id[i - 1] >= 0 && id[i + 1] >= 0 && id[i - n] >= 0 && id[i + n] >= 0;
         }
     EXPECT_EQ(holes, 0);
     EXPECT_GT(r.stats.pixels_shaded, 590000u);  // disc of radius 0.8536 * 512 px: 599 900 px
@@ -490,7 +505,8 @@ TEST(RayTracer, AgreesWithRasterPhongWhereBothCover) {
     EXPECT_LT(e.max_abs, 1e-4) << "at " << e.max_x << "," << e.max_y << " rms " << e.rms;
     size_t same_polygon = 0;
     for (size_t i = 0; i < ma.size(); ++i)
-        same_polygon += ma[i] && mb[i] && raster.framebuffer.polygon[i] == ray.framebuffer.polygon[i];
+        same_polygon +=
+            ma[i] && mb[i] && raster.framebuffer.polygon[i] == ray.framebuffer.polygon[i];
     EXPECT_GE(double(same_polygon), 0.999 * double(e.pixels));
     EXPECT_LE(double(e.only_a + e.only_b), 0.001 * double(e.pixels));
 }

@@ -41,7 +41,8 @@ Triangles FanTriangulate(const Mesh& m) {
         const uint32_t* c = m.FaceBegin(f);
         for (uint32_t k = 1; k + 1 < m.FaceSize(f); ++k) {
             t.tris.push_back({c[0], c[k], c[k + 1]});
-            Vec3 n = glm::cross(m.positions[c[k]] - m.positions[c[0]], m.positions[c[k + 1]] - m.positions[c[0]]);
+            Vec3 n = glm::cross(m.positions[c[k]] - m.positions[c[0]],
+                                m.positions[c[k + 1]] - m.positions[c[0]]);
             t.normals.push_back(glm::normalize(n));
         }
     }
@@ -60,7 +61,8 @@ std::vector<Target> EdgesAndVertices(const Mesh& m, const Triangles& t) {
     }
     std::vector<Target> targets;
     for (auto& [e, normals] : edges) {
-        EXPECT_EQ(normals.size(), 2u) << "edge " << e.first << "-" << e.second << " is not shared by two triangles";
+        EXPECT_EQ(normals.size(), 2u)
+            << "edge " << e.first << "-" << e.second << " is not shared by two triangles";
         targets.push_back({e.first, e.second, normals});
     }
     for (uint32_t v = 0; v < m.VertexCount(); ++v)
@@ -107,7 +109,7 @@ size_t CountLeaks(const Mesh& mesh, uint32_t seed, size_t* fired) {
         if (!ok) continue;
         Ray r;
         r.origin = p - (2.0f + 2.0f * s01(rng)) * radius * d;  // outside, at some distance
-        r.direction = glm::normalize(p - r.origin);          // aimed at p as stored in float
+        r.direction = glm::normalize(p - r.origin);            // aimed at p as stored in float
         ++*fired;
         SurfaceHit h;
         if (!geo.Intersect(r, h)) ++leaks;
@@ -122,7 +124,8 @@ TEST(Watertight, MillionRaysAtSharedEdgesAndVerticesDoNotLeak) {
     };
     std::vector<Case> cases;
     cases.push_back({"uv-sphere 64", UvSphere(64, 32)});
-    cases.push_back({"uv-sphere 7 (coarse quads)", UvSphere(7, 5, 3.0f, Vec3(10.5f, -3.25f, 7.0f))});
+    cases.push_back(
+        {"uv-sphere 7 (coarse quads)", UvSphere(7, 5, 3.0f, Vec3(10.5f, -3.25f, 7.0f))});
     cases.push_back({"icosphere 3", Icosphere(3, 1.0f, Vec3(0.1f, 0.2f, 0.3f))});
     cases.push_back({"cube", Cube(2.0f, Vec3(0.3f, -0.7f, 1.1f))});
     size_t total = 0, total_leaks = 0;
@@ -130,7 +133,8 @@ TEST(Watertight, MillionRaysAtSharedEdgesAndVerticesDoNotLeak) {
         size_t fired = 0;
         const size_t leaks = CountLeaks(cases[i].mesh, 1000 + i, &fired);
         EXPECT_EQ(leaks, 0u) << cases[i].name << ": " << leaks << " of " << fired << " rays leaked";
-        EXPECT_GT(fired, size_t(kRaysPerMesh) * 9 / 10) << cases[i].name << ": too few admissible directions";
+        EXPECT_GT(fired, size_t(kRaysPerMesh) * 9 / 10)
+            << cases[i].name << ": too few admissible directions";
         total += fired;
         total_leaks += leaks;
     }

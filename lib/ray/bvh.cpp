@@ -17,8 +17,14 @@ constexpr float kExitPad = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p
 
 struct Aabb {
     Vec3 lo{kInf}, hi{-kInf};
-    void Grow(const Vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
-    void Grow(const Aabb& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
+    void Grow(const Vec3& p) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    void Grow(const Aabb& b) {
+        lo = glm::min(lo, b.lo);
+        hi = glm::max(hi, b.hi);
+    }
     float HalfArea() const {
         if (lo.x > hi.x) return 0.0f;
         Vec3 e = hi - lo;
@@ -133,7 +139,8 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
                     acc.Grow(bin_box[b]);
                     cnt += bin_count[b];
                     if (cnt == 0 || right_count[b + 1] == 0) continue;
-                    float cost = acc.HalfArea() * float(cnt) + right_area[b + 1] * float(right_count[b + 1]);
+                    float cost =
+                        acc.HalfArea() * float(cnt) + right_area[b + 1] * float(right_count[b + 1]);
                     if (cost < best_cost) {
                         best_cost = cost;
                         best_axis = axis;
@@ -148,9 +155,11 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
         if (best_axis >= 0 && (split_cost < float(count) || count > kMaxLeaf)) {
             const float scale = float(kBins) / extent[best_axis];
             const float lo = cbox.lo[best_axis];
-            auto it = std::partition(idx.begin() + task.begin, idx.begin() + task.end, [&](uint32_t t) {
-                return std::min(kBins - 1, int((centroid[t][best_axis] - lo) * scale)) <= best_bin;
-            });
+            auto it =
+                std::partition(idx.begin() + task.begin, idx.begin() + task.end, [&](uint32_t t) {
+                    return std::min(kBins - 1, int((centroid[t][best_axis] - lo) * scale)) <=
+                           best_bin;
+                });
             mid = uint32_t(it - idx.begin());
         } else if (count <= kMaxLeaf) {
             make_leaf();
@@ -158,7 +167,8 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
         }
         if (mid == task.begin || mid == task.end) {
             // No useful SAH split (deep node or equal centroids): median on the widest axis.
-            int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+            int axis =
+                extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
             mid = task.begin + count / 2;
             std::nth_element(idx.begin() + task.begin, idx.begin() + mid, idx.begin() + task.end,
                              [&](uint32_t a, uint32_t b) {
@@ -320,7 +330,8 @@ bool Bvh::AnyBinary(const Ray& ray) const {
             TriangleHit h;
             for (uint32_t i = node.first, e = node.first + node.count; i < e; ++i) {
                 const BvhTriangle& tri = tris_[i];
-                if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, ray.t_max, h)) return true;
+                if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, ray.t_max, h))
+                    return true;
             }
         } else {
             uint32_t a = node.first, b = a + 1;
@@ -353,8 +364,10 @@ int BoxEntry4(const Bvh4Node& n, const PreparedRay& r, float t_min, float t_max,
     const float* hi_y = r.near_y ? n.min_y : n.max_y;
     const float* lo_z = r.near_z ? n.max_z : n.min_z;
     const float* hi_z = r.near_z ? n.min_z : n.max_z;
-    const __m128 ox = _mm_set1_ps(r.origin.x), oy = _mm_set1_ps(r.origin.y), oz = _mm_set1_ps(r.origin.z);
-    const __m128 ix = _mm_set1_ps(r.inv_dir.x), iy = _mm_set1_ps(r.inv_dir.y), iz = _mm_set1_ps(r.inv_dir.z);
+    const __m128 ox = _mm_set1_ps(r.origin.x), oy = _mm_set1_ps(r.origin.y),
+                 oz = _mm_set1_ps(r.origin.z);
+    const __m128 ix = _mm_set1_ps(r.inv_dir.x), iy = _mm_set1_ps(r.inv_dir.y),
+                 iz = _mm_set1_ps(r.inv_dir.z);
     const __m128 tx0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo_x), ox), ix);
     const __m128 tx1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(hi_x), ox), ix);
     const __m128 ty0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo_y), oy), iy);
@@ -374,7 +387,8 @@ int BoxEntry4(const Bvh4Node& n, const PreparedRay& r, float t_min, float t_max,
 #else
     int mask = 0;
     for (int i = 0; i < 4; ++i) {
-        BvhNode b{Vec3(n.min_x[i], n.min_y[i], n.min_z[i]), 0, Vec3(n.max_x[i], n.max_y[i], n.max_z[i]), 0};
+        BvhNode b{Vec3(n.min_x[i], n.min_y[i], n.min_z[i]), 0,
+                  Vec3(n.max_x[i], n.max_y[i], n.max_z[i]), 0};
         t_near[i] = BoxEntry(b, r, t_min, t_max);
         if (t_near[i] != kInf) mask |= 1 << i;
     }
@@ -466,7 +480,8 @@ bool Bvh::Any(const Ray& ray) const {
                 TriangleHit h;
                 for (uint32_t i = n.child[lane], end = i + n.count[lane]; i < end; ++i) {
                     const BvhTriangle& tri = tris_[i];
-                    if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, ray.t_max, h)) return true;
+                    if (IntersectTriangle(r, tri.p0, tri.p1, tri.p2, ray.t_min, ray.t_max, h))
+                        return true;
                 }
             } else if (next < 0) {
                 next = int(n.child[lane]);

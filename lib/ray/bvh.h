@@ -57,8 +57,8 @@ struct BvhBuildStats {
 class Bvh {
 public:
     static constexpr int kBins = 16;
-    static constexpr uint32_t kMaxLeaf = 8;      // leaves never hold more than this
-    static constexpr int kMaxSahDepth = 56;      // deeper: median splits, so depth stays bounded
+    static constexpr uint32_t kMaxLeaf = 8;  // leaves never hold more than this
+    static constexpr int kMaxSahDepth = 56;  // deeper: median splits, so depth stays bounded
     static constexpr int kStackSize = 128;
 
     // Builds the tree over `triangles`. They are kept in leaf order: stored triangle i is input

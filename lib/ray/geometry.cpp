@@ -26,7 +26,8 @@ bool IsConvexClosedMesh(const Mesh& mesh) {
     faces.resize(start[Vn]);
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (size_t f = 0; f < F; ++f)
-        for (uint32_t k = 0; k < mesh.FaceSize(f); ++k) faces[fill[mesh.FaceBegin(f)[k]]++] = uint32_t(f);
+        for (uint32_t k = 0; k < mesh.FaceSize(f); ++k)
+            faces[fill[mesh.FaceBegin(f)[k]]++] = uint32_t(f);
     // Tolerance relative to the mesh's size.
     Bounds b = ComputeBounds(mesh);
     const float tol = 1e-5f * glm::length(b.max - b.min);
@@ -82,7 +83,9 @@ TraceGeometry::TraceGeometry(const Scene& scene, GeometryMode mode) : scene_(sce
     std::vector<BvhTriangle> tris;
     std::vector<TriInfo> info;
     float extent = 0.0f;
-    auto grow = [&](const Vec3& p) { extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}); };
+    auto grow = [&](const Vec3& p) {
+        extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    };
     int32_t polygon_base = 0;
     for (size_t oi = 0; oi < scene.objects.size(); ++oi) {
         const Object& o = scene.objects[oi];
@@ -115,7 +118,8 @@ TraceGeometry::TraceGeometry(const Scene& scene, GeometryMode mode) : scene_(sce
                 BvhTriangle t{m.positions[c[0]], m.positions[c[k]], m.positions[c[k + 1]]};
                 Vec3 cr = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
                 const float area2 = glm::dot(cr, cr);
-                if (!(area2 > 0.0f) || !IsFinite(area2)) {  // zero (or unrepresentable) area: skip it
+                if (!(area2 > 0.0f) ||
+                    !IsFinite(area2)) {  // zero (or unrepresentable) area: skip it
                     ++degenerate_;
                     continue;
                 }
@@ -133,7 +137,8 @@ TraceGeometry::TraceGeometry(const Scene& scene, GeometryMode mode) : scene_(sce
         const Object& o = scene.objects[0];
         single_convex_ = UsesExactShape(o, mode) || (o.closed && IsConvexClosedMesh(o.mesh));
     }
-    build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    build_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 bool TraceGeometry::Intersect(const Ray& ray, SurfaceHit& hit) const {
@@ -187,7 +192,7 @@ SurfacePoint TraceGeometry::Surface(const Ray& ray, const SurfaceHit& hit) const
         if (sh.sphere) {
             Vec3 P = ray.At(hit.t);
             s.Ng = glm::normalize(P - sh.center_or_point);  // the true normal
-            s.P = sh.center_or_point + sh.radius * s.Ng;     // back onto the sphere
+            s.P = sh.center_or_point + sh.radius * s.Ng;    // back onto the sphere
         } else {
             s.P = ray.At(hit.t);
             s.Ng = sh.normal;

@@ -15,20 +15,20 @@ namespace shadelab {
 struct SurfaceHit {
     float t = 0.0f;
     int32_t object = -1;
-    int32_t face = -1;     // mesh: face index within the object's mesh; analytic: -1
-    int32_t polygon = -1;  // global polygon id (faces of all objects numbered in order);
-                           // analytic shapes: the object's first polygon id (>= 0)
-    int32_t shape = -1;    // analytic shape index, or -1 for a triangle
-    uint32_t triangle = 0; // stored BVH triangle, when shape < 0
-    TriangleHit bary;      // barycentric coordinates on that triangle
+    int32_t face = -1;      // mesh: face index within the object's mesh; analytic: -1
+    int32_t polygon = -1;   // global polygon id (faces of all objects numbered in order);
+                            // analytic shapes: the object's first polygon id (>= 0)
+    int32_t shape = -1;     // analytic shape index, or -1 for a triangle
+    uint32_t triangle = 0;  // stored BVH triangle, when shape < 0
+    TriangleHit bary;       // barycentric coordinates on that triangle
 };
 
 // The surface at a hit: point, normals and which side the ray came from.
 struct SurfacePoint {
     Vec3 P{0.0f};
-    Vec3 N{0.0f};   // shading normal (interpolated on meshes, true on analytic shapes), unit,
-                    // turned to the side the ray came from
-    Vec3 Ng{0.0f};  // geometric normal (of the triangle, or the true one), unit, same side as N
+    Vec3 N{0.0f};       // shading normal (interpolated on meshes, true on analytic shapes), unit,
+                        // turned to the side the ray came from
+    Vec3 Ng{0.0f};      // geometric normal (of the triangle, or the true one), unit, same side as N
     bool front = true;  // the ray hit the outward side (Ng before turning faced the ray)
 };
 

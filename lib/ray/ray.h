@@ -29,8 +29,9 @@ struct Ray {
 // What the triangle and box tests need of one ray, computed once per ray.
 struct PreparedRay {
     Vec3 origin{0.0f};
-    Vec3 inv_dir{0.0f};          // 1 / direction (infinite for a zero component)
-    int near_x = 0, near_y = 0, near_z = 0;  // box test: which bound (0 min, 1 max) is entered first
+    Vec3 inv_dir{0.0f};  // 1 / direction (infinite for a zero component)
+    int near_x = 0, near_y = 0,
+        near_z = 0;              // box test: which bound (0 min, 1 max) is entered first
     int kx = 0, ky = 1, kz = 2;  // axis permutation: kz is the largest |direction| component
     float Sx = 0.0f, Sy = 0.0f, Sz = 1.0f;  // shear that makes the ray run along +z
     // The shear as three rows, so a vertex is transformed without indexing by kx, ky, kz:
@@ -105,8 +106,8 @@ inline bool IntersectTriangle(const PreparedRay& r, const Vec3& p0, const Vec3& 
 // Sphere |P - c| = r: nearest t in (t_min, t_max). The discriminant is formed as
 // r^2 - |f - (f.d) d|^2 (Ray Tracing Gems ch. 7), which keeps its precision for small spheres far
 // away; the two roots come from the numerically stable pair q / a, c / q.
-inline bool IntersectSphere(const Ray& ray, const Vec3& center, float radius, float t_min, float t_max,
-                            float& t_hit) {
+inline bool IntersectSphere(const Ray& ray, const Vec3& center, float radius, float t_min,
+                            float t_max, float& t_hit) {
     const Vec3 f = ray.origin - center;
     const Vec3& d = ray.direction;
     const float a = glm::dot(d, d);
@@ -119,8 +120,14 @@ inline bool IntersectSphere(const Ray& ray, const Vec3& center, float radius, fl
     float t0 = c / q, t1 = q / a;
     if (q == 0.0f) t0 = t1 = 0.0f;
     if (t0 > t1) std::swap(t0, t1);
-    if (t0 > t_min && t0 < t_max) { t_hit = t0; return true; }
-    if (t1 > t_min && t1 < t_max) { t_hit = t1; return true; }
+    if (t0 > t_min && t0 < t_max) {
+        t_hit = t0;
+        return true;
+    }
+    if (t1 > t_min && t1 < t_max) {
+        t_hit = t1;
+        return true;
+    }
     return false;
 }
 

@@ -26,7 +26,7 @@ namespace shadelab {
 std::optional<Vec3> Refract(const Vec3& D, const Vec3& N, float eta) {
     const float cos_i = -glm::dot(D, N);
     const float k = 1.0f - eta * eta * (1.0f - cos_i * cos_i);  // cos^2 of the refracted angle
-    if (k < 0.0f) return std::nullopt;                           // total internal reflection
+    if (k < 0.0f) return std::nullopt;                          // total internal reflection
     return eta * D + (eta * cos_i - std::sqrt(k)) * N;
 }
 
@@ -117,7 +117,8 @@ struct CameraRays {
 // pixel gets the same samples whatever thread renders it.
 struct PixelRng {
     uint32_t state;
-    PixelRng(int x, int y) : state(uint32_t(x) * 0x9E3779B1u ^ (uint32_t(y) * 0x85EBCA77u + 0x27d4eb2fu)) {}
+    PixelRng(int x, int y)
+        : state(uint32_t(x) * 0x9E3779B1u ^ (uint32_t(y) * 0x85EBCA77u + 0x27d4eb2fu)) {}
     float Next() {
         state = state * 747796405u + 2891336453u;
         uint32_t w = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
@@ -142,12 +143,12 @@ struct Frame {
     const TraceGeometry& geo;
     CameraRays camera;
     bool reference = false;
-    bool shadows = true;        // trace shadow rays at all
+    bool shadows = true;  // trace shadow rays at all
     bool skip_unblockable = true;
     bool fresnel = false;
-    int max_depth = 0;          // secondary bounces allowed
+    int max_depth = 0;  // secondary bounces allowed
     int supersample = 1;
-    float eps = 1e-4f;          // ray origin offset
+    float eps = 1e-4f;  // ray origin offset
 };
 
 // The recorder a pixel is traced with: NullRecorder (nothing, compiled away) or RayTreeBuilder.
@@ -227,7 +228,8 @@ private:
         // [illumination] I = k_a I_a O_d + sum_l f(d) I_l (k_d O_d N.L + k_s O_s spec) * visibility
         Color I = AmbientTerm(m, f_.scene.ambient);
         if constexpr (Rec::kEnabled) rec_.at(node).contribution = weight * I;
-        for (size_t li = 0; li < f_.scene.lights.size(); ++li) I += LightTerm(int(li), m, s, V, depth, weight, node);
+        for (size_t li = 0; li < f_.scene.lights.size(); ++li)
+            I += LightTerm(int(li), m, s, V, depth, weight, node);
 
         if (depth >= f_.max_depth) return I;  // depth limit: no further bounces
         float k_r = m.reflectivity, k_t = m.transparency;
@@ -235,12 +237,16 @@ private:
         Vec3 T(0.0f);
         if (k_t > 0.0f) {
             // Entering through the outward side: eta = 1 / ior; leaving: eta = ior.
-            const float eta_i = s.front ? 1.0f : material.ior, eta_t = s.front ? material.ior : 1.0f;
+            const float eta_i = s.front ? 1.0f : material.ior,
+                        eta_t = s.front ? material.ior : 1.0f;
             std::optional<Vec3> t = Refract(ray.direction, s.N, eta_i / eta_t);
             if (!t) {
                 k_r += k_t;  // total internal reflection: all of it is reflected
                 k_t = 0.0f;
-                if constexpr (Rec::kEnabled) rec_.at(node).note += rec_.at(node).note.empty() ? "total internal reflection" : "; total internal reflection";
+                if constexpr (Rec::kEnabled)
+                    rec_.at(node).note += rec_.at(node).note.empty()
+                                              ? "total internal reflection"
+                                              : "; total internal reflection";
             } else {
                 T = glm::normalize(*t);
                 if (f_.fresnel) {
@@ -260,7 +266,8 @@ private:
         if (k_r > 0.0f) {
             Ray rr;
             rr.origin = s.P + f_.eps * s.Ng;
-            rr.direction = glm::normalize(ray.direction - 2.0f * glm::dot(ray.direction, s.N) * s.N);
+            rr.direction =
+                glm::normalize(ray.direction - 2.0f * glm::dot(ray.direction, s.N) * s.N);
             ++n_.secondary;
             I += k_r * TraceRay(rr, RayKind::Reflection, depth + 1, weight * k_r, node);
         }
@@ -272,7 +279,8 @@ private:
     Color LightTerm(int li, const Material& m, const SurfacePoint& s, const Vec3& V, int depth,
                     Color weight, int node) {
         const Light& light = f_.scene.lights[size_t(li)];
-        if (light.kind != LightKind::Area) return LightSampleTerm(li, -1, m, s, V, SampleLight(light, s.P), depth, weight, node);
+        if (light.kind != LightKind::Area)
+            return LightSampleTerm(li, -1, m, s, V, SampleLight(light, s.P), depth, weight, node);
         const int n = light.samples;
         const float share = 1.0f / float(n * n);
         Color sum(0.0f);
@@ -286,15 +294,16 @@ private:
                 const Vec3 to_light = q - s.P;
                 ls.distance = glm::length(to_light);
                 ls.L = ls.distance > 0.0f ? to_light / ls.distance : Vec3(0.0f);
-                ls.I_l = light.intensity * (AttenuationFactor(light.attenuation, ls.distance) * share);
+                ls.I_l =
+                    light.intensity * (AttenuationFactor(light.attenuation, ls.distance) * share);
                 sum += LightSampleTerm(li, j * n + i, m, s, V, ls, depth, weight, node);
             }
         }
         return sum;
     }
 
-    Color LightSampleTerm(int li, int sample, const Material& m, const SurfacePoint& s, const Vec3& V,
-                          const LightSample& ls, int depth, Color weight, int node) {
+    Color LightSampleTerm(int li, int sample, const Material& m, const SurfacePoint& s,
+                          const Vec3& V, const LightSample& ls, int depth, Color weight, int node) {
         const LightTerms t = DirectTerms(m, ls, s.N, V, f_.scene.specular);
         const bool lit = t.NdotL > 0.0f;  // N.L <= 0: the light is behind, nothing to test
         if constexpr (!Rec::kEnabled) {
@@ -334,14 +343,16 @@ private:
             rn->direction = r.direction;
         }
         if (!f_.shadows) {
-            if constexpr (Rec::kEnabled) rn->note = "not traced: reference shading of a single object";
+            if constexpr (Rec::kEnabled)
+                rn->note = "not traced: reference shading of a single object";
             return 1.0f;
         }
         // The skipping rule: leaving a convex solid's surface on the front side of its plane, a
         // ray never re-enters it, and there is nothing else in the scene.
         if (f_.skip_unblockable && f_.geo.single_convex() && NgL > 0.0f) {
             ++n_.skipped;
-            if constexpr (Rec::kEnabled) rn->note = "skipped: one convex object and Ng.L > 0, cannot be blocked";
+            if constexpr (Rec::kEnabled)
+                rn->note = "skipped: one convex object and Ng.L > 0, cannot be blocked";
             return 1.0f;
         }
         ++n_.shadow;
@@ -387,7 +398,8 @@ PixelResult TracePixel(const Frame& f, int x, int y, RayCounters& counters, Rec&
     if (n == 1) {
         const Ray r = f.camera.Primary(float(x) + 0.5f, float(y) + 0.5f);
         ++counters.primary;
-        out.color = tracer.TraceRay(r, RayKind::Primary, 0, Color(1.0f), -1, &centre_hit, &centre_found);
+        out.color =
+            tracer.TraceRay(r, RayKind::Primary, 0, Color(1.0f), -1, &centre_hit, &centre_found);
         if (centre_found) out.depth = f.camera.WindowDepth(r.At(centre_hit.t));
     } else {
         const float w = 1.0f / float(n * n);
@@ -439,7 +451,8 @@ private:
     Clock::time_point start_;
 };
 
-Frame MakeFrame(const Scene& scene, const RenderOptions& o, const RayOptions& ray, const TraceGeometry& geo) {
+Frame MakeFrame(const Scene& scene, const RenderOptions& o, const RayOptions& ray,
+                const TraceGeometry& geo) {
     Frame f{scene, geo, CameraRays(scene.camera, o.width, o.height)};
     f.reference = o.shading == Shading::Reference;
     f.shadows = !f.reference || scene.objects.size() > 1;
@@ -453,10 +466,12 @@ Frame MakeFrame(const Scene& scene, const RenderOptions& o, const RayOptions& ra
 
 void CheckOptions(const Scene& scene, const RenderOptions& o) {
     if (IsScanline(o.shading))
-        throw InputError(scene.source, "the ray tracer renders only raytrace and reference shading");
+        throw InputError(scene.source,
+                         "the ray tracer renders only raytrace and reference shading");
     CheckImageSize(o.width, o.height, scene.source);
     if (o.supersample < 1 || o.supersample > 16)
-        throw InputError(scene.source, "supersample " + std::to_string(o.supersample) + " is out of range (1..16)");
+        throw InputError(scene.source, "supersample " + std::to_string(o.supersample) +
+                                           " is out of range (1..16)");
 }
 
 // Renders every pixel over `threads` threads, tile by tile. Each pixel depends only on its own
@@ -516,7 +531,8 @@ RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOp
         bar.Update(tiles, tiles);
         bar.Finish();
     }
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
     RenderStats& st = result.stats;
     st.shading = std::string(ShadingName(o.shading));
@@ -569,13 +585,17 @@ Trace RayTraceRecord(const Scene& scene, const RenderOptions& options, const Sel
 
     // The selected pixels, traced again with the recording path: the same arithmetic, so the
     // tree's pixel is bit-identical to the rendered one.
-    const int y0 = std::max(0, selection.scanline_min), y1 = std::min(options.height - 1, selection.scanline_max);
+    const int y0 = std::max(0, selection.scanline_min),
+              y1 = std::min(options.height - 1, selection.scanline_max);
     const int x0 = selection.HasRect() ? std::max(0, selection.rect_x0) : 0;
-    const int x1 = selection.HasRect() ? std::min(options.width - 1, selection.rect_x1) : options.width - 1;
+    const int x1 =
+        selection.HasRect() ? std::min(options.width - 1, selection.rect_x1) : options.width - 1;
     constexpr long kMaxTrees = 1 << 18;
     if (y1 >= y0 && x1 >= x0 && long(y1 - y0 + 1) * long(x1 - x0 + 1) > kMaxTrees)
-        throw InputError(scene.source, "the selection covers " + std::to_string(long(y1 - y0 + 1) * long(x1 - x0 + 1)) +
-                                           " pixels; ray trees are recorded for at most " + std::to_string(kMaxTrees));
+        throw InputError(scene.source, "the selection covers " +
+                                           std::to_string(long(y1 - y0 + 1) * long(x1 - x0 + 1)) +
+                                           " pixels; ray trees are recorded for at most " +
+                                           std::to_string(kMaxTrees));
     const Frame f = MakeFrame(scene, options, ray, geo);
     for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) {
