@@ -722,6 +722,14 @@ Vec3 Normalized(Vec3 N) {
     return len2 > 0.0f ? N * (1.0f / std::sqrt(len2)) : N;  // a zero normal stays zero (no NaN)
 }
 
+// An operand list with room for the operands pushed after it (one allocation per event).
+std::vector<Operand> Ops(std::initializer_list<Operand> list) {
+    std::vector<Operand> v;
+    v.reserve(list.size() + 16);
+    v.insert(v.end(), list);
+    return v;
+}
+
 template <class Rec>
 struct Scanner {
     const FrameData& f;
@@ -794,8 +802,8 @@ struct Scanner {
                         e.eq = Eq::Eq14_48;
                         e.polygon = id; e.x = x0 + i; e.y = y;
                         e.label = "I";
-                        e.operands = {{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
-                                      {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}};
+                        e.operands = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
+                                      {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}});
                         if (ft.has_spec) e.operands.push_back({"spec_base", double(fs)});
                         e.result = c;
                         e.has_direct = true;
@@ -807,8 +815,8 @@ struct Scanner {
                         px.eq = Eq::DepthTest;
                         px.polygon = id; px.x = x0 + i; px.y = y;
                         px.label = "pixel";
-                        px.operands = {{"z", double(z)}, {"zbuffer", double(pass ? 1.0f : drow[x0 + i])},
-                                       {"colour", c}};
+                        px.operands = Ops({{"z", double(z)}, {"zbuffer", double(pass ? 1.0f : drow[x0 + i])},
+                                       {"colour", c}});
                         px.result = c;
                         px.note = pass ? "depth test passed" : "depth test failed";
                         rec.Add(std::move(px));
@@ -936,7 +944,7 @@ struct Scanner {
         e.x = x;
         e.y = s.y;
         e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
-        e.operands = {{"xp", xp}, {"x4", s.x4}, {"x5", s.x5}};
+        e.operands = Ops({{"xp", xp}, {"x4", s.x4}, {"x5", s.x5}});
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         // The interpolated (before any perspective division) and Eq 14-39 as written.
         auto lerp39 = [&](int o) {
@@ -1028,9 +1036,9 @@ struct Scanner {
         e.polygon = p.id;
         e.y = s.y;
         e.x = s.x_begin;
-        e.operands = {{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
+        e.operands = Ops({{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
                       {"x_begin", double(s.x_begin)}, {"x_end", double(s.x_end)},
-                      {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}};
+                      {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}});
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         if constexpr (K == Kind::Gouraud) {
             e.label = "dIdx";
@@ -1073,14 +1081,14 @@ struct Scanner {
         ex.eq = Eq::None;
         ex.polygon = p.id; ex.edge = ae.index; ex.y = y;
         ex.label = left ? "x4" : "x5";
-        ex.operands = {{"y4", y4}, {"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}};
+        ex.operands = Ops({{"y4", y4}, {"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}});
         ex.result = ae.x;
         ex.has_direct = true;
         ex.direct = v1.x + (y4 - v1.y) * (v2.x - v1.x) / (v2.y - v1.y);
         ex.note = "x = x1 + (y4 - y1)(x2 - x1)/(y2 - y1)";
         rec.Add(std::move(ex));
         if (attrs == 0 || p.kind == Kind::Quadratic) return;
-        auto lerp = [&](int o) {  // [Eq 14-38] / [Eq 14-40] as written
+        auto lerp = [&](int o) {  // [Eq 14-38] / [Eq 14-40] / [Eq 14-42] as written
             DVec3 a1(v1.a[o], v1.a[o + 1], v1.a[o + 2]), a2(v2.a[o], v2.a[o + 1], v2.a[o + 2]);
             return (y4 - v2.y) / (v1.y - v2.y) * a1 + (v1.y - y4) / (v1.y - v2.y) * a2;
         };
@@ -1093,10 +1101,10 @@ struct Scanner {
             ev.eq = p.kind == Kind::Gouraud ? Eq::Eq14_38 : Eq::Eq14_42;
             ev.polygon = p.id; ev.edge = ae.index; ev.y = y;
             ev.label = std::string(sym) + (left ? "4" : "5");
-            ev.operands = {{"y4", y4}, {"y1", v1.y}, {"y2", v2.y},
+            ev.operands = Ops({{"y4", y4}, {"y1", v1.y}, {"y2", v2.y},
                            {std::string(sym) + "1", vec(v1.a, 3 * g)},
                            {std::string(sym) + "2", vec(v2.a, 3 * g)},
-                           {std::string("d") + sym + "dy", vec(e.dady, 3 * g)}};
+                           {std::string("d") + sym + "dy", vec(e.dady, 3 * g)}});
             ev.result = vec(ae.a, 3 * g);
             ev.has_direct = true;
             ev.direct = lerp(3 * g);
@@ -1146,6 +1154,8 @@ struct Scanner {
             // Intersections x = x_top + (yc - y_top) dx/dy, computed directly (watertight), the
             // depth, and in direct mode the values:
             // [Eq 14-40] I = I1 + (y - y1)(I2 - I1)/(y2 - y1), relative to the upper end point.
+            // Phong: the same line interpolates the normal, [Eq 14-42] N = (y - y2)/(y1 - y2) N1 +
+            // (y1 - y)/(y1 - y2) N2, and the world position, component by component.
             for (int i = 0; i < active; ++i) {
                 ActiveEdge& ae = ael[i];
                 const Edge& e = *ae.e;
@@ -1208,8 +1218,8 @@ struct Scanner {
         b.polygon = p.id;
         b.label = "polygon";
         b.result = double(p.vertex_count);
-        b.operands = {{"object", double(p.object)}, {"face", double(p.face)},
-                      {"vertices", double(p.vertex_count)}, {"edges", double(p.edge_count)}};
+        b.operands = Ops({{"object", double(p.object)}, {"face", double(p.face)},
+                      {"vertices", double(p.vertex_count)}, {"edges", double(p.edge_count)}});
         b.note = std::string(p.kind == Kind::Flat      ? "flat"
                              : p.kind == Kind::Gouraud ? "gouraud"
                              : p.kind == Kind::Phong   ? (p.fast >= 0 ? "fast-phong fallback: exact phong" : "phong")
@@ -1230,7 +1240,7 @@ struct Scanner {
                 e.polygon = p.id;
                 e.edge = int32_t(i);
                 e.label = "Iv" + std::to_string(i);  // the face's corner i (before clipping)
-                e.operands = {{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}};
+                e.operands = Ops({{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}});
                 for (size_t l = 0; l < terms.lights.size(); ++l) {
                     const std::string s = std::to_string(l);
                     e.operands.push_back({"NdotL" + s, double(terms.lights[l].NdotL)});
@@ -1251,8 +1261,8 @@ struct Scanner {
             e.eq = in.form == FastPhongForm::Quadratic ? Eq::Eq14_48 : Eq::Eq14_47;
             e.polygon = p.id;
             e.label = "T";
-            e.operands = {{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
-                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}};
+            e.operands = Ops({{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
+                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}});
             for (int k = 0; k < 6; ++k) e.operands.push_back({"T" + std::to_string(k), in.T[k]});
             for (int c = 0; c < 3; ++c)
                 for (int k = 0; k < 6; ++k)
@@ -1271,8 +1281,8 @@ struct Scanner {
             g.kind = EventKind::GuardDecision;
             g.polygon = p.id;
             g.label = FastPhongDecisionName(ft.decision);
-            g.operands = {{"est_error", in.est_error}, {"tolerance", double(in.tolerance)},
-                          {"spread_deg", in.spread_deg}, {"depth", double(p.fast_depth)}};
+            g.operands = Ops({{"est_error", in.est_error}, {"tolerance", double(in.tolerance)},
+                          {"spread_deg", in.spread_deg}, {"depth", double(p.fast_depth)}});
             g.result = in.est_error;
             g.note = std::string(FastPhongDecisionName(ft.decision)) + ": estimated error " +
                      std::to_string(in.est_error);
@@ -1290,8 +1300,8 @@ struct Scanner {
             e.polygon = p.id;
             e.edge = int32_t(i);
             e.label = "edge";
-            e.operands = {{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
-                          {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}};
+            e.operands = Ops({{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
+                          {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}});
             auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
             if (p.kind == Kind::Gouraud) {
                 e.operands.push_back({"I1", vec(v1.a, 0)});
@@ -1537,6 +1547,7 @@ Trace RasterTrace(const Scene& scene, const RenderOptions& options, const Select
                   RenderResult* result) {
     CheckOptions(scene, options);
     TraceRecorder rec(selection);
+    rec.trace().events.reserve(4096);  // no reallocation (and moving) of events for a scanline
     RenderResult r = RasterFrame(scene, options, rec, &selection);
     Trace trace = rec.Take();
     trace.scene = scene.source.empty() ? scene.name : scene.source;
