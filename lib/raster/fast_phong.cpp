@@ -54,8 +54,8 @@ bool Finite(const FastPhongVertex& v) {
 // Integer powers by squaring (n = 32: five multiplications), else std::pow; s >= 0.
 double PowN(double s, float n) {
     if (n == 0.0f) return 1.0;
-    const int k = int(n);
-    if (float(k) == n && k > 0 && k <= 256) {
+    const int k = n > 0.0f && n <= 256.0f ? int(n) : 0;  // no float->int overflow
+    if (k > 0 && float(k) == n) {
         double r = 1.0, b = s;
         for (int e = k; e; e >>= 1) {
             if (e & 1) r *= b;
