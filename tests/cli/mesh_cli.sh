@@ -52,6 +52,12 @@ for f in pyramid.obj pyramid.off pyramid_extra_props.ply; do
 done
 run 0 "$bin" info "$data/cube_normals.obj" && expect_line "normals" "normals: given (from the file or analytic; they differ from Eq 14-37)"
 
+# --- the encoding is named
+for pair in "cube.obj:OBJ" "cube.off:OFF" "cube_ascii.ply:PLY (ascii)" "cube_binary_le.ply:PLY (binary_little_endian)" \
+            "cube_binary_be.ply:PLY (binary_big_endian)" "cube_ascii.stl:STL (ascii)" "cube_binary.stl:STL (binary)"; do
+    run 0 "$bin" info "$data/${pair%%:*}" && expect_line "${pair%%:*}" "format: ${pair#*:}"
+done
+
 # --- odd but legal meshes load and are described
 run 0 "$bin" info "$data/odd/nonmanifold.obj" && {
     expect_line "nonmanifold" "non-manifold edges: 1"

@@ -3,6 +3,9 @@
 // isolated or duplicate vertices) are counted, not rejected.
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -21,12 +24,27 @@ std::string V3(const Vec3& v) {
     return buf;
 }
 
-const char* FormatName(MeshFormat f) {
+// The format and, for PLY and STL, the encoding (the file has already loaded, so it is valid).
+std::string FormatName(const std::string& path) {
+    const MeshFormat f = MeshFormatFromPath(path);
+    std::string head(512, '\0');
+    std::ifstream in(path, std::ios::binary);
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(size_t(in.gcount()));
     switch (f) {
         case MeshFormat::Obj: return "OBJ";
         case MeshFormat::Off: return "OFF";
-        case MeshFormat::Ply: return "PLY";
-        case MeshFormat::Stl: return "STL";
+        case MeshFormat::Ply:
+            for (const char* enc : {"binary_little_endian", "binary_big_endian", "ascii"})
+                if (head.find(std::string("format ") + enc) != std::string::npos) return std::string("PLY (") + enc + ")";
+            return "PLY";
+        case MeshFormat::Stl: {
+            std::error_code ec;
+            const uintmax_t size = std::filesystem::file_size(path, ec);
+            uint32_t n = 0;
+            if (head.size() >= 84) std::memcpy(&n, head.data() + 80, 4);
+            return !ec && head.size() >= 84 && size == 84 + 50 * uintmax_t(n) ? "STL (binary)" : "STL (ascii)";
+        }
     }
     return "?";
 }
@@ -142,7 +160,7 @@ int RunInfo(const InfoArgs& args) {
     if (LooksLikeMeshPath(args.file)) {
         Mesh mesh = LoadMesh(args.file);
         std::printf("file: %s\n", args.file.c_str());
-        std::printf("format: %s\n", FormatName(MeshFormatFromPath(args.file)));
+        std::printf("format: %s\n", FormatName(args.file).c_str());
         PrintMeshStats(mesh, "");
         return 0;
     }
