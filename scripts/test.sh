@@ -17,11 +17,11 @@ echo "== Release tests"
 
 if [ "${SHADELAB_QUICK:-0}" != "1" ]; then
   echo "== ASan + UBSan build"
-  bash scripts/build.sh build-asan -DSHADELAB_SANITIZE=address,undefined -DSHADELAB_BENCHMARKS=OFF \
+  SHADELAB_TARGETS="shadelab shadelab_tests shadelab_stress_tests" bash scripts/build.sh build-asan -DSHADELAB_SANITIZE=address,undefined -DSHADELAB_BENCHMARKS=OFF \
        -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=undefined"
   echo "== ASan + UBSan tests"
   (cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-     ctest --output-on-failure -j "$jobs" --timeout 900 -LE "viewer|bench")
+     ctest --output-on-failure -j "$jobs" --timeout 900 -LE "viewer|bench|fuzz")
   if [ -x scripts/fuzz.sh ]; then
     echo "== Bounded fuzzing"
     bash scripts/fuzz.sh --bounded
