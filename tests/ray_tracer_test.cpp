@@ -456,7 +456,11 @@ TEST(RayTracer, NoHolesInBenchSphere256) {
     // Embree with default flags leaks 2 pixels of bench-sphere 256 at 1024 x 1024 through
     // shared edges. Here: no background pixel whose four neighbours are all covered.
     Scene s = BenchSphere(256);
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(SHADELAB_SANITIZED)
+    const int n = 512;  // slow under a sanitizer
+#else
     const int n = 1024;
+#endif
     RenderResult r = RayRender(s, Options(Shading::Raytrace, n, n, 2));
     const std::vector<int32_t>& id = r.framebuffer.polygon;
     int holes = 0;
@@ -467,7 +471,8 @@ TEST(RayTracer, NoHolesInBenchSphere256) {
                 id[i] < 0 && id[i - 1] >= 0 && id[i + 1] >= 0 && id[i - n] >= 0 && id[i + n] >= 0;
         }
     EXPECT_EQ(holes, 0);
-    EXPECT_GT(r.stats.pixels_shaded, 590000u);  // disc of radius 0.8536 * 512 px: 599 900 px
+    // A disc of radius 0.8536 n/2 px: 599 900 px at n = 1024.
+    EXPECT_GT(double(r.stats.pixels_shaded), 0.98 * 3.14159 * 0.25 * 0.8536 * 0.8536 * n * n);
 }
 
 TEST(RayTracer, RejectsScanlineShadings) {

@@ -41,7 +41,7 @@ struct BuildTask {
 // from (near_x: the max bound when the direction is negative). NaN from 0 * inf (origin on a
 // slab plane of a zero-direction axis) drops out: every min/max keeps its first (running)
 // operand when the second is NaN.
-inline float BoxEntry(const BvhNode& n, const PreparedRay& r, float t_min, float t_max) {
+[[gnu::always_inline]] inline float BoxEntry(const BvhNode& n, const PreparedRay& r, float t_min, float t_max) {
     const float tx0 = ((r.near_x ? n.bmax.x : n.bmin.x) - r.origin.x) * r.inv_dir.x;
     const float tx1 = ((r.near_x ? n.bmin.x : n.bmax.x) - r.origin.x) * r.inv_dir.x;
     const float ty0 = ((r.near_y ? n.bmax.y : n.bmin.y) - r.origin.y) * r.inv_dir.y;
@@ -356,7 +356,7 @@ namespace {
 
 // The entry distances of the ray into a wide node's four boxes: as BoxEntry, four lanes at a
 // time. Returns a bit mask of the boxes entered within [t_min, t_max]; t_near gets the distances.
-int BoxEntry4(const Bvh4Node& n, const PreparedRay& r, float t_min, float t_max, float t_near[4]) {
+[[gnu::always_inline]] inline int BoxEntry4(const Bvh4Node& n, const PreparedRay& r, float t_min, float t_max, float t_near[4]) {
 #if defined(__SSE2__)
     const float* lo_x = r.near_x ? n.max_x : n.min_x;
     const float* hi_x = r.near_x ? n.min_x : n.max_x;
