@@ -63,17 +63,21 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
     const uint32_t n = uint32_t(input.size());
     if (n == 0) return;
 
-    // Per-triangle bounds and centroids, and the index array the build partitions.
-    std::vector<Aabb> bounds(n);
-    std::vector<Vec3> centroid(n);
+    // Per-triangle bounds and centroids, in the array the build partitions (kept together so
+    // every pass over a node reads memory in order).
+    struct Prim {
+        Aabb box;
+        Vec3 c;          // centroid of the box
+        uint32_t index;  // input triangle
+    };
+    std::vector<Prim> prims(n);
     for (uint32_t i = 0; i < n; ++i) {
-        bounds[i].Grow(input[i].p0);
-        bounds[i].Grow(input[i].p1);
-        bounds[i].Grow(input[i].p2);
-        centroid[i] = 0.5f * (bounds[i].lo + bounds[i].hi);
+        prims[i].box.Grow(input[i].p0);
+        prims[i].box.Grow(input[i].p1);
+        prims[i].box.Grow(input[i].p2);
+        prims[i].c = 0.5f * (prims[i].box.lo + prims[i].box.hi);
+        prims[i].index = i;
     }
-    std::vector<uint32_t> idx(n);
-    for (uint32_t i = 0; i < n; ++i) idx[i] = i;
 
     nodes_.reserve(2 * size_t(n));
     nodes_.push_back({});
@@ -87,8 +91,8 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
         // Bounds of the node and of its centroids.
         Aabb box, cbox;
         for (uint32_t i = task.begin; i < task.end; ++i) {
-            box.Grow(bounds[idx[i]]);
-            cbox.Grow(centroid[idx[i]]);
+            box.Grow(prims[i].box);
+            cbox.Grow(prims[i].c);
         }
         BvhNode& node = nodes_[task.node];
         node.bmin = box.lo;
@@ -105,39 +109,43 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
             continue;
         }
 
-        // Find the best binned SAH split over the three axes.
+        // Find the best binned SAH split over the three axes (one pass fills all three).
         uint32_t mid = task.begin;
         const Vec3 extent = cbox.hi - cbox.lo;
         int best_axis = -1, best_bin = -1;
         float best_cost = kInf;
         if (task.depth < uint32_t(kMaxSahDepth)) {
+            Vec3 scale(0.0f);
+            for (int axis = 0; axis < 3; ++axis)
+                scale[axis] = extent[axis] > 0.0f ? float(kBins) / extent[axis] : 0.0f;
+            Aabb bin_box[3][kBins];
+            uint32_t bin_count[3][kBins] = {};
+            for (uint32_t i = task.begin; i < task.end; ++i) {
+                const Prim& p = prims[i];
+                for (int axis = 0; axis < 3; ++axis) {
+                    int b = std::min(kBins - 1, int((p.c[axis] - cbox.lo[axis]) * scale[axis]));
+                    bin_count[axis][b]++;
+                    bin_box[axis][b].Grow(p.box);
+                }
+            }
             for (int axis = 0; axis < 3; ++axis) {
                 if (!(extent[axis] > 0.0f)) continue;
-                const float scale = float(kBins) / extent[axis];
-                Aabb bin_box[kBins];
-                uint32_t bin_count[kBins] = {};
-                for (uint32_t i = task.begin; i < task.end; ++i) {
-                    uint32_t t = idx[i];
-                    int b = std::min(kBins - 1, int((centroid[t][axis] - cbox.lo[axis]) * scale));
-                    bin_count[b]++;
-                    bin_box[b].Grow(bounds[t]);
-                }
                 // Sweep from the right, then from the left: cost of splitting after bin b.
                 float right_area[kBins];
                 uint32_t right_count[kBins];
                 Aabb acc;
                 uint32_t cnt = 0;
                 for (int b = kBins - 1; b > 0; --b) {
-                    acc.Grow(bin_box[b]);
-                    cnt += bin_count[b];
+                    acc.Grow(bin_box[axis][b]);
+                    cnt += bin_count[axis][b];
                     right_area[b] = acc.HalfArea();
                     right_count[b] = cnt;
                 }
                 acc = Aabb{};
                 cnt = 0;
                 for (int b = 0; b < kBins - 1; ++b) {
-                    acc.Grow(bin_box[b]);
-                    cnt += bin_count[b];
+                    acc.Grow(bin_box[axis][b]);
+                    cnt += bin_count[axis][b];
                     if (cnt == 0 || right_count[b + 1] == 0) continue;
                     float cost =
                         acc.HalfArea() * float(cnt) + right_area[b + 1] * float(right_count[b + 1]);
@@ -155,12 +163,13 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
         if (best_axis >= 0 && (split_cost < float(count) || count > kMaxLeaf)) {
             const float scale = float(kBins) / extent[best_axis];
             const float lo = cbox.lo[best_axis];
-            auto it =
-                std::partition(idx.begin() + task.begin, idx.begin() + task.end, [&](uint32_t t) {
-                    return std::min(kBins - 1, int((centroid[t][best_axis] - lo) * scale)) <=
-                           best_bin;
-                });
-            mid = uint32_t(it - idx.begin());
+            auto it = std::partition(prims.begin() + task.begin, prims.begin() + task.end,
+                                     [&](const Prim& p) {
+                                         return std::min(kBins - 1,
+                                                         int((p.c[best_axis] - lo) * scale)) <=
+                                                best_bin;
+                                     });
+            mid = uint32_t(it - prims.begin());
         } else if (count <= kMaxLeaf) {
             make_leaf();
             continue;
@@ -170,10 +179,10 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
             int axis =
                 extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
             mid = task.begin + count / 2;
-            std::nth_element(idx.begin() + task.begin, idx.begin() + mid, idx.begin() + task.end,
-                             [&](uint32_t a, uint32_t b) {
-                                 return centroid[a][axis] < centroid[b][axis] ||
-                                        (centroid[a][axis] == centroid[b][axis] && a < b);
+            std::nth_element(prims.begin() + task.begin, prims.begin() + mid,
+                             prims.begin() + task.end, [&](const Prim& a, const Prim& b) {
+                                 return a.c[axis] < b.c[axis] ||
+                                        (a.c[axis] == b.c[axis] && a.index < b.index);
                              });
         }
         const uint32_t left = uint32_t(nodes_.size());
@@ -186,6 +195,8 @@ void Bvh::Build(std::vector<BvhTriangle> input) {
         stack.push_back({left, task.begin, mid, task.depth + 1});
     }
 
+    std::vector<uint32_t> idx(n);
+    for (uint32_t i = 0; i < n; ++i) idx[i] = prims[i].index;
     tris_.resize(n);
     order_ = std::move(idx);
     for (uint32_t i = 0; i < n; ++i) tris_[i] = input[order_[i]];
