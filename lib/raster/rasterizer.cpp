@@ -769,10 +769,10 @@ struct Scanner {
             // span, restarted exactly from the quadratic at the span's first pixel centre.
             const FastPhongTriangle& ft = f.fast[size_t(p.fast)];
             const double yc = y + 0.5, xc = x0 + 0.5;
-            float fr, dr, fg, dg, fb, db, fs = 0, ds = 0;
+            float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
                         ddb = float(2.0 * ft.I[2].T[5]), dds = float(2.0 * ft.spec_base.T[5]);
-            {
+            if (Incr || ft.has_spec) {
                 ForwardDiff r = SpanStart(ft.I[0], xc, yc), g = SpanStart(ft.I[1], xc, yc),
                             b = SpanStart(ft.I[2], xc, yc);
                 fr = float(r.f); dr = float(r.d); fg = float(g.f); dg = float(g.d);
@@ -780,6 +780,59 @@ struct Scanner {
                 if (ft.has_spec) {
                     ForwardDiff sp = SpanStart(ft.spec_base, xc, yc);
                     fs = float(sp.f); ds = float(sp.d);
+                }
+            }
+            if constexpr (!Incr) {
+                if (!ft.has_spec) {
+                    // Direct mode: the same quadratic as a polynomial in the pixel index i,
+                    // q(x0 + i, y) = a + i (b + i c) with a = q(x0, y), b = T2 + T4 dy + 2 T5 dx0,
+                    // c = T5: no loop-carried additions (Incremental mode below keeps the
+                    // lecture's two additions per pixel).
+                    float A[3], Bc[3], Cc[3];
+                    for (int c = 0; c < 3; ++c) {
+                        const Quadratic& q = ft.I[c];
+                        const double dx0 = xc - q.ox, dy = yc - q.oy;
+                        A[c] = float(q(xc, yc));
+                        Bc[c] = float(q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx0);
+                        Cc[c] = float(q.T[5]);
+                    }
+                    for (int i = 0; i < n; ++i) {
+                        const float fi = float(i);
+                        const float z = s.z0 + fi * s.dzdx;
+                        const float zbuf = drow[x0 + i];
+                        const bool pass = z < zbuf;
+                        // [Eq 14-48] along the span
+                        const Color c(A[0] + fi * (Bc[0] + fi * Cc[0]), A[1] + fi * (Bc[1] + fi * Cc[1]),
+                                      A[2] + fi * (Bc[2] + fi * Cc[2]));
+                        if (pass) {
+                            drow[x0 + i] = z;
+                            crow[x0 + i] = c;
+                            prow[x0 + i] = id;
+                            ++shaded;
+                        }
+                        if constexpr (Record) {
+                            const int x = x0 + i;
+                            if (rec.WantsPixel(x, y)) {
+                                Event e;
+                                e.kind = EventKind::FastPhongStep;
+                                e.eq = Eq::Eq14_48;
+                                e.polygon = id; e.x = x; e.y = y;
+                                e.label = "I";
+                                e.operands = Ops({{"i", double(i)}, {"a", Vec3(A[0], A[1], A[2])},
+                                                  {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
+                                                  {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
+                                                  {"zbuffer", double(zbuf)}, {"colour", c}});
+                                e.result = c;
+                                e.has_direct = true;
+                                e.direct = ft.Evaluate(x + 0.5, yc);
+                                e.note = pass ? "depth test passed" : "depth test failed";
+                                rec.Add(std::move(e));
+                            }
+                        }
+                    }
+                    counters.pixels_tested += size_t(n);
+                    counters.pixels_shaded += shaded;
+                    return;
                 }
             }
             const PowTable* pow_table = f.pow_tables[size_t(p.object)].get();
@@ -1343,7 +1396,10 @@ struct Scanner {
             case Kind::Flat: ScanPolygon<Kind::Flat, false, false>(p, y0, y1, header_done); break;
             case Kind::Gouraud: SHADELAB_SCAN(Kind::Gouraud) break;
             case Kind::Phong: SHADELAB_SCAN(Kind::Phong) break;
-            case Kind::Quadratic: ScanPolygon<Kind::Quadratic, false, false>(p, y0, y1, header_done); break;
+            case Kind::Quadratic:
+                if (incr) ScanPolygon<Kind::Quadratic, false, true>(p, y0, y1, header_done);
+                else ScanPolygon<Kind::Quadratic, false, false>(p, y0, y1, header_done);
+                break;
         }
 #undef SHADELAB_SCAN
     }
@@ -1436,6 +1492,10 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         Setup s{f, chunks[size_t(t)], {}, {}, {}};
         const size_t b = total_faces * size_t(t) / size_t(threads);
         const size_t e = total_faces * size_t(t + 1) / size_t(threads);
+        s.out.polygons.reserve(e - b);
+        s.out.vertices.reserve(4 * (e - b));
+        s.out.edges.reserve(4 * (e - b));
+        if (options.shading == Shading::FastPhong) s.out.fast.reserve(2 * (e - b));  // large records
         size_t base = 0;
         for (size_t o = 0; o < objects; ++o) {
             const size_t nf = scene.objects[o].mesh.FaceCount();
@@ -1459,6 +1519,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
 
     // Concatenate the chunks in face order; bucket the polygons by band.
     Counters counters;
+    {
+        size_t np = 0, nv = 0, ne = 0, nf = 0;
+        for (const SetupChunk& c : chunks) {
+            np += c.polygons.size(); nv += c.vertices.size(); ne += c.edges.size(); nf += c.fast.size();
+        }
+        f.polygons.reserve(np); f.vertices.reserve(nv); f.edges.reserve(ne); f.fast.reserve(nf);
+    }
     for (SetupChunk& c : chunks) {
         const uint32_t vbase = uint32_t(f.vertices.size()), ebase = uint32_t(f.edges.size());
         const int fbase = int(f.fast.size());
