@@ -168,6 +168,27 @@ TEST(Refraction, GlassSlabExitRayIsParallelToIncoming) {
     }
 }
 
+TEST(Refraction, FresnelOptionWeightsReflectionBySchlick) {
+    // Straight down onto the slab: cos = 1, F = F0 = 0.04 (k_r = 0, k_t = 1):
+    // reflection weight k_r + k_t F = 0.04, refraction weight k_t (1 - F) = 0.96.
+    RayOptions ro;
+    ro.fresnel = true;
+    Trace t = RayTraceRecord(GlassSlab(0.0f), Options(Shading::Raytrace, 9, 9),
+                             Selection::Pixel(4, 4), nullptr, ro);
+    float reflect = -1.0f, refract = -1.0f;
+    for (const RayNode& n : t.rays[0].nodes) {
+        if (n.parent != 0) continue;
+        if (n.kind == RayKind::Reflection) reflect = n.weight.r;
+        if (n.kind == RayKind::Refraction) refract = n.weight.r;
+    }
+    EXPECT_NEAR(reflect, 0.04f, 1e-6f);
+    EXPECT_NEAR(refract, 0.96f, 1e-6f);
+    // Off (the default): no reflection ray at all, the whole weight refracts.
+    Trace plain = RayTraceRecord(GlassSlab(0.0f), Options(Shading::Raytrace, 9, 9),
+                                 Selection::Pixel(4, 4), nullptr);
+    for (const RayNode& n : plain.rays[0].nodes) EXPECT_NE(n.kind, RayKind::Reflection);
+}
+
 // An exact glass plane y = 0 seen from below, from inside the glass, at `angle` from the normal.
 Scene InsideGlass(float angle) {
     Scene s;
