@@ -818,7 +818,13 @@ struct Scanner {
                                 e.eq = Eq::Eq14_48;
                                 e.polygon = id; e.x = x; e.y = y;
                                 e.label = "I";
-                                e.operands = Ops({{"i", double(i)}, {"a", Vec3(A[0], A[1], A[2])},
+                                // The forward-difference state this pixel would have (f, delta, 2T5),
+                                // then the polynomial's coefficients actually used.
+                                const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
+                                                 Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
+                                e.operands = Ops({{"i", double(i)}, {"f", c}, {"delta", delta},
+                                                  {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
+                                                  {"a", Vec3(A[0], A[1], A[2])},
                                                   {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
                                                   {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
                                                   {"zbuffer", double(zbuf)}, {"colour", c}});
