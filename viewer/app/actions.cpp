@@ -122,9 +122,14 @@ void SetStatus(AppState& s, const std::string& message) {
 }
 
 void MarkSceneChanged(AppState& s) {
+    MarkTraceChanged(s);
+    s.methods_dirty = true;
+    s.methods_change_frame = s.frame_index;
+}
+
+void MarkTraceChanged(AppState& s) {
     if (!s.render_dirty) s.dirty_since = Clock::now();
     s.render_dirty = true;
-    s.methods_dirty = true;
     s.last_change_frame = s.frame_index;
 }
 
@@ -214,8 +219,7 @@ void SetScanline(AppState& s, int y) {
     y = std::clamp(y, 0, s.options.height - 1);
     if (y == s.scanline && s.frame) return;
     s.scanline = y;
-    s.pick_y = y;
-    MarkSceneChanged(s);
+    MarkTraceChanged(s);  // the same image; only the recorded scanline moves
 }
 
 void StepReplay(AppState& s, StepUnit unit, int count) {
@@ -394,6 +398,9 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         if (!(x > 0.0f && x <= 1.0f)) throw InputError("set heat-scale", "must be in (0, 1]");
         s.heat_scale = x;
         s.heat_dirty = true;
+    } else if (key == "timing") {  // set timing reset: measure from here on
+        if (one() != "reset") throw InputError("set timing", "only 'reset'");
+        s.timing = FrameTiming{};
     } else if (key == "help") {
         s.show_help = ParseBool(key, one());
     } else {

@@ -31,6 +31,8 @@ void RemoveLight(AppState& s, int index);
 
 // The scene or an option changed: render again (in the background).
 void MarkSceneChanged(AppState& s);
+// Only the recorded scanline changed: record it again (the other methods stay).
+void MarkTraceChanged(AppState& s);
 void SetStatus(AppState& s, const std::string& message);
 
 // Writes the framebuffer (as rendered) to a PNG.

@@ -31,7 +31,7 @@ namespace {
 
 constexpr double kInteractiveFps = 60.0;
 constexpr double kBatchFps = 120.0;     // scripted runs: frame-count driven, so only faster
-constexpr int kMaxBatchFrames = 200000; // a scripted run that never settles ends here
+constexpr int kMaxBatchFrames = 36000;  // a scripted run that never settles ends here (5 min)
 
 // CPU time of this thread (with LP_NUM_THREADS=0 llvmpipe rasterizes in it too).
 double ThreadCpuMs() {
@@ -152,7 +152,8 @@ int RunViewerWindow(const cli::ViewArgs& args) {
 
     auto worker = std::make_unique<RenderWorker>([] { glfwPostEmptyEvent(); });
     int quiet_frames = 0;  // frames in a row in which nothing moved
-    std::vector<uint8_t> rgba;
+    std::vector<uint8_t> view_rgba, heat_rgba;  // the raster view's picture and the heat map, as uploaded
+    ViewImageKey view_key;
     int exit_code = 0;
     bool final_frame = false;
     uint64_t latency_watch = 0;  // a request whose image reaches the screen this frame
@@ -210,15 +211,23 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         const Clock::time_point t_tex = Clock::now();
         // Textures
         if (s.image_dirty) {
-            ComposeViewImage(s, rgba);
-            if (!rgba.empty())
-                UploadTexture(s.image_tex, s.frame->framebuffer->width(), s.frame->framebuffer->height(), rgba.data());
+            const ViewImageKey key = ViewKey(s);
+            const int row = (key == view_key && s.image_tex.id) ? ComposeViewRow(s, view_rgba) : -1;
+            if (row >= 0) {  // same polygon, same trace: only the traced row moved on
+                UploadTextureRow(s.image_tex, row, &view_rgba[size_t(row) * s.image_tex.width * 4]);
+            } else {
+                ComposeViewImage(s, view_rgba);
+                if (!view_rgba.empty())
+                    UploadTexture(s.image_tex, s.frame->framebuffer->width(), s.frame->framebuffer->height(),
+                                  view_rgba.data());
+            }
+            view_key = key;
             s.image_dirty = false;
         }
         if (s.heat_dirty) {
             int hw = 0, hh = 0;
-            ComposeHeatImage(s, rgba, hw, hh);
-            if (!rgba.empty()) UploadTexture(s.heat_tex, hw, hh, rgba.data());
+            ComposeHeatImage(s, heat_rgba, hw, hh);
+            if (!heat_rgba.empty()) UploadTexture(s.heat_tex, hw, hh, heat_rgba.data());
             else DeleteTexture(s.heat_tex);
             s.heat_dirty = false;
         }
@@ -296,7 +305,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         }
         // Every method at the pick, once the scene has been still for a few frames (so dragging a
         // slider never queues ray-traced images behind it)
-        if (s.methods_dirty && !s.render_dirty && s.scene && s.frame_index - s.last_change_frame >= s.methods_quiet_frames) {
+        if (s.methods_dirty && !s.render_dirty && s.scene && s.frame_index - s.methods_change_frame >= s.methods_quiet_frames) {
             RenderRequest req;
             req.id = s.next_request - 1;  // the same scene as the last main request
             req.scene = std::make_shared<const Scene>(*s.scene);
@@ -335,8 +344,10 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             quiet_frames = moving ? 0 : quiet_frames + 1;
         }
         if (final_frame) break;
-        const double left = frame_budget_ms - MsBetween(t0, Clock::now());
-        if (left > 0.5) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
+        // Frame cap; a worker's result (glfwPostEmptyEvent) ends the wait early
+        for (double left = frame_budget_ms - MsBetween(t0, Clock::now()); left > 0.5 && !worker->HasOutput();
+             left = frame_budget_ms - MsBetween(t0, Clock::now()))
+            glfwWaitEventsTimeout(left / 1000.0);
     }
 
     // ---- Clean-up ----

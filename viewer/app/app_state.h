@@ -125,6 +125,7 @@ struct AppState {
     FrameTiming timing;
     int frame_index = 0;
     int last_change_frame = 0;               // the frame of the last state change (scripts wait)
+    int methods_change_frame = 0;            // the frame of the last scene or pick change
 };
 
 }  // namespace shadelab::app

@@ -26,6 +26,13 @@ void UploadTexture(Texture& tex, int width, int height, const uint8_t* rgba) {
     }
 }
 
+void UploadTextureRow(Texture& tex, int y, const uint8_t* rgba_row) {
+    if (!tex.id || y < 0 || y >= tex.height) return;
+    glBindTexture(GL_TEXTURE_2D, tex.id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, y, tex.width, 1, GL_RGBA, GL_UNSIGNED_BYTE, rgba_row);
+}
+
 void DeleteTexture(Texture& tex) {
     if (tex.id) {
         GLuint id = tex.id;

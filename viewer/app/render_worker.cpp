@@ -54,6 +54,11 @@ std::vector<WorkerOutput> RenderWorker::Drain() {
     return out;
 }
 
+bool RenderWorker::HasOutput() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return !outputs_.empty();
+}
+
 bool RenderWorker::Idle() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return !pending_ && !pending_methods_ && !running_ && !running_methods_ && outputs_.empty();

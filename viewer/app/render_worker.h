@@ -71,6 +71,7 @@ public:
     void Submit(RenderRequest request);         // the current method and the scanline's trace
     void SubmitMethods(RenderRequest request);  // every method at the picked pixel
     std::vector<WorkerOutput> Drain();
+    bool HasOutput() const;  // something is waiting to be drained
     // Nothing pending, nothing running, nothing left to drain.
     bool Idle() const;
     // "rendering gouraud 512x512", "every method: phong (3/6)", or "".

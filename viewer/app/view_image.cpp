@@ -16,18 +16,17 @@ std::optional<double> OperandNumber(const Event& e, std::initializer_list<const 
     return std::nullopt;
 }
 
-void ComposeViewImage(const AppState& s, std::vector<uint8_t>& rgba) {
-    rgba.clear();
-    if (!s.frame || !s.frame->framebuffer) return;
+namespace {
+// Composes rows [y0, y1) into rgba (the whole image's buffer).
+void ComposeRows(const AppState& s, std::vector<uint8_t>& rgba, int y0, int y1) {
     const Framebuffer& fb = *s.frame->framebuffer;
-    const int W = fb.width(), H = fb.height();
-    rgba.resize(size_t(W) * H * 4);
+    const int W = fb.width();
     const Trace* trace = s.replay.trace();
     const bool dim = s.dim_unreplayed && trace && !s.replay.empty() && !s.replay.AtEnd();
     const int y_traced = trace ? trace->selection.scanline_min : -1;
     const int32_t cur_poly = s.replay.CurrentPolygon();
     const auto& row = s.replay.ReplayedRow();
-    for (int y = 0; y < H; ++y) {
+    for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < W; ++x) {
             const size_t i = size_t(y) * W + x;
             Color c = fb.color.pixels[i];
@@ -52,6 +51,35 @@ void ComposeViewImage(const AppState& s, std::vector<uint8_t>& rgba) {
             p[3] = 255;
         }
     }
+}
+}  // namespace
+
+ViewImageKey ViewKey(const AppState& s) {
+    ViewImageKey k;
+    k.framebuffer = s.frame ? s.frame->framebuffer.get() : nullptr;
+    k.trace = s.replay.trace();
+    k.polygon = s.replay.CurrentPolygon();
+    k.dim = s.dim_unreplayed && k.trace && !s.replay.empty() && !s.replay.AtEnd();
+    return k;
+}
+
+void ComposeViewImage(const AppState& s, std::vector<uint8_t>& rgba) {
+    rgba.clear();
+    if (!s.frame || !s.frame->framebuffer) return;
+    const Framebuffer& fb = *s.frame->framebuffer;
+    rgba.resize(size_t(fb.width()) * fb.height() * 4);
+    ComposeRows(s, rgba, 0, fb.height());
+}
+
+int ComposeViewRow(const AppState& s, std::vector<uint8_t>& rgba) {
+    const Trace* trace = s.replay.trace();
+    if (!s.frame || !s.frame->framebuffer || !trace) return -1;
+    const int y = trace->selection.scanline_min;
+    if (y < 0 || y >= s.frame->framebuffer->height() ||
+        rgba.size() != size_t(s.frame->framebuffer->width()) * s.frame->framebuffer->height() * 4)
+        return -1;
+    ComposeRows(s, rgba, y, y + 1);
+    return y;
 }
 
 void ComposeHeatImage(const AppState& s, std::vector<uint8_t>& rgba, int& width, int& height) {

@@ -13,6 +13,18 @@ namespace shadelab::app {
 
 // RGBA8 bytes, top row first, width x height of the framebuffer (empty when nothing rendered).
 void ComposeViewImage(const AppState& s, std::vector<uint8_t>& rgba);
+// While the replay stays on one polygon only the traced row changes: recomposes that row in an
+// image from ComposeViewImage and returns its y (-1 when a full compose is needed).
+int ComposeViewRow(const AppState& s, std::vector<uint8_t>& rgba);
+// What the picture outside the traced row depends on.
+struct ViewImageKey {
+    const void* framebuffer = nullptr;
+    const void* trace = nullptr;
+    int32_t polygon = -1;
+    bool dim = false;
+    bool operator==(const ViewImageKey&) const = default;
+};
+ViewImageKey ViewKey(const AppState& s);
 // The heat map |current - reference| (max channel) at s.heat_scale; empty without a reference.
 void ComposeHeatImage(const AppState& s, std::vector<uint8_t>& rgba, int& width, int& height);
 
