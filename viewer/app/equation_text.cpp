@@ -54,7 +54,7 @@ constexpr Template kTemplates[] = {
     // Fast Phong [Eq 14-48]: the coefficients, then forward differences along the span
     {Eq::Eq14_48, "T", "{T5}·x² + {T4}·xy + {T3}·y² + {T2}·x + {T1}·y + {T0}"},
     {Eq::Eq14_48, "", "{label} = {T5}·{x}² + {T4}·{x}·{y} + {T3}·{y}² + {T2}·{x} + {T1}·{y} + {T0}"},
-    {Eq::Eq14_48, "", "{label} = f + Δ = {f} + {delta};  next Δ += 2T5: {2T5}"},
+    {Eq::Eq14_48, "", "{label} = {f} + {delta};  then Δ += {2T5}"},
     // The illumination model at a vertex or a pixel
     {Eq::Illumination, "", "{label} = k_a·I_a + I_l·(k_d·N·L + k_s·spec) = {ambient} + {diffuse0} + {specular0}"},
     {Eq::Illumination, "", "{label} = {ka}·{Ia} + {Il}·({kd}·{NdotL} + {ks}·{spec})"},

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "app/equation_text.h"
 #include "app/panels.h"
@@ -112,16 +113,32 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
                            d);
         ImGui::PopFont();
     }
-    // Fast Phong: the exact Phong value beside the forward difference
+    // Fast Phong: the exact Phong value beside the forward difference (from the trace when it
+    // carries one, else from the Phong render of the same scene at this pixel)
     if (e->kind == EventKind::FastPhongStep && !hide) {
-        for (const char* name : {"exact", "phong", "I_exact", "exact_phong"}) {
-            if (const Operand* ex = e->Find(name)) {
-                ImGui::PushFont(UiFonts().mono);
-                ImGui::Text("forward difference %s   exact Phong %s   error %.3g", FormatValue(e->result, 7).c_str(),
-                            FormatValue(ex->value, 7).c_str(), std::fabs(e->result[0] - ex->value[0]));
-                ImGui::PopFont();
-                break;
+        std::optional<Value> exact;
+        for (const char* name : {"exact", "phong", "I_exact", "exact_phong"})
+            if (const Operand* ex = e->Find(name); ex && !exact) exact = ex->value;
+        const char* source = "trace";
+        if (!exact && e->x >= 0 && e->y >= 0) {
+            auto it = s.methods.find(Shading::Phong);
+            if (it != s.methods.end() && it->second.framebuffer && e->x < it->second.framebuffer->width() &&
+                e->y < it->second.framebuffer->height()) {
+                exact = Value(it->second.framebuffer->color.at(e->x, e->y));
+                source = "Phong render";
             }
+        }
+        if (exact) {
+            double err = 0.0;
+            for (int c = 0; c < e->result.dim; ++c) err = std::max(err, std::fabs(e->result[c] - (*exact)[c]));
+            ImGui::PushFont(UiFonts().mono);
+            ImGui::Text("fast Phong  %s", FormatValueCompact(e->result, 7).c_str());
+            ImGui::Text("exact Phong %s  (%s)", FormatValueCompact(*exact, 7).c_str(), source);
+            ImGui::TextColored(err > 1.0 / 255.0 ? ImVec4(1, 0.4f, 0.4f, 1) : ImVec4(0.5f, 0.9f, 0.5f, 1),
+                               "error       %.3g", err);
+            ImGui::PopFont();
+        } else {
+            ImGui::TextDisabled("exact Phong: rendered with every method after the scene settles");
         }
     }
     if (!e->note.empty()) ImGui::TextDisabled("%s", e->note.c_str());
