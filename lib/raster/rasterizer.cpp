@@ -1447,7 +1447,20 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
 
     RenderResult result;
     Framebuffer& fb = result.framebuffer;
-    fb = Framebuffer(f.width, f.height, scene.background);
+    // The clear (20 MB: colour, depth, polygon id) is a single pass the vector constructors
+    // make serially; with two or more threads the colour buffer is cleared on its own thread
+    // while the others clear depth and ids and set the polygons up.
+    std::thread clear_color;
+    const size_t npix = size_t(f.width) * size_t(f.height);
+    if (threads > 1) clear_color = std::thread([&] { fb.color = Image(f.width, f.height, scene.background); });
+    else fb.color = Image(f.width, f.height, scene.background);
+    struct Joiner {  // joins the clearing thread on every way out (also when set-up throws)
+        std::thread& t;
+        ~Joiner() { if (t.joinable()) t.join(); }
+    } joiner{clear_color};
+    fb.depth.assign(npix, 1.0f);
+    fb.polygon.assign(npix, -1);
+    const int setup_threads = threads > 1 ? threads - 1 : 1;
 
     // Per-object tables; per-vertex transform and Gouraud vertex intensities.
     const size_t objects = scene.objects.size();
@@ -1469,7 +1482,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         total_faces += obj.mesh.FaceCount();
     }
 
-    std::vector<SetupChunk> chunks(static_cast<size_t>(threads));
+    std::vector<SetupChunk> chunks(static_cast<size_t>(setup_threads));
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
     std::atomic<int> next_band{0};
@@ -1479,7 +1492,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             const Object& obj = scene.objects[o];
             const Mesh& mesh = obj.mesh;
             const size_t n = mesh.VertexCount();
-            const size_t b = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads);
+            const size_t b = n * size_t(t) / size_t(setup_threads), e = n * size_t(t + 1) / size_t(setup_threads);
             for (size_t v = b; v < e; ++v) {
                 f.clip[o][v] = Transform(f.vp, mesh.positions[v]);
                 if (options.shading == Shading::Gouraud) {
@@ -1496,8 +1509,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     };
     auto faces_phase = [&](int t) {
         Setup s{f, chunks[size_t(t)], {}, {}, {}};
-        const size_t b = total_faces * size_t(t) / size_t(threads);
-        const size_t e = total_faces * size_t(t + 1) / size_t(threads);
+        const size_t b = total_faces * size_t(t) / size_t(setup_threads);
+        const size_t e = total_faces * size_t(t + 1) / size_t(setup_threads);
         s.out.polygons.reserve(e - b);
         s.out.vertices.reserve(4 * (e - b));
         s.out.edges.reserve(4 * (e - b));
@@ -1520,8 +1533,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         }
     };
 
-    RunParallel(threads, vertices_phase);
-    RunParallel(threads, faces_phase);
+    RunParallel(setup_threads, vertices_phase);
+    RunParallel(setup_threads, faces_phase);
 
     // Concatenate the chunks in face order; bucket the polygons by band.
     Counters counters;
@@ -1554,6 +1567,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         const RasterPolygon& p = f.polygons[i];
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
     }
+
+    if (clear_color.joinable()) clear_color.join();
 
     if constexpr (Rec::kEnabled) {
         // Trace mode: polygon after polygon (each over its bands in order), so a polygon's
