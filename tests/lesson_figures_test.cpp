@@ -161,6 +161,27 @@ TEST(LessonFigures, MachBandProfileIsPiecewiseLinear) {
     EXPECT_GE(kinks, 2) << "the slope should jump at the polygon edges";
 }
 
+// Fast Phong's table: each row follows from the one above by two additions (Eq 14-48 by forward
+// differences), and the values stay close to exact Phong.
+TEST(LessonFigures, ForwardDifferenceTableAddsUp) {
+    Lesson l = LoadLesson("05-fast-phong");
+    FigureOptions o;
+    o.quick = true;
+    FigureResult fig = BuildFigure(l, Figure(l, "forward-differences"), o);
+    std::map<std::string, double> v(fig.values.begin(), fig.values.end());
+    int rows = 0;
+    while (v.count("step[" + std::to_string(rows) + "].f")) ++rows;
+    ASSERT_GE(rows, 3);
+    for (int r = 0; r + 1 < rows; ++r) {
+        std::string a = "step[" + std::to_string(r) + "].", b = "step[" + std::to_string(r + 1) + "].";
+        EXPECT_EQ(v[b + "x"], v[a + "x"] + 1.0);
+        // float32 accumulation in the rasterizer: agree to a few ULP of values near 0.1 .. 1
+        EXPECT_NEAR(v[b + "f"], v[a + "f"] + v[a + "delta"], 1e-6) << "row " << r;
+        EXPECT_NEAR(v[b + "delta"], v[a + "delta"] + v[a + "2T5"], 1e-7) << "row " << r;
+    }
+    for (int r = 0; r < rows; ++r) EXPECT_NEAR(v["step[" + std::to_string(r) + "].f"], v["step[" + std::to_string(r) + "].exact"], 0.05);
+}
+
 // Every figure of every lesson builds, and twice gives the same bytes (PNG and SVG).
 class LessonExport : public ::testing::TestWithParam<std::string> {};
 

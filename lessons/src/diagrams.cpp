@@ -648,6 +648,7 @@ FigureResult ForwardDifferences(const FigureSpec& spec, const FigureOptions& o) 
     int y = ScaledCoord(*spec.scanline, o);
     Params params = spec.set;
     params["shading"] = ParamValue{false, 0.0, "fast-phong"};
+    params["span_eval"] = ParamValue{false, 0.0, "incremental"};  // the forward differences themselves
     Traced tr = TraceFigure(spec, params, W, H, Selection::Scanline(y));
     Params exact = params;
     exact["shading"] = ParamValue{false, 0.0, "phong"};
@@ -732,6 +733,7 @@ FigureResult ForwardDifferences(const FigureSpec& spec, const FigureOptions& o) 
         out.values.push_back({k + ".x", e.x});
         out.values.push_back({k + ".f", f});
         out.values.push_back({k + ".delta", delta});
+        out.values.push_back({k + ".2T5", t5});
         out.values.push_back({k + ".exact", exact_v});
     }
     for (int c = 0; c <= ncol; ++c)
