@@ -16,3 +16,9 @@ foreach(script ${SHADELAB_VIEWER_TESTS})
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(viewer.${name} PROPERTIES LABELS viewer TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
+
+# The viewer's logic without a window (replay cursor, equation text, script parser).
+find_package(GTest CONFIG REQUIRED)
+add_executable(shadelab_viewer_tests replay_test.cpp)
+target_link_libraries(shadelab_viewer_tests PRIVATE shadelab_app GTest::gtest_main shadelab_warnings)
+gtest_discover_tests(shadelab_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS viewer)

@@ -1,0 +1,132 @@
+// The viewer's logic without a window: the replay cursor, the equation text and the script
+// parser (viewer/app, which includes no GL in these parts).
+#include <gtest/gtest.h>
+
+#include "app/equation_text.h"
+#include "app/replay.h"
+#include "app/script.h"
+#include "core/error.h"
+
+using namespace shadelab;
+using namespace shadelab::app;
+
+namespace {
+
+Event Ev(EventKind kind, int32_t polygon, int x = -1, int y = -1) {
+    Event e;
+    e.kind = kind;
+    e.polygon = polygon;
+    e.x = x;
+    e.y = y;
+    return e;
+}
+
+// Two polygons on scanline 5: begin, edge, span, two pixels, end; then the second with one pixel.
+Trace TwoPolygons() {
+    Trace t;
+    t.width = 8;
+    t.height = 8;
+    t.selection = Selection::Scanline(5);
+    t.events = {Ev(EventKind::PolygonBegin, 0),     Ev(EventKind::EdgeStep, 0, -1, 5),
+                Ev(EventKind::SpanSetup, 0, 1, 5),  Ev(EventKind::Pixel, 0, 1, 5),
+                Ev(EventKind::Pixel, 0, 2, 5),      Ev(EventKind::PolygonEnd, 0),
+                Ev(EventKind::PolygonBegin, 1),     Ev(EventKind::SpanSetup, 1, 2, 5),
+                Ev(EventKind::Pixel, 1, 2, 5),      Ev(EventKind::PolygonEnd, 1)};
+    t.events[1].edge = 0;
+    t.events[1].label = "x4";
+    t.events[1].result = 1.25;
+    t.events[8].note = "depth test failed";
+    return t;
+}
+
+}  // namespace
+
+TEST(Replay, StepsByUnitForwardAndBack) {
+    const Trace t = TwoPolygons();
+    Replay r;
+    r.Reset(&t);
+    EXPECT_EQ(r.cursor(), 0);
+    EXPECT_TRUE(r.Step(StepUnit::Pixel, 1));
+    EXPECT_EQ(r.cursor(), 3);  // the first Pixel event
+    EXPECT_TRUE(r.Step(StepUnit::Pixel, 2));
+    EXPECT_EQ(r.cursor(), 8);  // pixels at 3, 4, 8
+    EXPECT_TRUE(r.Step(StepUnit::Polygon, -1));
+    EXPECT_EQ(r.cursor(), 6);
+    EXPECT_TRUE(r.Step(StepUnit::Span, -1));
+    EXPECT_EQ(r.cursor(), 2);
+    EXPECT_FALSE(r.Step(StepUnit::Polygon, 5));  // runs out: stops at the last event
+    EXPECT_EQ(r.cursor(), 9);
+    EXPECT_TRUE(r.AtEnd());
+    r.Seek(-4);
+    EXPECT_EQ(r.cursor(), 0);
+}
+
+TEST(Replay, DerivedStateAtTheCursor) {
+    const Trace t = TwoPolygons();
+    Replay r;
+    r.Reset(&t);
+    r.Seek(4);
+    EXPECT_EQ(r.CurrentPolygon(), 0);
+    ASSERT_NE(r.CurrentSpan(), nullptr);
+    EXPECT_EQ(r.CurrentSpan(), &t.events[2]);
+    const auto edges = r.ActiveEdges();
+    ASSERT_EQ(edges.size(), 1u);
+    EXPECT_EQ(edges[0].x_step, &t.events[1]);  // label x4: the x of the edge
+    // Columns 1 and 2 replayed; the second polygon's pixel at 2 failed its depth test, so the
+    // first polygon's stays the one shown there.
+    r.Seek(9);
+    EXPECT_EQ(r.ReplayedRow()[1], &t.events[3]);
+    EXPECT_EQ(r.ReplayedRow()[2], &t.events[4]);
+    EXPECT_EQ(r.ReplayedRow()[0], nullptr);
+    EXPECT_EQ(r.FindPixel(2, 5), 4);
+}
+
+TEST(EquationText, Eq1438WithTheStepsNumbers) {
+    Event e;
+    e.kind = EventKind::EdgeStep;
+    e.eq = Eq::Eq14_38;
+    e.label = "I4";
+    // I4 = (y4 - y2)/(y1 - y2) I1 + (y1 - y4)/(y1 - y2) I2 with y4 = 2.5, y1 = 0, y2 = 10,
+    // I1 = 0.2, I2 = 0.6: (-7.5/-10) 0.2 + (-2.5/-10) 0.6 = 0.15 + 0.15 = 0.3
+    e.operands = {{"y4", 2.5}, {"y1", 0.0}, {"y2", 10.0}, {"I1", 0.2}, {"I2", 0.6}};
+    e.result = 0.3;
+    const EquationText t = FormatEquation(e);
+    EXPECT_TRUE(t.templated);
+    EXPECT_EQ(t.symbolic, "I4 = (y4 − y2)/(y1 − y2)·I1 + (y1 − y4)/(y1 − y2)·I2");
+    EXPECT_EQ(t.numeric, "= (2.5 − 10)/(0 − 10)·0.2 + (0 − 2.5)/(0 − 10)·0.6");
+    EXPECT_EQ(t.result, "I4 = 0.3");
+    EXPECT_EQ(AsciiFallback(t.symbolic), "I4 = (y4 - y2)/(y1 - y2)*I1 + (y1 - y4)/(y1 - y2)*I2");
+}
+
+TEST(EquationText, MissingOperandFallsBackToTheOperandList) {
+    Event e;
+    e.eq = Eq::Eq14_39;
+    e.label = "Ip";
+    e.operands = {{"q", 1.0}};
+    const EquationText t = FormatEquation(e);
+    EXPECT_FALSE(t.templated);
+    EXPECT_EQ(t.symbolic, "Ip = 14-39(q)");
+}
+
+TEST(EquationText, NumbersAreShortAndStable) {
+    EXPECT_EQ(FormatNumber(0.41250000001), "0.4125");
+    EXPECT_EQ(FormatNumber(-3.5), "-3.5");
+    EXPECT_EQ(FormatNumber(0.0), "0");
+    EXPECT_EQ(FormatValueCompact(Value(Vec3(0.5f))), "0.5");
+    EXPECT_EQ(FormatValue(Value(Vec3(0.5f, 0.25f, 1.0f))), "(0.5, 0.25, 1)");
+}
+
+TEST(Script, ParsesActionsAndRejectsBadLinesWithTheirNumber) {
+    const Script s = ParseScript("# a comment\nopen bench-sphere\n\npick 3 4  # the pixel\nstep pixel -2\n", "s.txt");
+    ASSERT_EQ(s.actions.size(), 3u);
+    EXPECT_EQ(s.actions[1].verb, "pick");
+    EXPECT_EQ(s.actions[1].line, 4);
+    EXPECT_EQ(s.actions[1].args, (std::vector<std::string>{"3", "4"}));
+    try {
+        ParseScript("open x\nfly away\n", "s.txt");
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_STREQ(e.what(), "s.txt:2: unknown action 'fly'");
+    }
+    EXPECT_THROW(ParseScript("pick 1\n", "s.txt"), InputError);
+}
