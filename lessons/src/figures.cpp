@@ -263,7 +263,13 @@ void DrawPixelOverlay(Drawing& d, Vec2 origin, std::array<int, 2> px, Color colo
     TextStyle t;
     t.size = 10.0f;
     t.color = color;
-    d.Text(c + Vec2(7.0f, -6.0f), "(" + std::to_string(px[0]) + ", " + std::to_string(px[1]) + ")", t);
+    std::string label = "(" + std::to_string(px[0]) + ", " + std::to_string(px[1]) + ")";
+    if (c.x + 7.0f + TextWidth(label, t.size) > float(d.width()) - 2.0f) {  // keep it inside the figure
+        t.anchor = Anchor::End;
+        d.Text(c + Vec2(-7.0f, -6.0f), label, t);
+    } else {
+        d.Text(c + Vec2(7.0f, -6.0f), label, t);
+    }
 }
 
 // Fast Phong's guard, polygon by polygon: from a trace of every scanline each
