@@ -87,6 +87,8 @@ TEST(LessonModel, MissingScene) {
 TEST(LessonModel, OutOfRangeParameter) {
     EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"kd": 1.5})"), "a.json"),
               "a.json: figures[0].set.kd: 1.5 is out of range [0, 1]");
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"n": 1e300})"), "a.json"),
+              "a.json: figures[0].set.n: 1e+300 is out of range [0.1, 10000]");
     EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "render", "scene": "bench-sphere", "width": 8, "height": 64)"),
                       "a.json"),
               "a.json: figures[0].width: 8 is out of range [16, 4096]");
@@ -141,7 +143,8 @@ TEST(LessonFormat, NumbersAreFixed) {
     EXPECT_EQ(FormatNumber(12.0), "12");
     EXPECT_EQ(FormatNumber(-0.00001), "0");
     EXPECT_EQ(FormatNumber(0.123456, 4), "0.1235");
-    EXPECT_EQ(FormatNumber(-2.25, 1), "-2.2");  // %.1f rounds half to even in binary: 2.25 is exact
+    EXPECT_EQ(FormatNumber(-2.25, 1), "-2.2");
+    EXPECT_EQ(FormatNumber(1e300), "1e+300");  // %.1f rounds half to even in binary: 2.25 is exact
 }
 
 }  // namespace

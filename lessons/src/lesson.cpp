@@ -417,7 +417,11 @@ bool IsKnownParam(const std::string& name) { return FindRule(name) != nullptr; }
 std::string FormatNumber(double value, int digits) {
     if (!std::isfinite(value)) return value > 0 ? "inf" : value < 0 ? "-inf" : "nan";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", digits, value);
+    if (std::fabs(value) >= 1e15) {  // fixed notation would not fit: 1e+300 and the like
+        std::snprintf(buf, sizeof buf, "%.6g", value);
+        return buf;
+    }
+    std::snprintf(buf, sizeof buf, "%.*f", std::clamp(digits, 0, 12), value);
     std::string s = buf;
     if (s.find('.') != std::string::npos) {
         while (!s.empty() && s.back() == '0') s.pop_back();
