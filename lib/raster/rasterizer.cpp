@@ -207,8 +207,9 @@ struct PixelShader {
     // The same model for kChunk pixels at once, four lanes at a time (GCC vector extensions:
     // the compiler would not vectorize float compares under -ftrapping-math). Every division
     // and square root is unconditional on a safe operand, selects come after; the arithmetic
-    // is Illuminate()'s, lane by lane. N is renormalized here (a zero normal stays zero) and
-    // the unit normals are returned in Nu.
+    // is Illuminate()'s, lane by lane, except that unit vectors are formed with one reciprocal
+    // and three products (within an ulp of Illuminate's three divisions). N is renormalized
+    // here (a zero normal stays zero) and the unit normals are returned in Nu.
     static constexpr int kChunk = 16;
     bool vectorizable() const { return n == 0.0f || int_n > 0; }
     void ShadeChunk(int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx,
@@ -235,8 +236,8 @@ struct PixelShader {
             const F4 dx = Splat(eye.x) - px, dy = Splat(eye.y) - py, dz = Splat(eye.z) - pz;
             const F4 len2 = dx * dx + dy * dy + dz * dz;
             const I4 ok = len2 > zero;
-            const F4 len = Sqrt(Select(ok, len2, one));
-            vx = Select(ok, dx / len, vx); vy = Select(ok, dy / len, vy); vz = Select(ok, dz / len, vz);
+            const F4 inv = one / Sqrt(Select(ok, len2, one));  // one division, three products
+            vx = Select(ok, dx * inv, vx); vy = Select(ok, dy * inv, vy); vz = Select(ok, dz * inv, vz);
         }
         F4 R = Splat(ambient.r), G = Splat(ambient.g), B = Splat(ambient.b);
         for (const PointLight& l : lights) {
@@ -246,9 +247,10 @@ struct PixelShader {
                 const F4 d2 = dx * dx + dy * dy + dz * dz;
                 const I4 ok = d2 > zero;
                 const F4 d = Sqrt(Select(ok, d2, one));
-                lx = Select(ok, dx / d, zero);  // a light exactly on the surface lights nothing
-                ly = Select(ok, dy / d, zero);
-                lz = Select(ok, dz / d, zero);
+                const F4 inv = one / d;
+                lx = Select(ok, dx * inv, zero);  // a light exactly on the surface lights nothing
+                ly = Select(ok, dy * inv, zero);
+                lz = Select(ok, dz * inv, zero);
                 if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
                     const F4 dd = Select(ok, d, zero);
                     const F4 denom = Splat(l.att.a0) + dd * (Splat(l.att.a1) + dd * Splat(l.att.a2));
