@@ -173,9 +173,16 @@ struct PixelShader {
     int int_n = 0;
     bool blinn = false, ortho = false;
     Vec3 eye{0.0f}, ortho_V{0.0f}, fallback_V{0.0f};
+    // Checkerboard materials: O_d varies with P (DiffuseColorAt), so no constant folding.
+    bool checker = false;
+    Material material;
+    Color I_a{0.0f};
 
     PixelShader(const Scene& scene, const Material& m) {
         ambient = AmbientTerm(m, scene.ambient);
+        checker = m.checker;
+        material = m;
+        I_a = scene.ambient;
         for (const Light& l : scene.lights) {
             PointLight p;
             p.directional = l.kind == LightKind::Directional;
@@ -211,7 +218,7 @@ struct PixelShader {
     // and three products (within an ulp of Illuminate's three divisions). N is renormalized
     // here (a zero normal stays zero) and the unit normals are returned in Nu.
     static constexpr int kChunk = 16;
-    bool vectorizable() const { return n == 0.0f || int_n > 0; }
+    bool vectorizable() const { return !checker && (n == 0.0f || int_n > 0); }
     void ShadeChunk(int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx,
                     const float* Ny, const float* Nz, float* Nux, float* Nuy, float* Nuz,
                     float* r, float* g, float* b) const {
@@ -293,7 +300,8 @@ struct PixelShader {
     // Illuminate(scene, m, P, N, V): ambient + per light diffuse and specular.
     Color operator()(const Vec3& P, const Vec3& N) const {
         const Vec3 V = ToEye(P);
-        Color I = ambient;
+        const Color Od = checker ? DiffuseColorAt(material, P) : kd_Od;
+        Color I = checker ? material.k_a * I_a * Od : ambient;
         for (const PointLight& l : lights) {
             Vec3 L;
             Color I_l = l.I_l;
@@ -307,7 +315,7 @@ struct PixelShader {
             }
             float NdotL = glm::dot(N, L);
             if (!(NdotL > 0.0f)) continue;  // light behind the surface
-            I += I_l * (k_d * NdotL) * kd_Od;
+            I += I_l * (k_d * NdotL) * Od;
             if (k_s == 0.0f) continue;
             float base;
             if (!blinn) {
@@ -1501,7 +1509,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     // Gouraud step 2: the illumination model at each vertex, with its
                     // [Eq 14-37] unit vertex normal.
                     const Vec3& P = mesh.positions[v];
-                    const Vec3 N = mesh.normals.empty() ? Vec3(0.0f) : mesh.normals[v];
+                    Vec3 N = mesh.normals.empty() ? Vec3(0.0f) : mesh.normals[v];
+                    const float len = glm::length(N);
+                    if (len > 0.0f && len != 1.0f) N /= len;  // normals from files need not be unit
                     f.vertex_I[o][v] = IsFinite(P) && IsFinite(N)
                                            ? Illuminate(scene, obj.material, P, N, scene.camera.ToEye(P))
                                            : Color(0.0f);

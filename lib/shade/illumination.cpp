@@ -63,6 +63,12 @@ Color DiffuseColorAt(const Material& m, const Vec3& P) {
 
 Color Illuminate(const Scene& scene, const Material& m, const Vec3& P, const Vec3& N,
                  const Vec3& V) {
+    if (m.checker) {  // O_d varies over the surface: evaluate with the colour at P
+        Material at_P = m;
+        at_P.checker = false;
+        at_P.color = DiffuseColorAt(m, P);
+        return Illuminate(scene, at_P, P, N, V);
+    }
     Color I = AmbientTerm(m, scene.ambient);
     for (const Light& light : scene.lights) {
         LightTerms t = DirectTerms(m, SampleLight(light, P), N, V, scene.specular);
@@ -73,6 +79,12 @@ Color Illuminate(const Scene& scene, const Material& m, const Vec3& P, const Vec
 
 IlluminationTerms IlluminateTerms(const Scene& scene, const Material& m, const Vec3& P,
                                   const Vec3& N, const Vec3& V) {
+    if (m.checker) {
+        Material at_P = m;
+        at_P.checker = false;
+        at_P.color = DiffuseColorAt(m, P);
+        return IlluminateTerms(scene, at_P, P, N, V);
+    }
     IlluminationTerms out;
     out.ambient = AmbientTerm(m, scene.ambient);
     out.total = out.ambient;
