@@ -443,6 +443,11 @@ Lesson ParseLesson(const std::string& text, const std::string& path) {
         size_t last = what.find("; last read");
         if (last != std::string::npos) what = what.substr(0, last);
         throw InputError(path + ":" + LineOf(text, e.byte) + ": not valid JSON: " + what);
+    } catch (const json::exception& e) {
+        // e.g. out_of_range.406 "number overflow parsing '1e999'": not a number we can hold.
+        std::string what = e.what();
+        size_t at = what.find("] ");
+        throw InputError(path + ": not valid JSON: " + (at != std::string::npos ? what.substr(at + 2) : what));
     }
     Reader r(path, fs::path(path).parent_path().string());
     r.RequireObject(j, "");
