@@ -14,6 +14,8 @@ pick 70 64        # selects the pixel and records scanline 64
 seek 0
 step pixel 12     # through the first pixels of the scanline
 step event 1
+key right         # the keyboard path: next pixel, then next event
+key shift+right
 set zoom 6
 wait 2
 screenshot shot.png

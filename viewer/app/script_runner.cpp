@@ -108,7 +108,7 @@ void ScriptRunner::Run(AppState& s, const ScriptAction& a) {
             key_ = KeyFromName(a.args[0], key_shift_, key_ctrl_);
             if (key_ < 0) throw InputError("key", "unknown key '" + a.args[0] + "'");
             input_ = Input::Key;
-            input_phase_ = 1;
+            input_phase_ = 2;  // a down frame, then an up frame ImGui sees (so repeats register)
         } else if (a.verb == "click") {
             mouse_x_ = ToFloat(a, path, 0);
             mouse_y_ = ToFloat(a, path, 1);
@@ -147,9 +147,9 @@ void ScriptRunner::InjectInput(ImGuiIO& io) {
     if (input_phase_ == 0) return;
     switch (input_) {
         case Input::Key:
-            io.KeysDown[key_] = true;
-            io.KeyShift = key_shift_;
-            io.KeyCtrl = key_ctrl_;
+            io.KeysDown[key_] = input_phase_ == 2;
+            io.KeyShift = input_phase_ == 2 && key_shift_;
+            io.KeyCtrl = input_phase_ == 2 && key_ctrl_;
             break;
         case Input::Click:
             io.MouseDown[0] = input_phase_ == 2;  // phase 3: hover, 2: down, 1: up

@@ -31,7 +31,8 @@ private:
     Script script_;
     size_t next_ = 0;
     int wait_ = 0;
-    // Input being played: 0 none; a click is a hover frame, a down frame and an up frame.
+    // Input being played: 0 none; a key is a down and an up frame; a click is a hover frame, a
+    // down frame and an up frame.
     int input_phase_ = 0;
     enum class Input { None, Key, Click, Scroll } input_ = Input::None;
     int key_ = -1;
