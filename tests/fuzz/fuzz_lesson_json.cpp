@@ -11,9 +11,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        // Relative scene paths resolve under a folder that does not exist.
-        shadelab::lessons::Lesson lesson =
-            shadelab::lessons::ParseLesson(text, "/nonexistent-shadelab-fuzz/fuzz.json");
+        // Relative scene paths resolve beside the bad-input lessons (../scene/*.json exist).
+        shadelab::lessons::Lesson lesson = shadelab::lessons::ParseLesson(text, SHADELAB_FUZZ_LESSON_DIR "/fuzz.json");
         shadelab::fuzz::Accepted(std::to_string(lesson.steps.size()) + " steps, " +
                                  std::to_string(lesson.figures.size()) + " figures");
     } catch (const shadelab::InputError& e) {

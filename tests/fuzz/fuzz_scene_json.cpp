@@ -12,8 +12,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        // Mesh paths resolve under a folder that does not exist, so "mesh" keys fail fast.
-        shadelab::Scene scene = shadelab::ParseSceneJson(text, "fuzz.json", "/nonexistent-shadelab-fuzz");
+        // Mesh paths resolve beside the bad-input scenes, so the seeds' "../mesh_ok/..." load.
+        shadelab::Scene scene = shadelab::ParseSceneJson(text, "fuzz.json", SHADELAB_FUZZ_SCENE_DIR);
         shadelab::fuzz::Accepted(std::to_string(scene.objects.size()) + " objects, " +
                                  std::to_string(scene.TriangleCount()) + " triangles");
     } catch (const shadelab::InputError& e) {
