@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 
@@ -57,6 +58,14 @@ int RunBench(const BenchArgs& args) {
         throw InputError("--repeats", std::to_string(args.repeats) + " is out of range (1..1000)");
     if (!args.plot.empty() && !EndsWith(args.plot, ".svg"))
         throw InputError("--plot", "'" + args.plot + "' must end in .svg");
+
+    // Refuse an output folder that does not exist now, not after minutes of measuring.
+    for (const std::string* path : {&args.json, &args.plot}) {
+        if (path->empty()) continue;
+        const std::filesystem::path dir = std::filesystem::path(*path).parent_path();
+        if (!dir.empty() && !std::filesystem::is_directory(dir))
+            throw InputError(*path, "folder '" + dir.string() + "' does not exist");
+    }
 
     if (args.stress) {
         std::fputs(StressSummary().c_str(), stdout);
