@@ -511,11 +511,28 @@ void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n)
     out.polygons.push_back(p);
 }
 
+// Screen triangles smaller than this (pixels) skip fast Phong's set-up for exact Phong.
+constexpr float kFastPhongMinArea = 48.0f;
+
 // Fast Phong for one screen triangle: accept its quadratics, subdivide at edge midpoints, or
 // fall back to exact Phong.
 void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
                       int depth) {
     const Scene& scene = *f.scene;
+    // Skip the set-up where it cannot pay: fitting the quadratics and the guard's checks cost
+    // about as much as exact Phong on kFastPhongMinArea pixels, so a smaller triangle is
+    // shaded by exact Phong directly (counted as a fallback; the trace's note says why).
+    const float area2 = std::fabs((tri[1].p.x - tri[0].p.x) * (tri[2].p.y - tri[0].p.y) -
+                                  (tri[2].p.x - tri[0].p.x) * (tri[1].p.y - tri[0].p.y));
+    if (depth == 0 && 0.5f * area2 < kFastPhongMinArea) {
+        ++out.counters.fp_fallback;
+        RasterPolygon p = proto;
+        p.kind = Kind::Phong;
+        p.attrs = 6;
+        p.fast = -1;  // no set-up was made: nothing for the trace's guard panel
+        AddPolygon(p, sv, 3);
+        return;
+    }
     FastPhongTriangle t = SetupFastPhong(tri, scene, *proto.material, f.options.fast_phong,
                                          f.options.fast_phong_tolerance, depth);
     if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {
@@ -669,6 +686,16 @@ void Setup::Face(Rec& rec, size_t object, size_t face) {
         proto.flat = Illuminate(scene, obj.material, centroid, N, scene.camera.ToEye(centroid));
     }
 
+    if (shading == Shading::FastPhong && 0.5 * std::fabs(area2) < kFastPhongMinArea * (m - 2)) {
+        // Too small for fast Phong's set-up to pay (see kFastPhongMinArea): exact Phong on the
+        // whole polygon, its triangles counted as fallbacks.
+        out.counters.fp_fallback += size_t(m - 2);
+        proto.kind = Kind::Phong;
+        proto.attrs = 6;
+        proto.fast = -1;
+        AddPolygon(proto, screen.data(), m);
+        return;
+    }
     if (shading == Shading::FastPhong) {
         // Fan-triangulate; each triangle gets its quadratics (screen-space N and P).
         for (int i = 1; i + 1 < m; ++i) {
