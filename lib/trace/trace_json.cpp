@@ -259,6 +259,9 @@ Trace ParseTraceJson(const std::string& text, const std::string& file) {
         j = Json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
         throw InputError(file, std::string("not valid JSON: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {
+        // e.g. out_of_range.406 "number overflow parsing '3e333'" (found by fuzz_trace_json)
+        throw InputError(file, std::string("not valid JSON: ") + e.what());
     }
     Reader r(file);
     if (!j.is_object()) r.Fail("(top level)", "expected an object");
