@@ -98,10 +98,16 @@ struct Builder {
                 keep = (has_normal.empty() || has_normal[v]) && glm::dot(file_normals[v], file_normals[v]) > 0.0f;
         if (keep) {
             mesh.normals.resize(file_normals.size());
-            for (size_t v = 0; v < file_normals.size(); ++v) mesh.normals[v] = glm::normalize(file_normals[v]);
-        } else {
-            ComputeVertexNormals(mesh, NormalWeighting::Unweighted);  // [Eq 14-37]
+            for (size_t v = 0; v < file_normals.size() && keep; ++v) {
+                // In double: a normal such as (1e30, 0, 0) or one that overflowed float (inf) must not
+                // become NaN (found by fuzz_mesh_ply); such a file's normals are recomputed instead.
+                glm::dvec3 d(file_normals[v]);
+                double len = glm::length(d);
+                keep = std::isfinite(len) && len > 0.0;
+                if (keep) mesh.normals[v] = Vec3(d / len);
+            }
         }
+        if (!keep) ComputeVertexNormals(mesh, NormalWeighting::Unweighted);  // [Eq 14-37]
         return std::move(mesh);
     }
 };
