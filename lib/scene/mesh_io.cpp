@@ -99,12 +99,11 @@ struct Builder {
         if (keep) {
             mesh.normals.resize(file_normals.size());
             for (size_t v = 0; v < file_normals.size() && keep; ++v) {
-                // In double: a normal such as (1e30, 0, 0) or one that overflowed float (inf) must not
-                // become NaN (found by fuzz_mesh_ply); such a file's normals are recomputed instead.
-                glm::dvec3 d(file_normals[v]);
-                double len = glm::length(d);
-                keep = std::isfinite(len) && len > 0.0;
-                if (keep) mesh.normals[v] = Vec3(d / len);
+                // A normal that overflowed float (inf) or whose squared length does (1e30, 0, 0)
+                // normalizes to NaN or zero (found by fuzz_mesh_ply): recompute the file's normals.
+                Vec3 n = glm::normalize(file_normals[v]);
+                keep = IsFinite(n) && glm::dot(n, n) > 0.5f;
+                if (keep) mesh.normals[v] = n;
             }
         }
         if (!keep) ComputeVertexNormals(mesh, NormalWeighting::Unweighted);  // [Eq 14-37]
