@@ -17,7 +17,7 @@ echo "== Release tests"
 
 if [ "${SHADELAB_QUICK:-0}" != "1" ]; then
   echo "== ASan + UBSan build"
-  SHADELAB_TARGETS="shadelab shadelab_tests shadelab_stress_tests" bash scripts/build.sh build-asan -DSHADELAB_SANITIZE=address,undefined -DSHADELAB_BENCHMARKS=OFF \
+  SHADELAB_TARGETS="shadelab shadelab_tests shadelab_stress_tests shadelab_viewer_tests" bash scripts/build.sh build-asan -DSHADELAB_SANITIZE=address,undefined -DSHADELAB_BENCHMARKS=OFF \
        -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=undefined" -DCMAKE_CXX_FLAGS_RELEASE="-O1"
   echo "== ASan + UBSan tests"
   (cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
