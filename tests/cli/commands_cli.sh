@@ -3,26 +3,7 @@
 # Usage: commands_cli.sh PATH/TO/shadelab TESTS_DIR
 set -u
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() {  # check NAME EXPECTED_CODE COMMAND...
-    local name=$1 want=$2
-    shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL $name: exit $got, expected $want"; sed 's/^/  stderr: /' "$tmp/err" | head -5
-        fail=1
-    fi
-}
-one_line_naming() {  # one_line_naming NAME TEXT: stderr is exactly one line containing TEXT
-    local lines
-    lines=$(wc -l <"$tmp/err")
-    if [ "$lines" != 1 ] || ! grep -qF -- "$2" "$tmp/err"; then
-        echo "FAIL $1: expected one stderr line naming '$2', got:"; sed 's/^/  /' "$tmp/err"; fail=1
-    fi
-}
+source "$(dirname "$0")/common.bash"
 
 check "top --help" 0 "$bin" --help
 for sub in render trace export bench mesh info diff view; do

@@ -5,30 +5,7 @@
 # Usage: export_cli.sh PATH/TO/shadelab TESTS_DIR
 set -u
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() {  # check NAME EXPECTED_CODE COMMAND...
-    local name=$1 want=$2
-    shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL $name: exit $got, expected $want"; sed 's/^/  stderr: /' "$tmp/err" | head -5
-        fail=1
-    fi
-}
-one_line_naming() {  # stderr is exactly one line containing every TEXT given
-    local name=$1 lines t
-    shift
-    lines=$(wc -l <"$tmp/err")
-    if [ "$lines" != 1 ]; then
-        echo "FAIL $name: expected one stderr line, got $lines:"; sed 's/^/  /' "$tmp/err"; fail=1; return
-    fi
-    for t in "$@"; do
-        grep -qF -- "$t" "$tmp/err" || { echo "FAIL $name: stderr does not name '$t':"; sed 's/^/  /' "$tmp/err"; fail=1; }
-    done
-}
+source "$(dirname "$0")/common.bash"
 
 # 1. The default lesson by name, quick, twice: same bytes.
 check "export 03-gouraud" 0 "$bin" export 03-gouraud --quick --out "$tmp/a"

@@ -4,26 +4,7 @@
 # Usage: render_cli.sh PATH/TO/shadelab TESTS_DIR
 set -u
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() {  # check NAME EXPECTED_CODE COMMAND...
-    local name=$1 want=$2
-    shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL $name: exit $got, expected $want"; sed 's/^/  stderr: /' "$tmp/err" | head -5
-        fail=1
-    fi
-}
-one_line_naming() {  # stderr is exactly one line containing TEXT
-    local lines
-    lines=$(wc -l <"$tmp/err")
-    if [ "$lines" != 1 ] || ! grep -qF -- "$2" "$tmp/err"; then
-        echo "FAIL $1: expected one stderr line naming '$2', got:"; sed 's/^/  /' "$tmp/err"; fail=1
-    fi
-}
+source "$(dirname "$0")/common.bash"
 
 for s in flat gouraud phong fast-phong; do
     check "render $s png" 0 "$bin" render bench-sphere --slices 16 --shading "$s" --size 96x64 --out "$tmp/$s.png" --stats "$tmp/$s.json"
