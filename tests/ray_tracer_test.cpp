@@ -483,7 +483,7 @@ TEST(RayTracer, NoHolesInBenchSphere256) {
     const int n = 1024;
 #endif
     RenderResult r = RayRender(s, Options(Shading::Raytrace, n, n, 2));
-    const std::vector<int32_t>& id = r.framebuffer.polygon;
+    const auto& id = r.framebuffer.polygon;
     int holes = 0;
     for (int y = 1; y + 1 < n; ++y)
         for (int x = 1; x + 1 < n; ++x) {

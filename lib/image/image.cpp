@@ -181,6 +181,14 @@ Image ErrorHeatMap(const Image& a, const Image& b, float scale) {
 Framebuffer::Framebuffer(int w, int h, Color background)
     : color(w, h, background), depth(size_t(w) * h, 1.0f), polygon(size_t(w) * h, -1) {}
 
+Framebuffer Framebuffer::Uninitialized(int w, int h) {
+    Framebuffer fb;
+    fb.color = Image::Uninitialized(w, h);
+    fb.depth.resize(size_t(w) * h);
+    fb.polygon.resize(size_t(w) * h);
+    return fb;
+}
+
 Mask Framebuffer::CoverageMask() const {
     Mask m(polygon.size());
     for (size_t i = 0; i < polygon.size(); ++i) m[i] = polygon[i] >= 0;

@@ -7,16 +7,29 @@
 #include <string>
 #include <vector>
 
+#include "core/default_init.h"
 #include "core/math.h"
 
 namespace shadelab {
 
+// Buffers whose sized constructor leaves the values unwritten (core/default_init.h).
+template <class T>
+using UninitVector = std::vector<T, DefaultInitAllocator<T>>;
+
 struct Image {
     int width = 0, height = 0;
-    std::vector<Color> pixels;  // row-major, top row first
+    UninitVector<Color> pixels;  // row-major, top row first
 
     Image() = default;
     Image(int w, int h, Color fill = Color(0.0f)) : width(w), height(h), pixels(size_t(w) * h, fill) {}
+    // Every pixel unwritten: for a writer that writes every pixel itself (the rasterizer).
+    static Image Uninitialized(int w, int h) {
+        Image im;
+        im.width = w;
+        im.height = h;
+        im.pixels.resize(size_t(w) * h);
+        return im;
+    }
     Color& at(int x, int y) { return pixels[size_t(y) * width + x]; }
     const Color& at(int x, int y) const { return pixels[size_t(y) * width + x]; }
 };
@@ -61,11 +74,13 @@ Image ErrorHeatMap(const Image& a, const Image& b, float scale);
 // Colour + depth + the polygon covering each pixel (-1: none). What the rasterizer writes.
 struct Framebuffer {
     Image color;
-    std::vector<float> depth;       // window-space z in [0, 1]; 1 = far (cleared)
-    std::vector<int32_t> polygon;   // global polygon id of the visible surface, -1 = background
+    UninitVector<float> depth;      // window-space z in [0, 1]; 1 = far (cleared)
+    UninitVector<int32_t> polygon;  // global polygon id of the visible surface, -1 = background
 
     Framebuffer() = default;
     Framebuffer(int w, int h, Color background);
+    // Nothing written: the caller clears (the rasterizer clears each band on its own thread).
+    static Framebuffer Uninitialized(int w, int h);
     int width() const { return color.width; }
     int height() const { return color.height; }
     Mask CoverageMask() const;

@@ -109,6 +109,17 @@ struct RasterPolygon {
     bool wanted = false;     // the recorder wants this polygon (trace mode)
 };
 
+// What a fast-Phong span needs of its triangle's set-up (FastPhongTriangle without the trace's
+// FastPhongSetupInfo, which is kept only in trace mode: 300 bytes a triangle instead of 2 KB).
+struct FastQuads {
+    Quadratic I[3];          // [Eq 14-48] per channel r, g, b
+    bool has_spec = false;   // + spec_scale * (spec_base)^n per pixel
+    Quadratic spec_base;
+    Color spec_scale{0.0f};
+    explicit FastQuads(const FastPhongTriangle& t)
+        : I{t.I[0], t.I[1], t.I[2]}, has_spec(t.has_spec), spec_base(t.spec_base), spec_scale(t.spec_scale) {}
+};
+
 // Per-thread counters, summed at the end.
 struct Counters {
     size_t pixels_shaded = 0, pixels_tested = 0;
@@ -126,7 +137,8 @@ struct SetupChunk {
     std::vector<RasterPolygon> polygons;
     std::vector<ScreenVertex> vertices;
     std::vector<Edge> edges;
-    std::vector<FastPhongTriangle> fast;
+    std::vector<FastQuads> fast;
+    std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
     std::vector<Event> events;     // trace mode: polygon-level events (culled, degenerate)
     Counters counters;
 };
@@ -148,7 +160,23 @@ typedef int32_t I4 __attribute__((vector_size(16)));
 inline F4 Splat(float v) { return F4{v, v, v, v}; }
 inline F4 Load(const float* p) { F4 v; std::memcpy(&v, p, sizeof v); return v; }
 inline void Store(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
+inline I4 LoadI(const int32_t* p) { I4 v; std::memcpy(&v, p, sizeof v); return v; }
+inline void StoreI(int32_t* p, I4 v) { std::memcpy(p, &v, sizeof v); }
 inline F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
+inline I4 SelectI(I4 mask, I4 a, I4 b) { return mask ? a : b; }
+// Four consecutive pixels' colours, given as lanes r, g, b, into the row of Colors (r g b r | g b
+// r g | b r g b), each pixel only where its `write` lane is set (the depth test's outcome).
+inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
+    static_assert(sizeof(Color) == 3 * sizeof(float));
+    const F4 out[3] = {__builtin_shuffle(__builtin_shuffle(r, g, I4{0, 4, 0, 1}), b, I4{0, 1, 4, 3}),
+                       __builtin_shuffle(__builtin_shuffle(g, b, I4{1, 5, 2, 2}), r, I4{0, 1, 6, 3}),
+                       __builtin_shuffle(__builtin_shuffle(b, r, I4{2, 7, 3, 3}), g, I4{0, 1, 7, 2})};
+    const I4 mask[3] = {__builtin_shuffle(write, I4{0, 0, 0, 1}), __builtin_shuffle(write, I4{1, 1, 2, 2}),
+                        __builtin_shuffle(write, I4{2, 3, 3, 3})};
+    float* p = &dst[0].x;
+    for (int k = 0; k < 3; ++k) Store(p + 4 * k, Select(mask[k], out[k], Load(p + 4 * k)));
+}
+
 inline F4 Sqrt(F4 v) {
 #if defined(__SSE__)
     return _mm_sqrt_ps(v);
@@ -346,7 +374,8 @@ struct FrameData {
     std::vector<RasterPolygon> polygons;
     std::vector<ScreenVertex> vertices;
     std::vector<Edge> edges;
-    std::vector<FastPhongTriangle> fast;
+    std::vector<FastQuads> fast;
+    std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
     std::vector<std::vector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
     std::vector<std::unique_ptr<PowTable>> pow_tables;   // per object (fast Phong specular)
@@ -480,6 +509,7 @@ struct Setup {
     SetupChunk& out;
     std::vector<ClipVertex> poly, scratch;
     std::vector<ScreenVertex> screen;
+    bool keep_info = false;  // trace mode: keep each fast-Phong triangle's full set-up
     template <class Rec>
     void Face(Rec& rec, size_t object, size_t face);
     void AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n);
@@ -570,15 +600,17 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
         p.kind = Kind::Quadratic;
         p.attrs = 0;
         p.fast = int(out.fast.size());
-        out.fast.push_back(t);
+        out.fast.emplace_back(t);
+        if (keep_info) out.fast_info.push_back(t);
     } else {
         ++out.counters.fp_fallback;
         p.kind = Kind::Phong;
         p.attrs = 6;
-        if (f.options.shading == Shading::FastPhong) {
+        if (f.options.shading == Shading::FastPhong && keep_info) {
             t.decision = FastPhongDecision::Fallback;
             p.fast = int(out.fast.size());   // kept for the trace's guard decision
-            out.fast.push_back(t);
+            out.fast.emplace_back(t);
+            out.fast_info.push_back(t);
         }
     }
     AddPolygon(p, sv, 3);
@@ -804,7 +836,7 @@ struct Scanner {
         if constexpr (K == Kind::Quadratic) {
             // Fast Phong: each channel's quadratic (Eq 14-48) by forward differences along the
             // span, restarted exactly from the quadratic at the span's first pixel centre.
-            const FastPhongTriangle& ft = f.fast[size_t(p.fast)];
+            const FastQuads& ft = f.fast[size_t(p.fast)];
             const double yc = y + 0.5, xc = x0 + 0.5;
             float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
@@ -867,7 +899,7 @@ struct Scanner {
                                                   {"zbuffer", double(zbuf)}, {"colour", c}});
                                 e.result = c;
                                 e.has_direct = true;
-                                e.direct = ft.Evaluate(x + 0.5, yc);
+                                e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, yc);
                                 e.note = pass ? "depth test passed" : "depth test failed";
                                 rec.Add(std::move(e));
                             }
@@ -903,7 +935,7 @@ struct Scanner {
                         if (ft.has_spec) e.operands.push_back({"spec_base", double(fs)});
                         e.result = c;
                         e.has_direct = true;
-                        e.direct = ft.Evaluate(x0 + i + 0.5, yc);
+                        e.direct = f.fast_info[size_t(p.fast)].Evaluate(x0 + i + 0.5, yc);
                         e.note = pass ? "depth test passed" : "depth test failed";
                         rec.Add(std::move(e));
                         Event px;
@@ -985,7 +1017,37 @@ struct Scanner {
             }
         }
 
-        for (int i = 0; i < n; ++i) {
+        int i = 0;
+        if constexpr ((K == Kind::Flat || K == Kind::Gouraud) && !Incr && !Record) {
+            // Four pixels at a time: the same arithmetic as the loop below, lane by lane (so the
+            // same bits), with the depth test as a mask. The last n % 4 pixels take the loop
+            // below, which never touches a pixel outside the span.
+            const I4 ids = I4{id, id, id, id};
+            F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+            I4 passed = I4{0, 0, 0, 0};
+            for (; i + 4 <= n; i += 4, fi += Splat(4.0f)) {
+                const int x = x0 + i;
+                const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);  // depth: linear in screen space
+                const F4 zbuf = Load(drow + x);
+                const I4 pass = z < zbuf;  // z-buffer: nearer than what is there
+                Store(drow + x, Select(pass, z, zbuf));
+                StoreI(prow + x, SelectI(pass, ids, LoadI(prow + x)));
+                if constexpr (K == Kind::Gouraud) {
+                    F4 a[NA];
+                    for (int k = 0; k < NA; ++k) a[k] = Splat(s.a0[k]) + fi * Splat(s.dadx[k]);  // [Eq 14-39]
+                    if constexpr (Persp) {
+                        const F4 w = Splat(1.0f) / a[NA - 1];  // perspective-correct: (a/w) / (1/w)
+                        for (int k = 0; k < NA - 1; ++k) a[k] *= w;
+                    }
+                    StoreColors4(crow + x, a[0], a[1], a[2], pass);
+                } else {
+                    StoreColors4(crow + x, Splat(p.flat.r), Splat(p.flat.g), Splat(p.flat.b), pass);
+                }
+                passed -= pass;  // pass lanes are -1
+            }
+            shaded += size_t(passed[0] + passed[1] + passed[2] + passed[3]);
+        }
+        for (; i < n; ++i) {
             const float fi = float(i);
             const float z = s.z0 + fi * s.dzdx;  // depth: linear in screen space
             [[maybe_unused]] const float zbuf = drow[x0 + i];
@@ -1350,7 +1412,7 @@ struct Scanner {
         }
         // Fast Phong: the set-up and the guard's decision.
         if (p.fast >= 0) {
-            const FastPhongTriangle& ft = f.fast[size_t(p.fast)];
+            const FastPhongTriangle& ft = f.fast_info[size_t(p.fast)];
             const FastPhongSetupInfo& in = ft.info;
             Event e;
             e.kind = EventKind::FastPhongSetup;
@@ -1452,6 +1514,26 @@ struct Scanner {
 // The frame
 // ---------------------------------------------------------------------------------------------
 
+// A band's rows before its polygons: depth 1 (far), no polygon; the colour only for the coverage
+// count (which adds to it). Every other pixel's colour is written by a span or by ResolveBand.
+void ClearBand(Framebuffer& fb, int y0, int y1, bool colour, Color background) {
+    const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
+    std::fill(fb.depth.data() + b, fb.depth.data() + e, 1.0f);
+    std::fill(fb.polygon.data() + b, fb.polygon.data() + e, -1);
+    if (colour) std::fill(fb.color.pixels.data() + b, fb.color.pixels.data() + e, background);
+}
+
+// A band's rows after its polygons: the background where no polygon is visible (spans write
+// the colour of every pixel they cover, so each pixel's colour is written once, not cleared
+// first and then overwritten).
+void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
+    const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
+    Color* colour = fb.color.pixels.data();
+    const int32_t* polygon = fb.polygon.data();
+    for (size_t i = b; i < e; ++i)
+        if (polygon[i] < 0) colour[i] = background;
+}
+
 void RunParallel(int threads, const std::function<void(int)>& work) {
     if (threads <= 1) { work(0); return; }
     std::vector<std::thread> pool;
@@ -1484,20 +1566,11 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
 
     RenderResult result;
     Framebuffer& fb = result.framebuffer;
-    // The clear (20 MB: colour, depth, polygon id) is a single pass the vector constructors
-    // make serially; with two or more threads the colour buffer is cleared on its own thread
-    // while the others clear depth and ids and set the polygons up.
-    std::thread clear_color;
-    const size_t npix = size_t(f.width) * size_t(f.height);
-    if (threads > 1) clear_color = std::thread([&] { fb.color = Image(f.width, f.height, scene.background); });
-    else fb.color = Image(f.width, f.height, scene.background);
-    struct Joiner {  // joins the clearing thread on every way out (also when set-up throws)
-        std::thread& t;
-        ~Joiner() { if (t.joinable()) t.join(); }
-    } joiner{clear_color};
-    fb.depth.assign(npix, 1.0f);
-    fb.polygon.assign(npix, -1);
-    const int setup_threads = threads > 1 ? threads - 1 : 1;
+    // The framebuffer (20 MB: colour, depth, polygon id) is allocated unwritten; each band's
+    // rows are cleared by the thread that renders the band, just before it does, so the clear
+    // is parallel and the band's pixels are still in the cache when its polygons write them.
+    fb = Framebuffer::Uninitialized(f.width, f.height);
+    const int setup_threads = threads;
 
     // Per-object tables; per-vertex transform and Gouraud vertex intensities.
     const size_t objects = scene.objects.size();
@@ -1547,13 +1620,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         }
     };
     auto faces_phase = [&](int t) {
-        Setup s{f, chunks[size_t(t)], {}, {}, {}};
+        Setup s{f, chunks[size_t(t)], {}, {}, {}, Rec::kEnabled};
         const size_t b = total_faces * size_t(t) / size_t(setup_threads);
         const size_t e = total_faces * size_t(t + 1) / size_t(setup_threads);
         s.out.polygons.reserve(e - b);
         s.out.vertices.reserve(4 * (e - b));
         s.out.edges.reserve(4 * (e - b));
-        if (options.shading == Shading::FastPhong) s.out.fast.reserve(2 * (e - b));  // large records
         size_t base = 0;
         for (size_t o = 0; o < objects; ++o) {
             const size_t nf = scene.objects[o].mesh.FaceCount();
@@ -1562,13 +1634,35 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             base += nf;
         }
     };
+    // Per band: clear its rows, scan its polygons in polygon order, then the background where
+    // no span wrote (ResolveBand). Trace mode (one thread) also notes, per polygon, whether its
+    // header was recorded, how many pixels it wrote, and which events it made, so that the trace
+    // can list each polygon's events together afterwards.
+    std::vector<uint8_t> header_done;
+    std::vector<size_t> polygon_pixels;
+    std::vector<int64_t> event_owner;  // trace mode: per event, the polygon index (-1: none)
     auto band_phase = [&](int t) {
         Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
-        Scanner<Rec> scanner{f, target, band_counters[size_t(t)], rec};
+        Counters& counters_t = band_counters[size_t(t)];
+        Scanner<Rec> scanner{f, target, counters_t, rec};
         for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
-            bool header = true;
-            for (uint32_t pi : f.bands[size_t(band)]) scanner.Polygon(f.polygons[pi], y0, y1, header);
+            ClearBand(fb, y0, y1, options.coverage_count, scene.background);
+            for (uint32_t pi : f.bands[size_t(band)]) {
+                if constexpr (Rec::kEnabled) {
+                    const size_t pixels_before = counters_t.pixels_shaded;
+                    bool header = header_done[pi] != 0;
+                    scanner.Polygon(f.polygons[pi], y0, y1, header);
+                    header_done[pi] = header;
+                    polygon_pixels[pi] += counters_t.pixels_shaded - pixels_before;
+                    event_owner.resize(rec.trace().events.size(), int64_t(pi));
+                } else {
+                    bool header = true;
+                    scanner.Polygon(f.polygons[pi], y0, y1, header);
+                }
+            }
+            if (!options.coverage_count)
+                ResolveBand(fb, y0, y1, scene.background);
         }
     };
 
@@ -1595,7 +1689,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         }
         f.vertices.insert(f.vertices.end(), c.vertices.begin(), c.vertices.end());
         f.edges.insert(f.edges.end(), c.edges.begin(), c.edges.end());
-        f.fast.insert(f.fast.end(), std::make_move_iterator(c.fast.begin()), std::make_move_iterator(c.fast.end()));
+        f.fast.insert(f.fast.end(), c.fast.begin(), c.fast.end());
+        f.fast_info.insert(f.fast_info.end(), std::make_move_iterator(c.fast_info.begin()),
+                           std::make_move_iterator(c.fast_info.end()));
         if constexpr (Rec::kEnabled)
             for (Event& e : c.events) rec.Add(std::move(e));
         counters.Add(c.counters);
@@ -1607,29 +1703,36 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
     }
 
-    if (clear_color.joinable()) clear_color.join();
-
     if constexpr (Rec::kEnabled) {
-        // Trace mode: polygon after polygon (each over its bands in order), so a polygon's
-        // events stay together. Every pixel still sees the polygons in the same order as in
-        // the banded render, so the image is the same.
-        Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
-        Scanner<Rec> scanner{f, target, band_counters[0], rec};
-        for (const RasterPolygon& p : f.polygons) {
-            bool header = false;
-            const size_t before = band_counters[0].pixels_shaded;
-            for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b)
-                scanner.Polygon(p, b * kBandRows, std::min(f.height, (b + 1) * kBandRows), header);
-            if (header) {
-                Event e;
-                e.kind = EventKind::PolygonEnd;
-                e.polygon = p.id;
-                e.label = "pixels";
-                e.result = double(band_counters[0].pixels_shaded - before);
-                e.note = "pixels written by this polygon (whole polygon)";
-                rec.Add(std::move(e));
-            }
+        // Trace mode: the same bands in the same order on one thread; then each polygon's events
+        // are brought together (in polygon order, each polygon's scanlines top to bottom) and
+        // closed by its pixel count. The image is the banded render's.
+        header_done.assign(f.polygons.size(), 0);
+        polygon_pixels.assign(f.polygons.size(), 0);
+        event_owner.assign(rec.trace().events.size(), -1);  // set-up events (skipped polygons) first
+        RunParallel(1, band_phase);
+        for (size_t pi = 0; pi < f.polygons.size(); ++pi) {
+            if (!header_done[pi]) continue;
+            Event e;
+            e.kind = EventKind::PolygonEnd;
+            e.polygon = f.polygons[pi].id;
+            e.label = "pixels";
+            e.result = double(polygon_pixels[pi]);
+            e.note = "pixels written by this polygon (whole polygon)";
+            rec.Add(std::move(e));
+            event_owner.push_back(int64_t(pi));
         }
+        std::vector<Event>& events = rec.trace().events;
+        std::vector<size_t> order(events.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t a, size_t b) { return event_owner[a] < event_owner[b]; });
+        std::vector<Event> sorted;
+        sorted.reserve(events.size());
+        for (size_t i : order) sorted.push_back(std::move(events[i]));
+        events.swap(sorted);
+        std::stable_sort(rec.trace().polygons.begin(), rec.trace().polygons.end(),
+                         [](const TracePolygon& a, const TracePolygon& b) { return a.id < b.id; });
     } else {
         RunParallel(threads, band_phase);
     }
