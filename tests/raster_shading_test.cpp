@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 
@@ -250,6 +251,52 @@ TEST(RasterDeterminism, BitIdenticalForAnyThreadCountAndWithRecorder) {
                 EXPECT_EQ(one.stats.pixels_shaded, two.stats.pixels_shaded);
             }
         }
+    }
+}
+
+// The plain render takes the lane loops (four pixels at a time, the Phong shader on four or eight
+// lanes) and a recorded pixel the scalar loop: recording every pixel of the frame must give the
+// same bits. The sphere overfills an odd-sized frame, so spans end at the right edge (where the
+// last group of four falls back to the scalar loop) and everywhere in between.
+TEST(RasterDeterminism, LaneLoopsEqualTheRecordedScalarLoop) {
+    Scene scene = BenchSphere(12);
+    scene.camera.eye = Vec3(0.3f, 0.2f, 1.9f);  // the sphere fills the frame
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        for (Interpolation in : {Interpolation::Screen, Interpolation::Perspective}) {
+            RenderOptions o = Opts(s, 61, 47);
+            o.interpolation = in;
+            RenderResult plain = Render(scene, o);
+            RenderResult traced;
+            Trace t = RenderTrace(scene, o, Selection::Rect(0, 0, 60, 46), &traced);
+            const std::string what = std::string(ShadingName(s)) + (in == Interpolation::Screen ? " screen" : " perspective");
+            EXPECT_TRUE(SameFramebuffer(plain.framebuffer, traced.framebuffer)) << what;
+            EXPECT_GT(plain.stats.pixels_shaded, 61u * 47u * 9u / 10u) << what;  // the sphere fills the frame
+            size_t pixel_events = 0;
+            for (const Event& e : t.events) pixel_events += e.kind == EventKind::Pixel || e.kind == EventKind::FastPhongStep;
+            EXPECT_GE(pixel_events, plain.stats.pixels_tested) << what;  // every pixel took the scalar loop
+        }
+    }
+}
+
+// The Phong shader's eight AVX2 lanes and its four SSE2 lanes do the same arithmetic: the same
+// image whichever the processor takes (SHADELAB_NO_AVX2 turns the AVX2 path off).
+TEST(RasterDeterminism, Avx2AndSse2PhongLanesAgreeBitForBit) {
+    Scene scene = BenchSphere(24);
+    scene.lights.push_back(scene.lights[0]);
+    scene.lights[1].position = Vec3(-3.0f, 1.0f, 2.0f);
+    scene.lights[1].intensity = Color(0.3f, 0.5f, 0.9f);
+    scene.lights[1].attenuation.enabled = true;
+    scene.lights[1].attenuation.a1 = 0.2f;
+    for (SpecularModel model : {SpecularModel::Phong, SpecularModel::Blinn}) {
+        scene.specular = model;
+        RenderOptions o = Opts(Shading::Phong, 160, 120);
+        unsetenv("SHADELAB_NO_AVX2");
+        RenderResult lanes8 = Render(scene, o);
+        setenv("SHADELAB_NO_AVX2", "1", 1);
+        RenderResult lanes4 = Render(scene, o);
+        unsetenv("SHADELAB_NO_AVX2");
+        EXPECT_TRUE(SameFramebuffer(lanes8.framebuffer, lanes4.framebuffer));
+        EXPECT_GT(lanes8.stats.pixels_shaded, 5000u);
     }
 }
 

@@ -40,18 +40,19 @@
 #include <string>
 #include <thread>
 #include <vector>
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
 
 #include "core/error.h"
 #include "raster/fast_phong.h"
+#include "raster/lanes.h"
+#include "raster/pixel_shader.h"
 #include "shade/illumination.h"
 #include "trace/recorder.h"
 
 namespace shadelab {
 
 namespace {
+
+using namespace raster;
 
 constexpr int kBandRows = 32;   // rows per band: the unit of work of one thread
 constexpr int kMaxAttr = 7;     // Phong: N (3) + P (3), + q = 1/w when perspective-correct
@@ -143,224 +144,6 @@ struct SetupChunk {
     Counters counters;
 };
 
-// base^e by repeated squaring.
-inline float PowInt(float base, unsigned e) {
-    float result = 1.0f;
-    while (e) {
-        if (e & 1u) result *= base;
-        base *= base;
-        e >>= 1u;
-    }
-    return result;
-}
-
-// Four float lanes (GCC/Clang vector extensions; SSE on x86-64).
-typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
-inline F4 Splat(float v) { return F4{v, v, v, v}; }
-inline F4 Load(const float* p) { F4 v; std::memcpy(&v, p, sizeof v); return v; }
-inline void Store(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
-inline I4 LoadI(const int32_t* p) { I4 v; std::memcpy(&v, p, sizeof v); return v; }
-inline void StoreI(int32_t* p, I4 v) { std::memcpy(p, &v, sizeof v); }
-inline F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
-inline I4 SelectI(I4 mask, I4 a, I4 b) { return mask ? a : b; }
-// Four consecutive pixels' colours, given as lanes r, g, b, into the row of Colors (r g b r | g b
-// r g | b r g b), each pixel only where its `write` lane is set (the depth test's outcome).
-inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
-    static_assert(sizeof(Color) == 3 * sizeof(float));
-    const F4 out[3] = {__builtin_shuffle(__builtin_shuffle(r, g, I4{0, 4, 0, 1}), b, I4{0, 1, 4, 3}),
-                       __builtin_shuffle(__builtin_shuffle(g, b, I4{1, 5, 2, 2}), r, I4{0, 1, 6, 3}),
-                       __builtin_shuffle(__builtin_shuffle(b, r, I4{2, 7, 3, 3}), g, I4{0, 1, 7, 2})};
-    const I4 mask[3] = {__builtin_shuffle(write, I4{0, 0, 0, 1}), __builtin_shuffle(write, I4{1, 1, 2, 2}),
-                        __builtin_shuffle(write, I4{2, 3, 3, 3})};
-    float* p = &dst[0].x;
-    for (int k = 0; k < 3; ++k) Store(p + 4 * k, Select(mask[k], out[k], Load(p + 4 * k)));
-}
-
-inline F4 Sqrt(F4 v) {
-#if defined(__SSE__)
-    return _mm_sqrt_ps(v);
-#else
-    return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
-#endif
-}
-
-// The illumination model per pixel, for Phong spans: exactly Illuminate()'s arithmetic
-// (shade/illumination.cpp) with the per-light constants hoisted out of the span.
-struct PixelShader {
-    struct PointLight {
-        bool directional;
-        Vec3 position, L_dir;   // L_dir: directional lights' constant L
-        Color I_l;
-        Attenuation att;
-    };
-    Color ambient{0.0f};
-    std::vector<PointLight> lights;
-    Color kd_Od{0.0f}, ks_Os{0.0f};
-    float k_d = 0.0f, k_s = 0.0f, n = 1.0f;
-    int int_n = 0;
-    bool blinn = false, ortho = false;
-    Vec3 eye{0.0f}, ortho_V{0.0f}, fallback_V{0.0f};
-    // Checkerboard materials: O_d varies with P (DiffuseColorAt), so no constant folding.
-    bool checker = false;
-    Material material;
-    Color I_a{0.0f};
-
-    PixelShader(const Scene& scene, const Material& m) {
-        ambient = AmbientTerm(m, scene.ambient);
-        checker = m.checker;
-        material = m;
-        I_a = scene.ambient;
-        for (const Light& l : scene.lights) {
-            PointLight p;
-            p.directional = l.kind == LightKind::Directional;
-            p.position = l.position;
-            if (l.kind == LightKind::Area) p.position += 0.5f * (l.edge_u + l.edge_v);
-            p.L_dir = -l.direction;
-            p.I_l = l.intensity;
-            p.att = l.attenuation;
-            lights.push_back(p);
-        }
-        k_d = m.k_d; k_s = m.k_s; n = m.n;
-        // Integer exponents by repeated squaring (a few ulp from std::pow, many times faster).
-        int_n = (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0;
-        kd_Od = m.color; ks_Os = m.specular_color;
-        blinn = scene.specular == SpecularModel::Blinn;
-        ortho = scene.camera.projection == Projection::Orthographic;
-        eye = scene.camera.eye;
-        fallback_V = glm::normalize(scene.camera.eye - scene.camera.target);
-        ortho_V = fallback_V;
-    }
-
-    Vec3 ToEye(const Vec3& P) const {  // Camera::ToEye
-        if (ortho) return ortho_V;
-        Vec3 d = eye - P;
-        float len = glm::length(d);
-        return len > 0.0f ? d / len : fallback_V;
-    }
-
-    // The same model for kChunk pixels at once, four lanes at a time (GCC vector extensions:
-    // the compiler would not vectorize float compares under -ftrapping-math). Every division
-    // and square root is unconditional on a safe operand, selects come after; the arithmetic
-    // is Illuminate()'s, lane by lane, except that unit vectors are formed with one reciprocal
-    // and three products (within an ulp of Illuminate's three divisions). N is renormalized
-    // here (a zero normal stays zero) and the unit normals are returned in Nu.
-    static constexpr int kChunk = 16;
-    bool vectorizable() const { return !checker && (n == 0.0f || int_n > 0); }
-    void ShadeChunk(int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx,
-                    const float* Ny, const float* Nz, float* Nux, float* Nuy, float* Nuz,
-                    float* r, float* g, float* b) const {
-        for (int j = 0; j < lanes; j += 4)
-            Shade4(Px + j, Py + j, Pz + j, Nx + j, Ny + j, Nz + j, Nux + j, Nuy + j, Nuz + j, r + j, g + j, b + j);
-    }
-    void Shade4(const float* Px, const float* Py, const float* Pz, const float* Nx, const float* Ny,
-                const float* Nz, float* Nux, float* Nuy, float* Nuz, float* r, float* g, float* b) const {
-        const F4 px = Load(Px), py = Load(Py), pz = Load(Pz);
-        const F4 one = Splat(1.0f), zero = Splat(0.0f);
-        // Renormalized interpolated normal.
-        F4 nx = Load(Nx), ny = Load(Ny), nz = Load(Nz);
-        {
-            const F4 len2 = nx * nx + ny * ny + nz * nz;
-            const F4 inv = one / Sqrt(Select(len2 > zero, len2, one));
-            nx *= inv; ny *= inv; nz *= inv;
-        }
-        Store(Nux, nx); Store(Nuy, ny); Store(Nuz, nz);
-        // V: toward the eye (Camera::ToEye).
-        F4 vx = Splat(ortho_V.x), vy = Splat(ortho_V.y), vz = Splat(ortho_V.z);
-        if (!ortho) {
-            const F4 dx = Splat(eye.x) - px, dy = Splat(eye.y) - py, dz = Splat(eye.z) - pz;
-            const F4 len2 = dx * dx + dy * dy + dz * dz;
-            const I4 ok = len2 > zero;
-            const F4 inv = one / Sqrt(Select(ok, len2, one));  // one division, three products
-            vx = Select(ok, dx * inv, vx); vy = Select(ok, dy * inv, vy); vz = Select(ok, dz * inv, vz);
-        }
-        F4 R = Splat(ambient.r), G = Splat(ambient.g), B = Splat(ambient.b);
-        for (const PointLight& l : lights) {
-            F4 lx = Splat(l.L_dir.x), ly = Splat(l.L_dir.y), lz = Splat(l.L_dir.z), f = one;
-            if (!l.directional) {
-                const F4 dx = Splat(l.position.x) - px, dy = Splat(l.position.y) - py, dz = Splat(l.position.z) - pz;
-                const F4 d2 = dx * dx + dy * dy + dz * dz;
-                const I4 ok = d2 > zero;
-                const F4 d = Sqrt(Select(ok, d2, one));
-                const F4 inv = one / d;
-                lx = Select(ok, dx * inv, zero);  // a light exactly on the surface lights nothing
-                ly = Select(ok, dy * inv, zero);
-                lz = Select(ok, dz * inv, zero);
-                if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
-                    const F4 dd = Select(ok, d, zero);
-                    const F4 denom = Splat(l.att.a0) + dd * (Splat(l.att.a1) + dd * Splat(l.att.a2));
-                    f = Select(denom <= one, one, one / Select(denom <= one, one, denom));
-                }
-            }
-            const F4 NdotL = nx * lx + ny * ly + nz * lz;
-            const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
-            const F4 Ir = Splat(l.I_l.r) * f, Ig = Splat(l.I_l.g) * f, Ib = Splat(l.I_l.b) * f;
-            const F4 diff = Select(lit, Splat(k_d) * NdotL, zero);
-            R += Ir * diff * Splat(kd_Od.r);
-            G += Ig * diff * Splat(kd_Od.g);
-            B += Ib * diff * Splat(kd_Od.b);
-            if (k_s == 0.0f) continue;
-            F4 base;
-            if (!blinn) {  // V.R, R = 2 (N.L) N - L
-                const F4 two = Splat(2.0f);
-                const F4 rx = two * NdotL * nx - lx, ry = two * NdotL * ny - ly, rz = two * NdotL * nz - lz;
-                base = vx * rx + vy * ry + vz * rz;
-            } else {  // N.H, H = (L + V)/|L + V|
-                const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
-                const F4 len2 = hx * hx + hy * hy + hz * hz;
-                const I4 ok = len2 > zero;
-                base = Select(ok, (nx * hx + ny * hy + nz * hz) / Sqrt(Select(ok, len2, one)), zero);
-            }
-            base = Select(base > zero, base, zero);
-            F4 spec = one;
-            for (unsigned e = unsigned(int_n); e; e >>= 1u) {  // base^n by repeated squaring
-                if (e & 1u) spec *= base;
-                base *= base;
-            }
-            const F4 ks = Select(lit, Splat(k_s) * spec, zero);
-            R += Ir * ks * Splat(ks_Os.r);
-            G += Ig * ks * Splat(ks_Os.g);
-            B += Ib * ks * Splat(ks_Os.b);
-        }
-        Store(r, R); Store(g, G); Store(b, B);
-    }
-
-    // Illuminate(scene, m, P, N, V): ambient + per light diffuse and specular.
-    Color operator()(const Vec3& P, const Vec3& N) const {
-        const Vec3 V = ToEye(P);
-        const Color Od = checker ? DiffuseColorAt(material, P) : kd_Od;
-        Color I = checker ? material.k_a * I_a * Od : ambient;
-        for (const PointLight& l : lights) {
-            Vec3 L;
-            Color I_l = l.I_l;
-            if (l.directional) {
-                L = l.L_dir;
-            } else {
-                Vec3 toLight = l.position - P;
-                float d = glm::length(toLight);
-                L = d > 0.0f ? toLight / d : Vec3(0.0f);
-                I_l = l.I_l * AttenuationFactor(l.att, d);
-            }
-            float NdotL = glm::dot(N, L);
-            if (!(NdotL > 0.0f)) continue;  // light behind the surface
-            I += I_l * (k_d * NdotL) * Od;
-            if (k_s == 0.0f) continue;
-            float base;
-            if (!blinn) {
-                Vec3 R = 2.0f * NdotL * N - L;  // R = 2(N.L)N - L
-                base = glm::dot(V, R);
-            } else {
-                Vec3 H = L + V;
-                float len = glm::length(H);
-                base = len > 0.0f ? glm::dot(N, H) / len : 0.0f;
-            }
-            base = base > 0.0f ? base : 0.0f;
-            float spec = n == 0.0f ? 1.0f : int_n > 0 ? PowInt(base, unsigned(int_n)) : std::pow(base, n);
-            I += I_l * (k_s * spec) * ks_Os;
-        }
-        return I;
-    }
-};
 
 // Everything a frame needs, shared read-only by the workers during scan conversion.
 struct FrameData {
@@ -778,6 +561,15 @@ inline bool Less(const ActiveEdge& a, const ActiveEdge& b) {
     return a.x < b.x || (a.x == b.x && a.e->dxdy < b.e->dxdy);
 }
 
+// ceil(v) clamped to [0, hi] (std::ceil is a library call on baseline x86-64, which has no
+// rounding instruction; this is the same value).
+inline int CeilClamped(double v, int hi) {
+    if (!(v > 0.0)) return 0;
+    if (v >= double(hi)) return hi;
+    const int c = int(v);  // 0 < v < hi: truncation is floor
+    return c + (double(c) < v ? 1 : 0);
+}
+
 // A band worker's view of the framebuffer.
 struct Target {
     Color* color;
@@ -797,6 +589,31 @@ std::vector<Operand> Ops(std::initializer_list<Operand> list) {
     v.reserve(list.size() + 16);
     v.insert(v.end(), list);
     return v;
+}
+
+// The z-buffer test and the writes for the four pixels x .. x + 3 of a row: where the lane is
+// `inside` the span and z is nearer than what is there, the depth, the polygon id and the colour
+// (lanes r, g, b). Lanes outside the span are read and written back unchanged, so the four
+// pixels must lie in the row (x + 4 <= width: the row belongs to this thread's band). Returns
+// the mask of pixels written (lanes -1).
+inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 inside, F4 z, I4 ids,
+                             F4 r, F4 g, F4 b) {
+    const F4 zbuf = Load(drow + x);
+    const I4 pass = (z < zbuf) & inside;  // z-buffer: nearer than what is there
+    Store(drow + x, Select(pass, z, zbuf));
+    StoreI(prow + x, SelectI(pass, ids, LoadI(prow + x)));
+    StoreColors4(crow + x, r, g, b, pass);
+    return pass;
+}
+
+inline I4 LaneIndex(int i) { return I4{i, i + 1, i + 2, i + 3}; }
+inline I4 SplatI(int v) { return I4{v, v, v, v}; }
+// How many of a span's n pixels from x the four-lane loop takes: all of them when the last
+// group of four stays in the row, else the whole groups (the scalar loop does the rest).
+inline int VectorPixels(int x, int n, int width) { return x + ((n + 3) & ~3) <= width ? n : n & ~3; }
+
+inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of writes per lane
+    return size_t(-(passed[0] + passed[1] + passed[2] + passed[3]));
 }
 
 template <class Rec>
@@ -865,7 +682,22 @@ struct Scanner {
                         Bc[c] = float(q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx0);
                         Cc[c] = float(q.T[5]);
                     }
-                    for (int i = 0; i < n; ++i) {
+                    int i = 0;
+                    if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
+                        const I4 ids = I4{id, id, id, id};
+                        I4 passed = I4{0, 0, 0, 0};
+                        F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+                        for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
+                            const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
+                            F4 c[3];
+                            for (int k = 0; k < 3; ++k)  // [Eq 14-48] along the span
+                                c[k] = Splat(A[k]) + fi * (Splat(Bc[k]) + fi * Splat(Cc[k]));
+                            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z,
+                                                         ids, c[0], c[1], c[2]);
+                        }
+                        shaded += CountLanes(passed);
+                    }
+                    for (; i < n; ++i) {
                         const float fi = float(i);
                         const float z = s.z0 + fi * s.dzdx;
                         const float zbuf = drow[x0 + i];
@@ -968,7 +800,7 @@ struct Scanner {
                 constexpr int C = PixelShader::kChunk;
                 for (int i0 = 0; i0 < n; i0 += C) {
                     const int m = std::min(C, n - i0);
-                    const int lanes = (m + 3) & ~3;  // whole groups of four lanes
+                    const int lanes = (m + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);  // whole groups
                     float raw[kMaxAttr][C], a[6][C], z[C];
                     if constexpr (Incr) {
                         for (int k = 0; k < NA; ++k) {
@@ -989,7 +821,17 @@ struct Scanner {
                     }
                     float Nu[3][C], col[3][C];
                     shader->ShadeChunk(lanes, a[3], a[4], a[5], a[0], a[1], a[2], Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
-                    for (int j = 0; j < m; ++j) {
+                    int j = 0;
+                    if constexpr (!Record) {  // the depth test and the writes, four pixels at a time
+                        const I4 ids = I4{id, id, id, id};
+                        I4 passed = I4{0, 0, 0, 0};
+                        for (const int mv = VectorPixels(x0 + i0, m, t.width); j < mv; j += 4)
+                            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i0 + j, LaneIndex(j) < SplatI(m),
+                                                         Load(z + j), ids, Load(col[0] + j), Load(col[1] + j),
+                                                         Load(col[2] + j));
+                        shaded += CountLanes(passed);
+                    }
+                    for (; j < m; ++j) {
                         const int x = x0 + i0 + j;
                         const float zbuf = drow[x];
                         const bool pass = z[j] < zbuf;  // z-buffer
@@ -1020,18 +862,15 @@ struct Scanner {
         int i = 0;
         if constexpr ((K == Kind::Flat || K == Kind::Gouraud) && !Incr && !Record) {
             // Four pixels at a time: the same arithmetic as the loop below, lane by lane (so the
-            // same bits), with the depth test as a mask. The last n % 4 pixels take the loop
-            // below, which never touches a pixel outside the span.
+            // same bits), with the depth test as a mask; the last group masks the lanes past the
+            // span's end, unless it would run past the row's end (then the loop below takes the
+            // last n % 4 pixels).
             const I4 ids = I4{id, id, id, id};
             F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
             I4 passed = I4{0, 0, 0, 0};
-            for (; i + 4 <= n; i += 4, fi += Splat(4.0f)) {
-                const int x = x0 + i;
+            for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
+                const I4 inside = LaneIndex(i) < SplatI(n);
                 const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);  // depth: linear in screen space
-                const F4 zbuf = Load(drow + x);
-                const I4 pass = z < zbuf;  // z-buffer: nearer than what is there
-                Store(drow + x, Select(pass, z, zbuf));
-                StoreI(prow + x, SelectI(pass, ids, LoadI(prow + x)));
                 if constexpr (K == Kind::Gouraud) {
                     F4 a[NA];
                     for (int k = 0; k < NA; ++k) a[k] = Splat(s.a0[k]) + fi * Splat(s.dadx[k]);  // [Eq 14-39]
@@ -1039,13 +878,13 @@ struct Scanner {
                         const F4 w = Splat(1.0f) / a[NA - 1];  // perspective-correct: (a/w) / (1/w)
                         for (int k = 0; k < NA - 1; ++k) a[k] *= w;
                     }
-                    StoreColors4(crow + x, a[0], a[1], a[2], pass);
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, a[0], a[1], a[2]);
                 } else {
-                    StoreColors4(crow + x, Splat(p.flat.r), Splat(p.flat.g), Splat(p.flat.b), pass);
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, Splat(p.flat.r),
+                                                 Splat(p.flat.g), Splat(p.flat.b));
                 }
-                passed -= pass;  // pass lanes are -1
             }
-            shaded += size_t(passed[0] + passed[1] + passed[2] + passed[3]);
+            shaded += CountLanes(passed);
         }
         for (; i < n; ++i) {
             const float fi = float(i);
@@ -1158,9 +997,8 @@ struct Scanner {
         s.x4 = L.x;
         s.x5 = R.x;
         // Samples x + 0.5 in [x4, x5): the left edge's samples are in, the right edge's out.
-        const double xb = std::ceil(s.x4 - 0.5), xe = std::ceil(s.x5 - 0.5);
-        s.x_begin = int(std::clamp(xb, 0.0, double(t.width)));
-        s.x_end = int(std::clamp(xe, 0.0, double(t.width)));
+        s.x_begin = CeilClamped(s.x4 - 0.5, t.width);
+        s.x_end = CeilClamped(s.x5 - 0.5, t.width);
         if (s.x_begin >= s.x_end) return;
         const double width = s.x5 - s.x4;
         const double inv = width >= kMinSpanWidth ? 1.0 / width : 0.0;
@@ -1530,7 +1368,11 @@ void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
     const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
     Color* colour = fb.color.pixels.data();
     const int32_t* polygon = fb.polygon.data();
-    for (size_t i = b; i < e; ++i)
+    const F4 r = Splat(background.r), g = Splat(background.g), bl = Splat(background.b);
+    const I4 none = I4{0, 0, 0, 0};
+    size_t i = b;
+    for (; i + 4 <= e; i += 4) StoreColors4(colour + i, r, g, bl, LoadI(polygon + i) < none);
+    for (; i < e; ++i)
         if (polygon[i] < 0) colour[i] = background;
 }
 

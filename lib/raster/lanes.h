@@ -1,0 +1,105 @@
+// Lanes for the span loops and the Phong pixel shader (GCC/Clang vector extensions).
+//
+// F4 is four floats (SSE2, which every x86-64 has). F8 is eight floats for code compiled for
+// AVX2 (SHADELAB_AVX2 functions, chosen at run time where the processor has it, see
+// PixelShader::ShadeChunk). Every lane does exactly the scalar arithmetic it replaces (IEEE
+// additions, products, divisions and square roots, never fused multiply-adds: the project builds
+// without -march and AVX2 code is compiled without FMA), so four lanes, eight lanes and the scalar
+// loop the trace records give the same bits.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SHADELAB_HAS_AVX2_PATH 1
+#define SHADELAB_AVX2 __attribute__((target("avx2")))
+#else
+#define SHADELAB_HAS_AVX2_PATH 0
+#define SHADELAB_AVX2
+#endif
+
+#include "core/math.h"
+
+namespace shadelab::raster {
+
+// base^e by repeated squaring.
+inline float PowInt(float base, unsigned e) {
+    float result = 1.0f;
+    while (e) {
+        if (e & 1u) result *= base;
+        base *= base;
+        e >>= 1u;
+    }
+    return result;
+}
+
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+typedef float F8 __attribute__((vector_size(32)));
+typedef int32_t I8 __attribute__((vector_size(32)));
+
+// Lane shuffles: GCC and Clang spell them differently.
+#if defined(__clang__)
+#define SHADELAB_SHUFFLE2(a, b, ...) __builtin_shufflevector(a, b, __VA_ARGS__)
+#define SHADELAB_SHUFFLE1(a, ...) __builtin_shufflevector(a, a, __VA_ARGS__)
+#else
+#define SHADELAB_SHUFFLE2(a, b, ...) __builtin_shuffle(a, b, I4{__VA_ARGS__})
+#define SHADELAB_SHUFFLE1(a, ...) __builtin_shuffle(a, I4{__VA_ARGS__})
+#endif
+
+inline F4 Splat(float v) { return F4{v, v, v, v}; }
+inline F4 Load(const float* p) { F4 v; std::memcpy(&v, p, sizeof v); return v; }
+inline void Store(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
+inline I4 LoadI(const int32_t* p) { I4 v; std::memcpy(&v, p, sizeof v); return v; }
+inline void StoreI(int32_t* p, I4 v) { std::memcpy(p, &v, sizeof v); }
+inline F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
+inline I4 SelectI(I4 mask, I4 a, I4 b) { return mask ? a : b; }
+inline F4 Sqrt(F4 v) {
+#if SHADELAB_HAS_AVX2_PATH
+    return _mm_sqrt_ps(v);
+#else
+    return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+#endif
+}
+
+// Four consecutive pixels' colours, given as lanes r, g, b, into the row of Colors (r g b r | g b
+// r g | b r g b), each pixel only where its `write` lane is set (the depth test's outcome).
+inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
+    static_assert(sizeof(Color) == 3 * sizeof(float));
+    const F4 out[3] = {SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(r, g, 0, 4, 0, 1), b, 0, 1, 4, 3),
+                       SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(g, b, 1, 5, 2, 2), r, 0, 1, 6, 3),
+                       SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(b, r, 2, 7, 3, 3), g, 0, 1, 7, 2)};
+    const I4 mask[3] = {SHADELAB_SHUFFLE1(write, 0, 0, 0, 1), SHADELAB_SHUFFLE1(write, 1, 1, 2, 2),
+                        SHADELAB_SHUFFLE1(write, 2, 3, 3, 3)};
+    float* p = &dst[0].x;
+    for (int k = 0; k < 3; ++k) Store(p + 4 * k, Select(mask[k], out[k], Load(p + 4 * k)));
+}
+
+// The same operations on any lane type, for code written once for F4 and F8.
+template <class F>
+struct LaneOps;
+template <>
+struct LaneOps<F4> {
+    using I = I4;
+    static F4 Splat(float v) { return raster::Splat(v); }
+    static F4 Load(const float* p) { return raster::Load(p); }
+    static void Store(float* p, F4 v) { raster::Store(p, v); }
+    static F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
+    static F4 Sqrt(F4 v) { return raster::Sqrt(v); }
+};
+#if SHADELAB_HAS_AVX2_PATH
+// Only ever inlined into SHADELAB_AVX2 functions.
+template <>
+struct LaneOps<F8> {
+    using I = I8;
+    SHADELAB_AVX2 static F8 Splat(float v) { return F8{v, v, v, v, v, v, v, v}; }
+    SHADELAB_AVX2 static F8 Load(const float* p) { F8 v; std::memcpy(&v, p, sizeof v); return v; }
+    SHADELAB_AVX2 static void Store(float* p, F8 v) { std::memcpy(p, &v, sizeof v); }
+    SHADELAB_AVX2 static F8 Select(I8 mask, F8 a, F8 b) { return mask ? a : b; }
+    SHADELAB_AVX2 static F8 Sqrt(F8 v) { return _mm256_sqrt_ps(v); }
+};
+#endif
+
+}  // namespace shadelab::raster
