@@ -38,10 +38,10 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/error.h"
+#include "core/worker_pool.h"
 #include "raster/fast_phong.h"
 #include "raster/lanes.h"
 #include "raster/pixel_shader.h"
@@ -1376,13 +1376,6 @@ void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
         if (polygon[i] < 0) colour[i] = background;
 }
 
-void RunParallel(int threads, const std::function<void(int)>& work) {
-    if (threads <= 1) { work(0); return; }
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (std::thread& th : pool) th.join();
-}
 
 template <class Rec>
 RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& rec,
@@ -1412,7 +1405,6 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     // rows are cleared by the thread that renders the band, just before it does, so the clear
     // is parallel and the band's pixels are still in the cache when its polygons write them.
     fb = Framebuffer::Uninitialized(f.width, f.height);
-    const int setup_threads = threads;
 
     // Per-object tables; per-vertex transform and Gouraud vertex intensities.
     const size_t objects = scene.objects.size();
@@ -1434,7 +1426,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         total_faces += obj.mesh.FaceCount();
     }
 
-    std::vector<SetupChunk> chunks(static_cast<size_t>(setup_threads));
+    std::vector<SetupChunk> chunks(static_cast<size_t>(threads));
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
     std::atomic<int> next_band{0};
@@ -1444,7 +1436,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             const Object& obj = scene.objects[o];
             const Mesh& mesh = obj.mesh;
             const size_t n = mesh.VertexCount();
-            const size_t b = n * size_t(t) / size_t(setup_threads), e = n * size_t(t + 1) / size_t(setup_threads);
+            const size_t b = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads);
             for (size_t v = b; v < e; ++v) {
                 f.clip[o][v] = Transform(f.vp, mesh.positions[v]);
                 if (options.shading == Shading::Gouraud) {
@@ -1463,8 +1455,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     };
     auto faces_phase = [&](int t) {
         Setup s{f, chunks[size_t(t)], {}, {}, {}, Rec::kEnabled};
-        const size_t b = total_faces * size_t(t) / size_t(setup_threads);
-        const size_t e = total_faces * size_t(t + 1) / size_t(setup_threads);
+        const size_t b = total_faces * size_t(t) / size_t(threads);
+        const size_t e = total_faces * size_t(t + 1) / size_t(threads);
         s.out.polygons.reserve(e - b);
         s.out.vertices.reserve(4 * (e - b));
         s.out.edges.reserve(4 * (e - b));
@@ -1508,11 +1500,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         }
     };
 
-    RunParallel(setup_threads, vertices_phase);
-    RunParallel(setup_threads, faces_phase);
-
     // Concatenate the chunks in face order; bucket the polygons by band.
     Counters counters;
+    auto gather = [&] {
     {
         size_t np = 0, nv = 0, ne = 0, nf = 0;
         for (const SetupChunk& c : chunks) {
@@ -1544,15 +1534,19 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         const RasterPolygon& p = f.polygons[i];
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
     }
+    };
 
     if constexpr (Rec::kEnabled) {
+        vertices_phase(0);
+        faces_phase(0);
+        gather();
         // Trace mode: the same bands in the same order on one thread; then each polygon's events
         // are brought together (in polygon order, each polygon's scanlines top to bottom) and
         // closed by its pixel count. The image is the banded render's.
         header_done.assign(f.polygons.size(), 0);
         polygon_pixels.assign(f.polygons.size(), 0);
         event_owner.assign(rec.trace().events.size(), -1);  // set-up events (skipped polygons) first
-        RunParallel(1, band_phase);
+        band_phase(0);
         for (size_t pi = 0; pi < f.polygons.size(); ++pi) {
             if (!header_done[pi]) continue;
             Event e;
@@ -1576,7 +1570,18 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         std::stable_sort(rec.trace().polygons.begin(), rec.trace().polygons.end(),
                          [](const TracePolygon& a, const TracePolygon& b) { return a.id < b.id; });
     } else {
-        RunParallel(threads, band_phase);
+        // One parallel region: transform and vertex shading, polygon set-up, (one thread) the
+        // gathering into bands, then the bands; each phase waits for the one before.
+        std::barrier sync(threads);
+        RunOnThreads(threads, [&](int t) {
+            vertices_phase(t);
+            sync.arrive_and_wait();
+            faces_phase(t);
+            sync.arrive_and_wait();
+            if (t == 0) gather();
+            sync.arrive_and_wait();
+            band_phase(t);
+        });
     }
     for (const Counters& c : band_counters) counters.Add(c);
 
