@@ -583,10 +583,10 @@ Vec3 Normalized(Vec3 N) {
     return len2 > 0.0f ? N * (1.0f / std::sqrt(len2)) : N;  // a zero normal stays zero (no NaN)
 }
 
-// An operand list with room for the operands pushed after it (one allocation per event).
-std::vector<Operand> Ops(std::initializer_list<Operand> list) {
+// An operand list with room for the `more` operands pushed after it (one allocation per event).
+std::vector<Operand> Ops(std::initializer_list<Operand> list, size_t more = 0) {
     std::vector<Operand> v;
-    v.reserve(list.size() + 16);
+    v.reserve(list.size() + more);
     v.insert(v.end(), list);
     return v;
 }
@@ -763,7 +763,7 @@ struct Scanner {
                         e.polygon = id; e.x = x0 + i; e.y = y;
                         e.label = "I";
                         e.operands = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
-                                      {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}});
+                                      {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
                         if (ft.has_spec) e.operands.push_back({"spec_base", double(fs)});
                         e.result = c;
                         e.has_direct = true;
@@ -941,7 +941,7 @@ struct Scanner {
         e.x = x;
         e.y = s.y;
         e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
-        e.operands = Ops({{"xp", xp}, {"x4", s.x4}, {"x5", s.x5}});
+        e.operands = Ops({{"xp", xp}, {"x4", s.x4}, {"x5", s.x5}}, 17);
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         // The interpolated (before any perspective division) and Eq 14-39 as written.
         auto lerp39 = [&](int o) {
@@ -1034,7 +1034,7 @@ struct Scanner {
         e.x = s.x_begin;
         e.operands = Ops({{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
                       {"x_begin", double(s.x_begin)}, {"x_end", double(s.x_end)},
-                      {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}});
+                      {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}}, 9);
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         if constexpr (K == Kind::Gouraud) {
             e.label = "dIdx";
@@ -1236,7 +1236,7 @@ struct Scanner {
                 e.polygon = p.id;
                 e.edge = int32_t(i);
                 e.label = "Iv" + std::to_string(i);  // the face's corner i (before clipping)
-                e.operands = Ops({{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}});
+                e.operands = Ops({{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}}, 3 * terms.lights.size());
                 for (size_t l = 0; l < terms.lights.size(); ++l) {
                     const std::string s = std::to_string(l);
                     e.operands.push_back({"NdotL" + s, double(terms.lights[l].NdotL)});
@@ -1258,7 +1258,7 @@ struct Scanner {
             e.polygon = p.id;
             e.label = "T";
             e.operands = Ops({{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
-                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}});
+                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 29);
             for (int k = 0; k < 6; ++k) e.operands.push_back({"T" + std::to_string(k), in.T[k]});
             for (int c = 0; c < 3; ++c)
                 for (int k = 0; k < 6; ++k)
@@ -1297,7 +1297,7 @@ struct Scanner {
             e.edge = int32_t(i);
             e.label = "edge";
             e.operands = Ops({{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
-                          {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}});
+                          {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}}, 8);
             auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
             if (p.kind == Kind::Gouraud) {
                 e.operands.push_back({"I1", vec(v1.a, 0)});
