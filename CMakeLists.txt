@@ -39,8 +39,10 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)   # libstb.so holds the impl
 add_library(shadelab_warnings INTERFACE)
 # -Wno-restrict: GCC 12's known false positive inside libstdc++'s std::string concatenation at
 # -O2 (GCC bug 105329, "accessing 9223372036854775810 or more bytes"); our code has no memcpy.
+# -Wno-psabi: GCC notes that passing 32-byte vectors changed ABI in GCC 4.6; the eight-lane code
+# (raster/lanes.h) is only ever inlined into AVX2 functions and never crosses a library boundary.
 target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Wno-psabi>)
 
 add_subdirectory(lib)
 add_subdirectory(lessons)

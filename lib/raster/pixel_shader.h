@@ -70,9 +70,9 @@ struct PixelShader {
 
     // The same model for up to kChunk pixels at once, in passes over the chunk, eight lanes at a
     // time with AVX2 where the processor has it, else four (raster/lanes.h; GCC vector
-    // extensions: the compiler would not vectorize float compares under -ftrapping-math). One pixel's model is a long chain of dependent divisions, square roots
-    // and the n-fold product of the specular power; in passes, the four groups of a chunk are
-    // independent work the processor overlaps. Every division and square root is unconditional
+    // extensions: the compiler would not vectorize float compares under -ftrapping-math). One
+    // pixel's model is a long chain of dependent divisions and square roots; in passes, the
+    // groups of a chunk are independent work the processor overlaps. Every division and square root is unconditional
     // on a safe operand, selects come after; the arithmetic is Illuminate()'s, lane by lane,
     // except that unit vectors are formed with one reciprocal and three products (within an ulp
     // of Illuminate's three divisions). N is renormalized here (a zero normal stays zero) and the
@@ -80,30 +80,39 @@ struct PixelShader {
     static constexpr int kChunk = 16;
     static constexpr int kLanes = 8;
     bool vectorizable() const { return !checker && (n == 0.0f || int_n > 0); }
-    void ShadeChunk(int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx,
-                    const float* Ny, const float* Nz, float* Nux, float* Nuy, float* Nuz,
-                    float* r, float* g, float* b) const {
+    //
+    // The chunk's N and P (interpolated, not yet renormalized) come either as arrays (N x, y, z,
+    // P x, y, z in `attr`) or straight from the span: attr_k(i) = a0[k] + (i0 + i) dadx[k],
+    // [Eq 14-39] as the rasterizer's span loop computes it (the same bits), without storing them.
+    struct Input {
+        const float* attr[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+        const float* a0 = nullptr;    // from the span when set
+        const float* dadx = nullptr;
+        int i0 = 0;
+    };
+    void ShadeChunk(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
+                    float* b) const {
 #if SHADELAB_HAS_AVX2_PATH
         if (avx2) {
-            ShadeChunkAvx2(lanes, Px, Py, Pz, Nx, Ny, Nz, Nux, Nuy, Nuz, r, g, b);
+            ShadeChunkAvx2(lanes, in, Nux, Nuy, Nuz, r, g, b);
             return;
         }
 #endif
-        ShadeChunkLanes<F4>(lanes, Px, Py, Pz, Nx, Ny, Nz, Nux, Nuy, Nuz, r, g, b);
+        if (in.a0) ShadeChunkLanes<F4, true>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+        else ShadeChunkLanes<F4, false>(lanes, in, Nux, Nuy, Nuz, r, g, b);
     }
 #if SHADELAB_HAS_AVX2_PATH
-    // The eight-lane instantiation, compiled for AVX2 (flatten: every call inside is inlined,
+    // The eight-lane instantiations, compiled for AVX2 (flatten: every call inside is inlined,
     // so all of it is AVX2 code).
-    SHADELAB_AVX2 __attribute__((flatten)) void ShadeChunkAvx2(
-        int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx, const float* Ny,
-        const float* Nz, float* Nux, float* Nuy, float* Nuz, float* r, float* g, float* b) const {
-        ShadeChunkLanes<F8>(lanes, Px, Py, Pz, Nx, Ny, Nz, Nux, Nuy, Nuz, r, g, b);
+    SHADELAB_AVX2 __attribute__((flatten)) void ShadeChunkAvx2(int lanes, const Input& in, float* Nux, float* Nuy,
+                                                               float* Nuz, float* r, float* g, float* b) const {
+        if (in.a0) ShadeChunkLanes<F8, true>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+        else ShadeChunkLanes<F8, false>(lanes, in, Nux, Nuy, Nuz, r, g, b);
     }
 #endif
-    template <class F4>  // F4 or F8: four or eight lanes
-    void ShadeChunkLanes(int lanes, const float* Px, const float* Py, const float* Pz, const float* Nx,
-                         const float* Ny, const float* Nz, float* Nux, float* Nuy, float* Nuz,
-                         float* r, float* g, float* b) const {
+    template <class F4, bool FromSpan>  // F4 or F8: four or eight lanes
+    void ShadeChunkLanes(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
+                         float* b) const {
         using L = LaneOps<F4>;
         using I4 = typename L::I;
         constexpr int W = int(sizeof(F4) / sizeof(float));
@@ -113,17 +122,24 @@ struct PixelShader {
         auto Select = L::Select;
         auto Sqrt = L::Sqrt;
         const F4 one = Splat(1.0f), zero = Splat(0.0f);
+        // The interpolated attribute k (0-2: N, 3-5: P) of the lanes from pixel j of the chunk.
+        auto Attr = [&](int k, int j) -> F4 {
+            if constexpr (FromSpan)
+                return Splat(in.a0[k]) + (Splat(float(in.i0 + j)) + L::Iota()) * Splat(in.dadx[k]);
+            else
+                return Load(in.attr[k] + j);
+        };
         float Vx[kChunk], Vy[kChunk], Vz[kChunk];
         // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
         for (int j = 0; j < lanes; j += W) {
-            F4 nx = Load(Nx + j), ny = Load(Ny + j), nz = Load(Nz + j);
+            const F4 nx = Attr(0, j), ny = Attr(1, j), nz = Attr(2, j);
             const F4 len2 = nx * nx + ny * ny + nz * nz;
             const F4 inv = one / Sqrt(Select(len2 > zero, len2, one));
             Store(Nux + j, nx * inv); Store(Nuy + j, ny * inv); Store(Nuz + j, nz * inv);
             F4 vx = Splat(ortho_V.x), vy = Splat(ortho_V.y), vz = Splat(ortho_V.z);
             if (!ortho) {
-                const F4 dx = Splat(eye.x) - Load(Px + j), dy = Splat(eye.y) - Load(Py + j),
-                         dz = Splat(eye.z) - Load(Pz + j);
+                const F4 dx = Splat(eye.x) - Attr(3, j), dy = Splat(eye.y) - Attr(4, j),
+                         dz = Splat(eye.z) - Attr(5, j);
                 const F4 d2 = dx * dx + dy * dy + dz * dz;
                 const I4 ok = d2 > zero;
                 const F4 vinv = one / Sqrt(Select(ok, d2, one));  // one division, three products
@@ -134,13 +150,14 @@ struct PixelShader {
         }
         for (const PointLight& l : lights) {
             float Fa[kChunk], Base[kChunk], Lit[kChunk];
+            I4 highlight = I4{} != I4{};  // some lit lane has a positive specular base
             // 2. L and the attenuation f; N.L and the diffuse term; the specular base.
             for (int j = 0; j < lanes; j += W) {
                 const F4 nx = Load(Nux + j), ny = Load(Nuy + j), nz = Load(Nuz + j);
                 F4 lx = Splat(l.L_dir.x), ly = Splat(l.L_dir.y), lz = Splat(l.L_dir.z), f = one;
                 if (!l.directional) {
-                    const F4 dx = Splat(l.position.x) - Load(Px + j), dy = Splat(l.position.y) - Load(Py + j),
-                             dz = Splat(l.position.z) - Load(Pz + j);
+                    const F4 dx = Splat(l.position.x) - Attr(3, j), dy = Splat(l.position.y) - Attr(4, j),
+                             dz = Splat(l.position.z) - Attr(5, j);
                     const F4 d2 = dx * dx + dy * dy + dz * dz;
                     const I4 ok = d2 > zero;
                     const F4 d = Sqrt(Select(ok, d2, one));
@@ -177,19 +194,28 @@ struct PixelShader {
                 Store(Base + j, Select(base > zero, base, zero));
                 Store(Fa + j, f);
                 Store(Lit + j, Select(lit, one, zero));
+                highlight |= (base > zero) & lit;
             }
             if (k_s == 0.0f) continue;
-            // 3. base^n by repeated squaring, every group at each step.
-            float Spec[kChunk];
-            for (int j = 0; j < lanes; j += W) Store(Spec + j, one);
-            for (unsigned e = unsigned(int_n); e; e >>= 1u) {
-                const bool odd = e & 1u;
-                for (int j = 0; j < lanes; j += W) {
-                    const F4 base = Load(Base + j);
-                    if (odd) Store(Spec + j, Load(Spec + j) * base);
-                    Store(Base + j, base * base);
-                }
+            // No highlight in the chunk: every specular term is 0 (for n >= 1; 0^0 = 1), so
+            // adding them would change nothing.
+            if (int_n > 0 && !L::Any(highlight)) continue;
+            // 3. base^n by repeated squaring, every group of the chunk at each step (in
+            // registers: G independent chains).
+            constexpr int G = kChunk / W;
+            F4 power[G], square[G];
+            for (int k = 0; k < G; ++k) {
+                square[k] = k * W < lanes ? Load(Base + k * W) : zero;
+                power[k] = one;
             }
+            for (unsigned e = unsigned(int_n); e; e >>= 1u) {
+                if (e & 1u)
+                    for (int k = 0; k < G; ++k) power[k] *= square[k];
+                for (int k = 0; k < G; ++k) square[k] *= square[k];
+            }
+            float Spec[kChunk];
+            for (int k = 0; k < G; ++k)
+                if (k * W < lanes) Store(Spec + k * W, power[k]);
             // 4. The specular term.
             for (int j = 0; j < lanes; j += W) {
                 const F4 f = Load(Fa + j);

@@ -798,10 +798,14 @@ struct Scanner {
                 // component), renormalize N, the illumination model per pixel; then the depth
                 // test and the writes.
                 constexpr int C = PixelShader::kChunk;
+                // The plain screen-space direct span: the shader interpolates N and P itself.
+                constexpr bool kFromSpan = !Record && !Incr && !Persp;
                 for (int i0 = 0; i0 < n; i0 += C) {
                     const int m = std::min(C, n - i0);
                     const int lanes = (m + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);  // whole groups
-                    float raw[kMaxAttr][C], a[6][C], z[C];
+                    float raw[kMaxAttr][C], z[C];
+                    [[maybe_unused]] float divided[Persp ? 6 : 1][C];  // perspective: raw / q
+                    float (*a)[C] = Persp ? divided : raw;  // the N and P the shader gets
                     if constexpr (Incr) {
                         for (int k = 0; k < NA; ++k) {
                             float v = inc[k];
@@ -812,15 +816,24 @@ struct Scanner {
                     for (int j = 0; j < lanes; j += 4) {
                         const F4 idx = F4{float(i0 + j), float(i0 + j + 1), float(i0 + j + 2), float(i0 + j + 3)};
                         Store(z + j, Splat(s.z0) + idx * Splat(s.dzdx));  // depth: linear in screen space
-                        if constexpr (!Incr)
+                        if constexpr (!Incr && !kFromSpan)
                             for (int k = 0; k < NA; ++k)  // [Eq 14-39] I0 + i dI/dx, I0 at the first centre
                                 Store(raw[k] + j, Splat(s.a0[k]) + idx * Splat(s.dadx[k]));
-                        F4 w = Splat(1.0f);
-                        if constexpr (Persp) w = Splat(1.0f) / Load(raw[NA - 1] + j);  // (a/w) / (1/w)
-                        for (int k = 0; k < 6; ++k) Store(a[k] + j, Persp ? Load(raw[k] + j) * w : Load(raw[k] + j));
+                        if constexpr (Persp) {
+                            const F4 w = Splat(1.0f) / Load(raw[NA - 1] + j);  // (a/w) / (1/w)
+                            for (int k = 0; k < 6; ++k) Store(a[k] + j, Load(raw[k] + j) * w);
+                        }
                     }
                     float Nu[3][C], col[3][C];
-                    shader->ShadeChunk(lanes, a[3], a[4], a[5], a[0], a[1], a[2], Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
+                    PixelShader::Input in;
+                    if constexpr (kFromSpan) {
+                        in.a0 = s.a0;
+                        in.dadx = s.dadx;
+                        in.i0 = i0;
+                    } else {
+                        for (int k = 0; k < 6; ++k) in.attr[k] = a[k];
+                    }
+                    shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
                     int j = 0;
                     if constexpr (!Record) {  // the depth test and the writes, four pixels at a time
                         const I4 ids = I4{id, id, id, id};
@@ -1369,9 +1382,12 @@ void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
     Color* colour = fb.color.pixels.data();
     const int32_t* polygon = fb.polygon.data();
     const F4 r = Splat(background.r), g = Splat(background.g), bl = Splat(background.b);
-    const I4 none = I4{0, 0, 0, 0};
+    const I4 zero = I4{0, 0, 0, 0};
     size_t i = b;
-    for (; i + 4 <= e; i += 4) StoreColors4(colour + i, r, g, bl, LoadI(polygon + i) < none);
+    for (; i + 4 <= e; i += 4) {
+        const I4 uncovered = LoadI(polygon + i) < zero;
+        if (AnyLane(uncovered)) StoreColors4(colour + i, r, g, bl, uncovered);
+    }
     for (; i < e; ++i)
         if (polygon[i] < 0) colour[i] = background;
 }
