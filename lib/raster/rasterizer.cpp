@@ -602,7 +602,7 @@ inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 
     const I4 pass = (z < zbuf) & inside;  // z-buffer: nearer than what is there
     Store(drow + x, Select(pass, z, zbuf));
     StoreI(prow + x, SelectI(pass, ids, LoadI(prow + x)));
-    StoreColors4(crow + x, r, g, b, pass);
+    if (crow) StoreColors4(crow + x, r, g, b, pass);  // null: flat (ResolveBand)
     return pass;
 }
 
@@ -892,9 +892,8 @@ struct Scanner {
                         for (int k = 0; k < NA - 1; ++k) a[k] *= w;
                     }
                     passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, a[0], a[1], a[2]);
-                } else {
-                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, Splat(p.flat.r),
-                                                 Splat(p.flat.g), Splat(p.flat.b));
+                } else {  // flat: depth and polygon id only, the colour comes from ResolveBand
+                    passed += DepthTestAndWrite4(drow, prow, nullptr, x0 + i, inside, z, ids, F4{}, F4{}, F4{});
                 }
             }
             shaded += CountLanes(passed);
@@ -927,7 +926,7 @@ struct Scanner {
             }
             if (pass) {
                 drow[x0 + i] = z;
-                crow[x0 + i] = c;
+                if constexpr (K != Kind::Flat) crow[x0 + i] = c;  // flat: ResolveBand writes it
                 prow[x0 + i] = id;
                 ++shaded;
             }
@@ -1376,20 +1375,33 @@ void ClearBand(Framebuffer& fb, int y0, int y1, bool colour, Color background) {
 
 // A band's rows after its polygons: the background where no polygon is visible (spans write
 // the colour of every pixel they cover, so each pixel's colour is written once, not cleared
-// first and then overwritten).
-void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
+// first and then overwritten). Under flat shading (`flat`: each polygon's one intensity, by
+// polygon id) the spans write only depth and id, and every pixel's colour is written here: the
+// colour is a function of the visible polygon, looked up once per pixel.
+void ResolveBand(Framebuffer& fb, int y0, int y1, Color background, const Color* flat) {
     const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
     Color* colour = fb.color.pixels.data();
     const int32_t* polygon = fb.polygon.data();
+    auto one = [&](size_t i) {
+        if (polygon[i] < 0) colour[i] = background;
+        else if (flat) colour[i] = flat[polygon[i]];
+    };
     const F4 r = Splat(background.r), g = Splat(background.g), bl = Splat(background.b);
     const I4 zero = I4{0, 0, 0, 0};
     size_t i = b;
     for (; i + 4 <= e; i += 4) {
-        const I4 uncovered = LoadI(polygon + i) < zero;
-        if (AnyLane(uncovered)) StoreColors4(colour + i, r, g, bl, uncovered);
+        const I4 id = LoadI(polygon + i);
+        const I4 uncovered = id < zero;
+        if (!flat) {
+            if (AnyLane(uncovered)) StoreColors4(colour + i, r, g, bl, uncovered);
+        } else if (!AnyLane(id != SplatI(id[0]))) {  // one polygon (or none) in all four
+            const Color c = id[0] < 0 ? background : flat[id[0]];
+            StoreColors4(colour + i, Splat(c.r), Splat(c.g), Splat(c.b), id == id);
+        } else {
+            for (size_t k = i; k < i + 4; ++k) one(k);
+        }
     }
-    for (; i < e; ++i)
-        if (polygon[i] < 0) colour[i] = background;
+    for (; i < e; ++i) one(i);
 }
 
 
@@ -1491,6 +1503,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::vector<uint8_t> header_done;
     std::vector<size_t> polygon_pixels;
     std::vector<int64_t> event_owner;  // trace mode: per event, the polygon index (-1: none)
+    std::vector<Color> flat_by_id;     // flat shading: each polygon's intensity, by polygon id
+    const Color* flat_colour = nullptr;
     auto band_phase = [&](int t) {
         Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
         Counters& counters_t = band_counters[size_t(t)];
@@ -1511,8 +1525,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     scanner.Polygon(f.polygons[pi], y0, y1, header);
                 }
             }
-            if (!options.coverage_count)
-                ResolveBand(fb, y0, y1, scene.background);
+            if (!options.coverage_count) ResolveBand(fb, y0, y1, scene.background, flat_colour);
         }
     };
 
@@ -1549,6 +1562,11 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     for (uint32_t i = 0; i < f.polygons.size(); ++i) {
         const RasterPolygon& p = f.polygons[i];
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
+    }
+    if (options.shading == Shading::Flat) {
+        flat_by_id.resize(size_t(next_id));
+        for (const RasterPolygon& p : f.polygons) flat_by_id[size_t(p.id)] = p.flat;
+        flat_colour = flat_by_id.data();
     }
     };
 
