@@ -42,7 +42,7 @@ add_library(shadelab_warnings INTERFACE)
 # -Wno-psabi: GCC notes that passing 32-byte vectors changed ABI in GCC 4.6; the eight-lane code
 # (raster/lanes.h) is only ever inlined into AVX2 functions and never crosses a library boundary.
 target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Wno-psabi>)
+                       -Wno-psabi $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_subdirectory(lib)
 add_subdirectory(lessons)

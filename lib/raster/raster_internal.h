@@ -1,0 +1,134 @@
+// The rasterizer's internal data (raster/rasterizer.cpp is the overview): what set-up makes of a
+// polygon (screen vertices, its edge table) and what a frame shares with its band workers.
+// Not part of the library's interface.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "raster/fast_phong.h"
+#include "raster/pixel_shader.h"
+#include "render/render.h"
+#include "scene/scene.h"
+#include "trace/trace.h"
+
+namespace shadelab::raster {
+
+constexpr int kBandRows = 32;   // rows per band: the unit of work of one thread
+constexpr int kMaxAttr = 7;     // Phong: N (3) + P (3), + q = 1/w when perspective-correct
+constexpr int kMaxPolygonVertices = 4096;
+// Below this width (pixels) a span's increment is taken as 0: its single sample gets I4.
+constexpr double kMinSpanWidth = 1e-9;
+// Below this height (pixels) an edge's increments are 0 (it can contain at most one scanline
+// centre, at its top, where the value is its top value).
+constexpr double kMinEdgeHeight = 1e-9;
+
+using DVec4 = glm::dvec4;
+
+// What a (sub)polygon is shaded with.
+enum class Kind : uint8_t { Flat, Gouraud, Phong, Quadratic };
+
+// Number of interpolated attributes per kind (before the perspective q).
+constexpr int AttrCount(Kind k) {
+    return k == Kind::Gouraud ? 3 : k == Kind::Phong ? 6 : 0;
+}
+
+struct ClipVertex {
+    DVec4 c;                 // clip coordinates
+    float a[kMaxAttr];       // attributes (not divided by w)
+};
+
+// A vertex after viewport mapping.
+struct ScreenVertex {
+    double x, y;             // pixels, y down
+    float z;                 // window depth in [0, 1]
+    float a[kMaxAttr];       // attributes; perspective-correct mode: a/w, and a[K] = q = 1/w
+};
+
+// One entry of a polygon's edge table (a non-horizontal edge), top end first.
+struct Edge {
+    double y_top, y_bot;     // y_top < y_bot (y down)
+    double x_top, dxdy;      // x at y_top and its change per unit y
+    float z_top, dzdy;
+    float a_top[kMaxAttr];   // values at the upper end point
+    float dady[kMaxAttr];    // [Eq 14-41] increments per scanline (y down: (I2 - I1)/(y2 - y1))
+    int v_top, v_bot;        // end points, indices into the polygon's screen vertices
+};
+
+struct RasterPolygon {
+    int32_t id = -1, object = -1, face = -1;
+    Kind kind = Kind::Flat;
+    int attrs = 0;           // interpolated attributes incl. q
+    uint32_t first_vertex = 0, vertex_count = 0;
+    uint32_t first_edge = 0, edge_count = 0;
+    int y_begin = 0, y_end = 0;  // scanlines [y_begin, y_end)
+    double x_min = 0, x_max = 0;
+    Color flat{0.0f};
+    const Material* material = nullptr;
+    int fast = -1;           // Quadratic: index into FrameData::fast
+    int fast_depth = 0;
+    bool wanted = false;     // the recorder wants this polygon (trace mode)
+};
+
+// What a fast-Phong span needs of its triangle's set-up (FastPhongTriangle without the trace's
+// FastPhongSetupInfo, which is kept only in trace mode: 300 bytes a triangle instead of 2 KB).
+struct FastQuads {
+    Quadratic I[3];          // [Eq 14-48] per channel r, g, b
+    bool has_spec = false;   // + spec_scale * (spec_base)^n per pixel
+    Quadratic spec_base;
+    Color spec_scale{0.0f};
+    explicit FastQuads(const FastPhongTriangle& t)
+        : I{t.I[0], t.I[1], t.I[2]}, has_spec(t.has_spec), spec_base(t.spec_base), spec_scale(t.spec_scale) {}
+};
+
+// Per-thread counters, summed at the end.
+struct Counters {
+    size_t pixels_shaded = 0, pixels_tested = 0;
+    size_t culled = 0, outside = 0, clipped = 0, degenerate = 0;
+    size_t fp_accept = 0, fp_subdivide = 0, fp_fallback = 0;
+    void Add(const Counters& o) {
+        pixels_shaded += o.pixels_shaded; pixels_tested += o.pixels_tested;
+        culled += o.culled; outside += o.outside; clipped += o.clipped; degenerate += o.degenerate;
+        fp_accept += o.fp_accept; fp_subdivide += o.fp_subdivide; fp_fallback += o.fp_fallback;
+    }
+};
+
+// Polygons set up by one worker over a contiguous range of faces (kept in face order).
+struct SetupChunk {
+    std::vector<RasterPolygon> polygons;
+    std::vector<ScreenVertex> vertices;
+    std::vector<Edge> edges;
+    std::vector<FastQuads> fast;
+    std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
+    std::vector<Event> events;     // trace mode: polygon-level events (culled, degenerate)
+    Counters counters;
+};
+
+
+// Everything a frame needs, shared read-only by the workers during scan conversion.
+struct FrameData {
+    const Scene* scene = nullptr;
+    RenderOptions options;
+    int width = 0, height = 0;
+    bool perspective = false;      // perspective-correct interpolation
+    bool incremental = false;      // SpanEval::Incremental
+    DVec4 vp[4];                   // view-projection matrix columns (double)
+    // Set up polygons, in global polygon order.
+    std::vector<RasterPolygon> polygons;
+    std::vector<ScreenVertex> vertices;
+    std::vector<Edge> edges;
+    std::vector<FastQuads> fast;
+    std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
+    std::vector<std::vector<uint32_t>> bands;  // per band: indices of polygons touching it
+    std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
+    std::vector<std::unique_ptr<PowTable>> pow_tables;   // per object (fast Phong specular)
+    // Per object: first global polygon id, per-vertex clip coordinates and Gouraud intensities.
+    std::vector<int32_t> first_id;
+    std::vector<std::vector<DVec4>> clip;
+    std::vector<std::vector<Color>> vertex_I;
+    const Selection* selection = nullptr;  // trace mode
+};
+
+
+}  // namespace shadelab::raster

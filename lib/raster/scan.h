@@ -1,0 +1,847 @@
+// Step 5 of the rasterizer (raster/rasterizer.cpp has the overview): scan conversion of one set-up
+// polygon over the scanlines of a band, its spans and their pixel loops, and (in the recording
+// instantiation) the trace events of the selected scanlines and pixels.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "raster/lanes.h"
+#include "raster/raster_internal.h"
+#include "shade/illumination.h"
+#include "trace/recorder.h"
+
+namespace shadelab::raster {
+
+// ---------------------------------------------------------------------------------------------
+// 5. Scan conversion
+// ---------------------------------------------------------------------------------------------
+
+// One span, ready for the pixel loop: values at the first pixel centre and per-pixel steps.
+struct Span {
+    int y = 0, x_begin = 0, x_end = 0;  // pixels [x_begin, x_end)
+    double x4 = 0, x5 = 0;              // edge intersections
+    float z4 = 0, z5 = 0, dzdx = 0, z0 = 0;
+    float a4[kMaxAttr], a5[kMaxAttr];   // values at x4 and x5
+    float dadx[kMaxAttr];               // increments along x
+    float a0[kMaxAttr];                 // values at the first pixel centre
+};
+
+struct ActiveEdge {
+    const Edge* e;
+    int index;       // within the polygon's edge table
+    double x;        // intersection with the current scanline
+    float a[kMaxAttr];  // values at the intersection (direct, or stepped by Eq 14-41)
+    float z;
+};
+
+constexpr int kMaxSorted = 64;  // active edges sorted through an index array
+// Left-to-right order of intersections; on a tie the edge leaning left below comes first.
+inline bool Less(const ActiveEdge& a, const ActiveEdge& b) {
+    return a.x < b.x || (a.x == b.x && a.e->dxdy < b.e->dxdy);
+}
+
+// ceil(v) clamped to [0, hi] (std::ceil is a library call on baseline x86-64, which has no
+// rounding instruction; this is the same value).
+inline int CeilClamped(double v, int hi) {
+    if (!(v > 0.0)) return 0;
+    if (v >= double(hi)) return hi;
+    const int c = int(v);  // 0 < v < hi: truncation is floor
+    return c + (double(c) < v ? 1 : 0);
+}
+
+// A band worker's view of the framebuffer.
+struct Target {
+    Color* color;
+    float* depth;
+    int32_t* polygon;
+    int width;
+};
+
+inline Vec3 Normalized(Vec3 N) {
+    const float len2 = glm::dot(N, N);
+    return len2 > 0.0f ? N * (1.0f / std::sqrt(len2)) : N;  // a zero normal stays zero (no NaN)
+}
+
+// An operand list with room for the `more` operands pushed after it (one allocation per event).
+inline std::vector<Operand> Ops(std::initializer_list<Operand> list, size_t more = 0) {
+    std::vector<Operand> v;
+    v.reserve(list.size() + more);
+    v.insert(v.end(), list);
+    return v;
+}
+
+// The z-buffer test and the writes for the four pixels x .. x + 3 of a row: where the lane is
+// `inside` the span and z is nearer than what is there, the depth, the polygon id and the colour
+// (lanes r, g, b). Lanes outside the span are read and written back unchanged, so the four
+// pixels must lie in the row (x + 4 <= width: the row belongs to this thread's band). Returns
+// the mask of pixels written (lanes -1).
+inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 inside, F4 z, I4 ids,
+                             F4 r, F4 g, F4 b) {
+    const F4 zbuf = Load(drow + x);
+    const I4 pass = (z < zbuf) & inside;  // z-buffer: nearer than what is there
+    Store(drow + x, Select(pass, z, zbuf));
+    StoreI(prow + x, SelectI(pass, ids, LoadI(prow + x)));
+    if (crow) StoreColors4(crow + x, r, g, b, pass);  // null: flat (ResolveBand)
+    return pass;
+}
+
+inline I4 LaneIndex(int i) { return I4{i, i + 1, i + 2, i + 3}; }
+inline I4 SplatI(int v) { return I4{v, v, v, v}; }
+// How many of a span's n pixels from x the four-lane loop takes: all of them when the last
+// group of four stays in the row, else the whole groups (the scalar loop does the rest).
+inline int VectorPixels(int x, int n, int width) { return x + ((n + 3) & ~3) <= width ? n : n & ~3; }
+
+inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of writes per lane
+    return size_t(-(passed[0] + passed[1] + passed[2] + passed[3]));
+}
+
+template <class Rec>
+struct Scanner {
+    const FrameData& f;
+    Target t;
+    Counters& counters;
+    Rec& rec;
+
+    // ----- the pixel loop of one span --------------------------------------------------------
+    // Record = false is the fast path; Record = true is the same code emitting Pixel events.
+    template <Kind K, bool Persp, bool Incr, bool Record>
+    void ShadeSpan(const RasterPolygon& p, const Span& s) {
+        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        const int y = s.y;
+        Color* crow = t.color + size_t(y) * t.width;
+        float* drow = t.depth + size_t(y) * t.width;
+        int32_t* prow = t.polygon + size_t(y) * t.width;
+        const int n = s.x_end - s.x_begin;
+        const int x0 = s.x_begin;
+        const int32_t id = p.id;
+        size_t shaded = 0;
+
+        if (f.options.coverage_count) {  // watertightness test: count every covered sample
+            for (int i = 0; i < n; ++i) crow[x0 + i].r += 1.0f;
+            counters.pixels_tested += size_t(n);
+            counters.pixels_shaded += size_t(n);
+            return;
+        }
+
+        [[maybe_unused]] float inc[kMaxAttr];  // Incremental: running values
+        if constexpr (Incr) for (int k = 0; k < NA; ++k) inc[k] = s.a0[k];
+
+        [[maybe_unused]] const PixelShader* shader = nullptr;
+        if constexpr (K == Kind::Phong) shader = f.shaders[size_t(p.object)].get();
+
+        if constexpr (K == Kind::Quadratic) {
+            // Fast Phong: each channel's quadratic (Eq 14-48) by forward differences along the
+            // span, restarted exactly from the quadratic at the span's first pixel centre.
+            const FastQuads& ft = f.fast[size_t(p.fast)];
+            const double yc = y + 0.5, xc = x0 + 0.5;
+            float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
+            const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
+                        ddb = float(2.0 * ft.I[2].T[5]), dds = float(2.0 * ft.spec_base.T[5]);
+            if (Incr || ft.has_spec) {
+                ForwardDiff r = SpanStart(ft.I[0], xc, yc), g = SpanStart(ft.I[1], xc, yc),
+                            b = SpanStart(ft.I[2], xc, yc);
+                fr = float(r.f); dr = float(r.d); fg = float(g.f); dg = float(g.d);
+                fb = float(b.f); db = float(b.d);
+                if (ft.has_spec) {
+                    ForwardDiff sp = SpanStart(ft.spec_base, xc, yc);
+                    fs = float(sp.f); ds = float(sp.d);
+                }
+            }
+            if constexpr (!Incr) {
+                if (!ft.has_spec) {
+                    // Direct mode: the same quadratic as a polynomial in the pixel index i,
+                    // q(x0 + i, y) = a + i (b + i c) with a = q(x0, y), b = T2 + T4 dy + 2 T5 dx0,
+                    // c = T5: no loop-carried additions (Incremental mode below keeps the
+                    // lecture's two additions per pixel).
+                    float A[3], Bc[3], Cc[3];
+                    for (int c = 0; c < 3; ++c) {
+                        const Quadratic& q = ft.I[c];
+                        const double dx0 = xc - q.ox, dy = yc - q.oy;
+                        A[c] = float(q(xc, yc));
+                        Bc[c] = float(q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx0);
+                        Cc[c] = float(q.T[5]);
+                    }
+                    int i = 0;
+                    if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
+                        const I4 ids = I4{id, id, id, id};
+                        I4 passed = I4{0, 0, 0, 0};
+                        F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+                        for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
+                            const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
+                            F4 c[3];
+                            for (int k = 0; k < 3; ++k)  // [Eq 14-48] along the span
+                                c[k] = Splat(A[k]) + fi * (Splat(Bc[k]) + fi * Splat(Cc[k]));
+                            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z,
+                                                         ids, c[0], c[1], c[2]);
+                        }
+                        shaded += CountLanes(passed);
+                    }
+                    for (; i < n; ++i) {
+                        const float fi = float(i);
+                        const float z = s.z0 + fi * s.dzdx;
+                        const float zbuf = drow[x0 + i];
+                        const bool pass = z < zbuf;
+                        // [Eq 14-48] along the span
+                        const Color c(A[0] + fi * (Bc[0] + fi * Cc[0]), A[1] + fi * (Bc[1] + fi * Cc[1]),
+                                      A[2] + fi * (Bc[2] + fi * Cc[2]));
+                        if (pass) {
+                            drow[x0 + i] = z;
+                            crow[x0 + i] = c;
+                            prow[x0 + i] = id;
+                            ++shaded;
+                        }
+                        if constexpr (Record) {
+                            const int x = x0 + i;
+                            if (rec.WantsPixel(x, y)) {
+                                Event e;
+                                e.kind = EventKind::FastPhongStep;
+                                e.eq = Eq::Eq14_48;
+                                e.polygon = id; e.x = x; e.y = y;
+                                e.label = "I";
+                                // The forward-difference state this pixel would have (f, delta, 2T5),
+                                // then the polynomial's coefficients actually used.
+                                const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
+                                                 Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
+                                e.operands = Ops({{"i", double(i)}, {"f", c}, {"delta", delta},
+                                                  {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
+                                                  {"a", Vec3(A[0], A[1], A[2])},
+                                                  {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
+                                                  {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
+                                                  {"zbuffer", double(zbuf)}, {"colour", c}});
+                                e.result = c;
+                                e.has_direct = true;
+                                e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, yc);
+                                e.note = pass ? "depth test passed" : "depth test failed";
+                                rec.Add(std::move(e));
+                            }
+                        }
+                    }
+                    counters.pixels_tested += size_t(n);
+                    counters.pixels_shaded += shaded;
+                    return;
+                }
+            }
+            const PowTable* pow_table = f.pow_tables[size_t(p.object)].get();
+            const Color sc = ft.spec_scale;
+            for (int i = 0; i < n; ++i) {
+                const float z = s.z0 + float(i) * s.dzdx;
+                const bool pass = z < drow[x0 + i];
+                Color c(fr, fg, fb);
+                if (ft.has_spec) c += sc * (*pow_table)(fs);
+                if (pass) {
+                    drow[x0 + i] = z;
+                    crow[x0 + i] = c;
+                    prow[x0 + i] = id;
+                    ++shaded;
+                }
+                if constexpr (Record) {
+                    if (rec.WantsPixel(x0 + i, y)) {
+                        Event e;
+                        e.kind = EventKind::FastPhongStep;
+                        e.eq = Eq::Eq14_48;
+                        e.polygon = id; e.x = x0 + i; e.y = y;
+                        e.label = "I";
+                        e.operands = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
+                                      {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
+                        if (ft.has_spec) e.operands.push_back({"spec_base", double(fs)});
+                        e.result = c;
+                        e.has_direct = true;
+                        e.direct = f.fast_info[size_t(p.fast)].Evaluate(x0 + i + 0.5, yc);
+                        e.note = pass ? "depth test passed" : "depth test failed";
+                        rec.Add(std::move(e));
+                        Event px;
+                        px.kind = EventKind::Pixel;
+                        px.eq = Eq::DepthTest;
+                        px.polygon = id; px.x = x0 + i; px.y = y;
+                        px.label = "pixel";
+                        px.operands = Ops({{"z", double(z)}, {"zbuffer", double(pass ? 1.0f : drow[x0 + i])},
+                                       {"colour", c}});
+                        px.result = c;
+                        px.note = pass ? "depth test passed" : "depth test failed";
+                        rec.Add(std::move(px));
+                    }
+                }
+                fr += dr; dr += ddr;  // [Eq 14-48] forward differences: two additions
+                fg += dg; dg += ddg;
+                fb += db; db += ddb;
+                fs += ds; ds += dds;
+            }
+            counters.pixels_tested += size_t(n);
+            counters.pixels_shaded += shaded;
+            return;
+        }
+
+        if constexpr (K == Kind::Phong) {
+            if (shader->vectorizable()) {
+                // Phong, kChunk pixels at a time: interpolate N and P ([Eq 14-39] for each
+                // component), renormalize N, the illumination model per pixel; then the depth
+                // test and the writes.
+                constexpr int C = PixelShader::kChunk;
+                // The plain screen-space direct span: the shader interpolates N and P itself.
+                constexpr bool kFromSpan = !Record && !Incr && !Persp;
+                for (int i0 = 0; i0 < n; i0 += C) {
+                    const int m = std::min(C, n - i0);
+                    const int lanes = (m + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);  // whole groups
+                    float raw[kMaxAttr][C], z[C];
+                    [[maybe_unused]] float divided[Persp ? 6 : 1][C];  // perspective: raw / q
+                    float (*a)[C] = Persp ? divided : raw;  // the N and P the shader gets
+                    if constexpr (Incr) {
+                        for (int k = 0; k < NA; ++k) {
+                            float v = inc[k];
+                            for (int j = 0; j < lanes; ++j) { raw[k][j] = v; v += s.dadx[k]; }  // I += dI/dx
+                            inc[k] = m < lanes ? raw[k][m] : v;
+                        }
+                    }
+                    for (int j = 0; j < lanes; j += 4) {
+                        const F4 idx = F4{float(i0 + j), float(i0 + j + 1), float(i0 + j + 2), float(i0 + j + 3)};
+                        Store(z + j, Splat(s.z0) + idx * Splat(s.dzdx));  // depth: linear in screen space
+                        if constexpr (!Incr && !kFromSpan)
+                            for (int k = 0; k < NA; ++k)  // [Eq 14-39] I0 + i dI/dx, I0 at the first centre
+                                Store(raw[k] + j, Splat(s.a0[k]) + idx * Splat(s.dadx[k]));
+                        if constexpr (Persp) {
+                            const F4 w = Splat(1.0f) / Load(raw[NA - 1] + j);  // (a/w) / (1/w)
+                            for (int k = 0; k < 6; ++k) Store(a[k] + j, Load(raw[k] + j) * w);
+                        }
+                    }
+                    float Nu[3][C], col[3][C];
+                    PixelShader::Input in;
+                    if constexpr (kFromSpan) {
+                        in.a0 = s.a0;
+                        in.dadx = s.dadx;
+                        in.i0 = i0;
+                    } else {
+                        for (int k = 0; k < 6; ++k) in.attr[k] = a[k];
+                    }
+                    shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
+                    int j = 0;
+                    if constexpr (!Record) {  // the depth test and the writes, four pixels at a time
+                        const I4 ids = I4{id, id, id, id};
+                        I4 passed = I4{0, 0, 0, 0};
+                        for (const int mv = VectorPixels(x0 + i0, m, t.width); j < mv; j += 4)
+                            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i0 + j, LaneIndex(j) < SplatI(m),
+                                                         Load(z + j), ids, Load(col[0] + j), Load(col[1] + j),
+                                                         Load(col[2] + j));
+                        shaded += CountLanes(passed);
+                    }
+                    for (; j < m; ++j) {
+                        const int x = x0 + i0 + j;
+                        const float zbuf = drow[x];
+                        const bool pass = z[j] < zbuf;  // z-buffer
+                        const Color c(col[0][j], col[1][j], col[2][j]);
+                        if (pass) {
+                            drow[x] = z[j];
+                            crow[x] = c;
+                            prow[x] = id;
+                            ++shaded;
+                        }
+                        if constexpr (Record) {
+                            if (rec.WantsPixel(x, y)) {
+                                float rv[kMaxAttr], av[kMaxAttr];
+                                for (int k = 0; k < NA; ++k) rv[k] = raw[k][j];
+                                for (int k = 0; k < 6; ++k) av[k] = a[k][j];
+                                RecordPixel<K, Persp>(p, s, i0 + j, rv, av, Vec3(Nu[0][j], Nu[1][j], Nu[2][j]), c,
+                                                      z[j], zbuf, pass);
+                            }
+                        }
+                    }
+                }
+                counters.pixels_tested += size_t(n);
+                counters.pixels_shaded += shaded;
+                return;
+            }
+        }
+
+        int i = 0;
+        if constexpr ((K == Kind::Flat || K == Kind::Gouraud) && !Incr && !Record) {
+            // Four pixels at a time: the same arithmetic as the loop below, lane by lane (so the
+            // same bits), with the depth test as a mask; the last group masks the lanes past the
+            // span's end, unless it would run past the row's end (then the loop below takes the
+            // last n % 4 pixels).
+            const I4 ids = I4{id, id, id, id};
+            F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+            I4 passed = I4{0, 0, 0, 0};
+            for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
+                const I4 inside = LaneIndex(i) < SplatI(n);
+                const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);  // depth: linear in screen space
+                if constexpr (K == Kind::Gouraud) {
+                    F4 a[NA];
+                    for (int k = 0; k < NA; ++k) a[k] = Splat(s.a0[k]) + fi * Splat(s.dadx[k]);  // [Eq 14-39]
+                    if constexpr (Persp) {
+                        const F4 w = Splat(1.0f) / a[NA - 1];  // perspective-correct: (a/w) / (1/w)
+                        for (int k = 0; k < NA - 1; ++k) a[k] *= w;
+                    }
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, a[0], a[1], a[2]);
+                } else {  // flat: depth and polygon id only, the colour comes from ResolveBand
+                    passed += DepthTestAndWrite4(drow, prow, nullptr, x0 + i, inside, z, ids, F4{}, F4{}, F4{});
+                }
+            }
+            shaded += CountLanes(passed);
+        }
+        for (; i < n; ++i) {
+            const float fi = float(i);
+            const float z = s.z0 + fi * s.dzdx;  // depth: linear in screen space
+            [[maybe_unused]] const float zbuf = drow[x0 + i];
+            const bool pass = z < drow[x0 + i];  // z-buffer: nearer than what is there
+            float raw[kMaxAttr], a[kMaxAttr];
+            for (int k = 0; k < NA; ++k) {
+                if constexpr (Incr) raw[k] = inc[k];
+                else raw[k] = s.a0[k] + fi * s.dadx[k];  // [Eq 14-39] I4 + (xp - x4) dI/dx
+                a[k] = raw[k];
+            }
+            if constexpr (Persp) {
+                if constexpr (NA > 0) {
+                    const float w = 1.0f / a[NA - 1];  // perspective-correct: (a/w) / (1/w)
+                    for (int k = 0; k < NA - 1; ++k) a[k] *= w;
+                }
+            }
+            Color c = p.flat;
+            Vec3 N(0.0f);
+            if constexpr (K == Kind::Gouraud) c = Color(a[0], a[1], a[2]);
+            if constexpr (K == Kind::Phong) {
+                if (pass || Record) {
+                    N = Normalized(Vec3(a[0], a[1], a[2]));  // renormalized interpolated normal
+                    c = (*shader)(Vec3(a[3], a[4], a[5]), N);  // the illumination model per pixel
+                }
+            }
+            if (pass) {
+                drow[x0 + i] = z;
+                if constexpr (K != Kind::Flat) crow[x0 + i] = c;  // flat: ResolveBand writes it
+                prow[x0 + i] = id;
+                ++shaded;
+            }
+            if constexpr (Record) {
+                if (rec.WantsPixel(x0 + i, y)) RecordPixel<K, Persp>(p, s, i, raw, a, N, c, z, zbuf, pass);
+            }
+            if constexpr (Incr)
+                for (int k = 0; k < NA; ++k) inc[k] += s.dadx[k];  // [Eq 14-41] along x: I += dI/dx
+        }
+        counters.pixels_tested += size_t(n);
+        counters.pixels_shaded += shaded;
+    }
+
+    template <Kind K, bool Persp>
+    void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw, const float* a, const Vec3& N,
+                     const Color& c, float z, float zbuf, bool pass) {
+        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        const int x = s.x_begin + i;
+        const double xp = x + 0.5;
+        Event e;
+        e.kind = EventKind::Pixel;
+        e.eq = K == Kind::Gouraud ? Eq::Eq14_39 : K == Kind::Phong ? Eq::Eq14_39 : Eq::DepthTest;
+        e.polygon = p.id;
+        e.x = x;
+        e.y = s.y;
+        e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
+        e.operands = Ops({{"xp", xp}, {"x4", s.x4}, {"x5", s.x5}}, 17);
+        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
+        // The interpolated (before any perspective division) and Eq 14-39 as written.
+        auto lerp39 = [&](int o) {
+            const double w = s.x5 - s.x4;
+            DVec3 a4(s.a4[o], s.a4[o + 1], s.a4[o + 2]), a5(s.a5[o], s.a5[o + 1], s.a5[o + 2]);
+            if (!(w >= kMinSpanWidth)) return a4;
+            return (s.x5 - xp) / w * a4 + (xp - s.x4) / w * a5;  // [Eq 14-39]
+        };
+        e.operands.push_back({"i", double(i)});
+        e.operands.push_back({"t0", double((s.x_begin + 0.5) - s.x4)});
+        if constexpr (K == Kind::Gouraud) {
+            e.operands.push_back({"I4", vec(s.a4, 0)});
+            e.operands.push_back({"I5", vec(s.a5, 0)});
+            e.operands.push_back({"dIdx", vec(s.dadx, 0)});
+            e.operands.push_back({"I0", vec(s.a0, 0)});
+            e.result = vec(raw, 0);
+            e.has_direct = true;
+            e.direct = lerp39(0);
+        } else if constexpr (K == Kind::Phong) {
+            e.operands.push_back({"N4", vec(s.a4, 0)});
+            e.operands.push_back({"N5", vec(s.a5, 0)});
+            e.operands.push_back({"dNdx", vec(s.dadx, 0)});
+            e.operands.push_back({"N0", vec(s.a0, 0)});
+            e.operands.push_back({"P4", vec(s.a4, 3)});
+            e.operands.push_back({"P5", vec(s.a5, 3)});
+            e.operands.push_back({"P", vec(a, 3)});
+            e.operands.push_back({"N_unit", N});
+            e.result = vec(raw, 0);
+            e.has_direct = true;
+            e.direct = lerp39(0);
+        } else {
+            e.result = c;
+        }
+        if constexpr (Persp) {
+            if constexpr (NA > 0) {
+                e.operands.push_back({"q", double(raw[NA - 1])});
+                e.operands.push_back({"value", vec(a, 0)});
+            }
+        }
+        e.operands.push_back({"z", double(z)});
+        e.operands.push_back({"zbuffer", double(zbuf)});
+        e.operands.push_back({"colour", c});
+        e.note = pass ? "depth test passed" : "depth test failed";
+        rec.Add(std::move(e));
+    }
+
+    // ----- span set-up -------------------------------------------------------------------------
+    template <Kind K, bool Persp, bool Incr>
+    void DoSpan(const RasterPolygon& p, int y, const ActiveEdge& L, const ActiveEdge& R, bool record) {
+        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        Span s;
+        s.y = y;
+        s.x4 = L.x;
+        s.x5 = R.x;
+        // Samples x + 0.5 in [x4, x5): the left edge's samples are in, the right edge's out.
+        s.x_begin = CeilClamped(s.x4 - 0.5, t.width);
+        s.x_end = CeilClamped(s.x5 - 0.5, t.width);
+        if (s.x_begin >= s.x_end) return;
+        const double width = s.x5 - s.x4;
+        const double inv = width >= kMinSpanWidth ? 1.0 / width : 0.0;
+        const float t0 = float((s.x_begin + 0.5) - s.x4);  // first pixel centre, relative to x4
+        s.z4 = L.z;
+        s.z5 = R.z;
+        s.dzdx = float((double(R.z) - L.z) * inv);
+        s.z0 = s.z4 + t0 * s.dzdx;
+        for (int k = 0; k < NA; ++k) {
+            s.a4[k] = L.a[k];
+            s.a5[k] = R.a[k];
+            s.dadx[k] = float((double(R.a[k]) - L.a[k]) * inv);  // (I5 - I4) / (x5 - x4)
+            s.a0[k] = s.a4[k] + t0 * s.dadx[k];  // [Eq 14-39] at the first pixel centre
+        }
+        if constexpr (Rec::kEnabled) {
+            if (record) {
+                RecordSpanSetup<K, Persp>(p, s);
+                ShadeSpan<K, Persp, Incr, true>(p, s);
+                return;
+            }
+        }
+        ShadeSpan<K, Persp, Incr, false>(p, s);
+    }
+
+    template <Kind K, bool Persp>
+    void RecordSpanSetup(const RasterPolygon& p, const Span& s) {
+        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        Event e;
+        e.kind = EventKind::SpanSetup;
+        e.eq = K == Kind::Gouraud || K == Kind::Phong ? Eq::Eq14_39 : Eq::None;
+        e.polygon = p.id;
+        e.y = s.y;
+        e.x = s.x_begin;
+        e.operands = Ops({{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
+                      {"x_begin", double(s.x_begin)}, {"x_end", double(s.x_end)},
+                      {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}}, 9);
+        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
+        if constexpr (K == Kind::Gouraud) {
+            e.label = "dIdx";
+            e.operands.push_back({"I4", vec(s.a4, 0)});
+            e.operands.push_back({"I5", vec(s.a5, 0)});
+            e.operands.push_back({"I0", vec(s.a0, 0)});
+            e.result = vec(s.dadx, 0);  // (I5 - I4) / (x5 - x4)
+        } else if constexpr (K == Kind::Phong) {
+            e.label = "dNdx";
+            e.operands.push_back({"N4", vec(s.a4, 0)});
+            e.operands.push_back({"N5", vec(s.a5, 0)});
+            e.operands.push_back({"P4", vec(s.a4, 3)});
+            e.operands.push_back({"P5", vec(s.a5, 3)});
+            e.operands.push_back({"dPdx", vec(s.dadx, 3)});
+            e.operands.push_back({"N0", vec(s.a0, 0)});
+            e.result = vec(s.dadx, 0);
+        } else {
+            e.label = "span";
+            e.result = double(s.x_end - s.x_begin);
+        }
+        if constexpr (Persp && NA > 0) {
+            e.operands.push_back({"q4", double(s.a4[NA - 1])});
+            e.operands.push_back({"q5", double(s.a5[NA - 1])});
+            e.operands.push_back({"dqdx", double(s.dadx[NA - 1])});
+            e.note = "perspective-correct: values are a/w, q = 1/w";
+        }
+        rec.Add(std::move(e));
+    }
+
+    void RecordEdgeStep(const RasterPolygon& p, const ActiveEdge& ae, int y, int attrs, bool left,
+                        bool incr) {
+        const Edge& e = *ae.e;
+        const ScreenVertex* v = &f.vertices[p.first_vertex];
+        const ScreenVertex& v1 = v[e.v_top];
+        const ScreenVertex& v2 = v[e.v_bot];
+        const double y4 = y + 0.5;
+        // x of the intersection (always direct).
+        Event ex;
+        ex.kind = EventKind::EdgeStep;
+        ex.eq = Eq::None;
+        ex.polygon = p.id; ex.edge = ae.index; ex.y = y;
+        ex.label = left ? "x4" : "x5";
+        ex.operands = Ops({{"y4", y4}, {"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}});
+        ex.result = ae.x;
+        ex.has_direct = true;
+        ex.direct = v1.x + (y4 - v1.y) * (v2.x - v1.x) / (v2.y - v1.y);
+        ex.note = "x = x1 + (y4 - y1)(x2 - x1)/(y2 - y1)";
+        rec.Add(std::move(ex));
+        if (attrs == 0 || p.kind == Kind::Quadratic) return;
+        auto lerp = [&](int o) {  // [Eq 14-38] / [Eq 14-40] / [Eq 14-42] as written
+            DVec3 a1(v1.a[o], v1.a[o + 1], v1.a[o + 2]), a2(v2.a[o], v2.a[o + 1], v2.a[o + 2]);
+            return (y4 - v2.y) / (v1.y - v2.y) * a1 + (v1.y - y4) / (v1.y - v2.y) * a2;
+        };
+        auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
+        const int groups = p.kind == Kind::Phong ? 2 : 1;
+        for (int g = 0; g < groups; ++g) {
+            Event ev;
+            ev.kind = EventKind::EdgeStep;
+            const char* sym = p.kind == Kind::Gouraud ? "I" : g == 0 ? "N" : "P";
+            ev.eq = p.kind == Kind::Gouraud ? Eq::Eq14_38 : Eq::Eq14_42;
+            ev.polygon = p.id; ev.edge = ae.index; ev.y = y;
+            ev.label = std::string(sym) + (left ? "4" : "5");
+            ev.operands = Ops({{"y4", y4}, {"y1", v1.y}, {"y2", v2.y},
+                           {std::string(sym) + "1", vec(v1.a, 3 * g)},
+                           {std::string(sym) + "2", vec(v2.a, 3 * g)},
+                           {std::string("d") + sym + "dy", vec(e.dady, 3 * g)}});
+            ev.result = vec(ae.a, 3 * g);
+            ev.has_direct = true;
+            ev.direct = lerp(3 * g);
+            ev.note = incr ? "incremental: [Eq 14-41] I' = I + dIdy from the band's first scanline"
+                           : "direct: a_top + (y4 - y1) dIdy";
+            rec.Add(std::move(ev));
+        }
+    }
+
+    // ----- one polygon over the scanlines [y0, y1) of a band -----------------------------------
+    template <Kind K, bool Persp, bool Incr>
+    void ScanPolygon(const RasterPolygon& p, int y0, int y1, bool& header_done) {
+        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        const Edge* table = &f.edges[p.first_edge];
+        const int ne = int(p.edge_count);
+        ActiveEdge stack_ael[16];
+        std::vector<ActiveEdge> heap_ael;
+        ActiveEdge* ael = stack_ael;
+        if (ne > 16) { heap_ael.resize(size_t(ne)); ael = heap_ael.data(); }
+        int active = 0, next = 0;
+        for (int y = std::max(y0, p.y_begin); y < std::min(y1, p.y_end); ++y) {
+            const double yc = y + 0.5;
+            // Active edge list: drop edges that ended above this scanline centre...
+            int w = 0;
+            for (int i = 0; i < active; ++i)
+                if (ael[i].e->y_bot > yc) ael[w++] = ael[i];
+            active = w;
+            // ... step the survivors ([Eq 14-41], incremental mode) ...
+            if constexpr (Incr) {
+                for (int i = 0; i < active; ++i)
+                    for (int k = 0; k < NA; ++k) ael[i].a[k] += ael[i].e->dady[k];  // I' = I + dI/dy
+            }
+            // ... and take in the edge table's edges that start at or above it.
+            while (next < ne && table[next].y_top <= yc) {
+                const Edge& e = table[next];
+                if (e.y_bot > yc) {
+                    ActiveEdge& ae = ael[active++];
+                    ae.e = &e;
+                    ae.index = next;
+                    if constexpr (Incr) {  // seeded exactly where the edge enters the band
+                        const float dy = float(yc - e.y_top);
+                        for (int k = 0; k < NA; ++k) ae.a[k] = e.a_top[k] + dy * e.dady[k];  // [Eq 14-40]
+                    }
+                }
+                ++next;
+            }
+            // Intersections x = x_top + (yc - y_top) dx/dy, computed directly (watertight), the
+            // depth, and in direct mode the values:
+            // [Eq 14-40] I = I1 + (y - y1)(I2 - I1)/(y2 - y1), relative to the upper end point.
+            // Phong: the same line interpolates the normal, [Eq 14-42] N = (y - y2)/(y1 - y2) N1 +
+            // (y1 - y)/(y1 - y2) N2, and the world position, component by component.
+            for (int i = 0; i < active; ++i) {
+                ActiveEdge& ae = ael[i];
+                const Edge& e = *ae.e;
+                ae.x = e.x_top + (yc - e.y_top) * e.dxdy;
+                const float dy = float(yc - e.y_top);
+                ae.z = e.z_top + dy * e.dzdy;
+                if constexpr (!Incr)
+                    for (int k = 0; k < NA; ++k) ae.a[k] = e.a_top[k] + dy * e.dady[k];
+            }
+            // Sort by x (insertion sort on indices: the list is short and nearly sorted).
+            int order[kMaxSorted];
+            const bool small = active <= kMaxSorted;
+            if (small) {
+                for (int i = 0; i < active; ++i) {
+                    int j = i;
+                    while (j > 0 && Less(ael[i], ael[order[j - 1]])) { order[j] = order[j - 1]; --j; }
+                    order[j] = i;
+                }
+            } else {
+                std::sort(ael, ael + active, [](const ActiveEdge& a, const ActiveEdge& b) { return Less(a, b); });
+            }
+            auto edge_at = [&](int i) -> const ActiveEdge& { return small ? ael[order[i]] : ael[i]; };
+            bool record = false;
+            if constexpr (Rec::kEnabled) {
+                if (p.wanted && rec.WantsScanline(y)) {
+                    const Selection* sel = f.selection;
+                    record = !sel || !sel->HasRect() ||
+                             (p.x_max >= sel->rect_x0 && p.x_min <= sel->rect_x1 + 1);
+                    if (record) {
+                        if (!header_done) { RecordHeader(p); header_done = true; }
+                        for (int i = 0; i + 1 < active; i += 2) {
+                            RecordEdgeStep(p, edge_at(i), y, NA, true, Incr);
+                            RecordEdgeStep(p, edge_at(i + 1), y, NA, false, Incr);
+                        }
+                    }
+                }
+            }
+            // Spans between pairs of intersections (even-odd rule).
+            for (int i = 0; i + 1 < active; i += 2) DoSpan<K, Persp, Incr>(p, y, edge_at(i), edge_at(i + 1), record);
+        }
+    }
+
+    void RecordHeader(const RasterPolygon& p) {
+        const Scene& scene = *f.scene;
+        const Object& obj = scene.objects[size_t(p.object)];
+        const Mesh& mesh = obj.mesh;
+        TracePolygon tp;
+        tp.id = p.id;
+        tp.object = p.object;
+        tp.face = p.face;
+        const ScreenVertex* v = &f.vertices[p.first_vertex];
+        for (uint32_t i = 0; i < p.vertex_count; ++i) {
+            tp.screen.push_back(Vec3(float(v[i].x), float(v[i].y), v[i].z));
+            if (p.kind == Kind::Gouraud || p.kind == Kind::Phong)
+                tp.values.push_back(Vec3(v[i].a[0], v[i].a[1], v[i].a[2]));
+        }
+        rec.AddPolygon(std::move(tp));
+        Event b;
+        b.kind = EventKind::PolygonBegin;
+        b.polygon = p.id;
+        b.label = "polygon";
+        b.result = double(p.vertex_count);
+        b.operands = Ops({{"object", double(p.object)}, {"face", double(p.face)},
+                      {"vertices", double(p.vertex_count)}, {"edges", double(p.edge_count)}});
+        b.note = std::string(p.kind == Kind::Flat      ? "flat"
+                             : p.kind == Kind::Gouraud ? "gouraud"
+                             : p.kind == Kind::Phong   ? (p.fast >= 0 ? "fast-phong fallback: exact phong" : "phong")
+                                                       : "fast-phong");
+        if (p.kind == Kind::Flat) b.operands.push_back({"I", p.flat});
+        rec.Add(std::move(b));
+        // Vertex shading: the model at the mesh vertices of this face (Gouraud).
+        if (p.kind == Kind::Gouraud) {
+            const uint32_t* idx = mesh.FaceBegin(size_t(p.face));
+            for (uint32_t i = 0; i < mesh.FaceSize(size_t(p.face)); ++i) {
+                const Vec3& P = mesh.positions[idx[i]];
+                const Vec3 N = mesh.normals[idx[i]];
+                const Vec3 V = scene.camera.ToEye(P);
+                IlluminationTerms terms = IlluminateTerms(scene, obj.material, P, N, V);
+                Event e;
+                e.kind = EventKind::VertexShade;
+                e.eq = Eq::Illumination;
+                e.polygon = p.id;
+                e.edge = int32_t(i);
+                e.label = "Iv" + std::to_string(i);  // the face's corner i (before clipping)
+                e.operands = Ops({{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}}, 3 * terms.lights.size());
+                for (size_t l = 0; l < terms.lights.size(); ++l) {
+                    const std::string s = std::to_string(l);
+                    e.operands.push_back({"NdotL" + s, double(terms.lights[l].NdotL)});
+                    e.operands.push_back({"diffuse" + s, terms.lights[l].diffuse});
+                    e.operands.push_back({"specular" + s, terms.lights[l].specular});
+                }
+                e.result = f.vertex_I[size_t(p.object)][idx[i]];
+                e.note = "[Eq 14-37] vertex normal from the mesh";
+                rec.Add(std::move(e));
+            }
+        }
+        // Fast Phong: the set-up and the guard's decision.
+        if (p.fast >= 0) {
+            const FastPhongTriangle& ft = f.fast_info[size_t(p.fast)];
+            const FastPhongSetupInfo& in = ft.info;
+            Event e;
+            e.kind = EventKind::FastPhongSetup;
+            e.eq = in.form == FastPhongForm::Quadratic ? Eq::Eq14_48 : Eq::Eq14_47;
+            e.polygon = p.id;
+            e.label = "T";
+            e.operands = Ops({{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
+                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 29);
+            for (int k = 0; k < 6; ++k) e.operands.push_back({"T" + std::to_string(k), in.T[k]});
+            for (int c = 0; c < 3; ++c)
+                for (int k = 0; k < 6; ++k)
+                    e.operands.push_back({"I" + std::string(1, "rgb"[c]) + "_T" + std::to_string(k), ft.I[c].T[k]});
+            e.operands.push_back({"ox", ft.I[0].ox});
+            e.operands.push_back({"oy", ft.I[0].oy});
+            e.operands.push_back({"est_error", in.est_error});
+            e.operands.push_back({"spread_deg", in.spread_deg});
+            e.operands.push_back({"depth", double(p.fast_depth)});
+            e.result = in.est_error;
+            e.note = in.form == FastPhongForm::Vertex     ? "form: vertex (textbook)"
+                     : in.form == FastPhongForm::Centroid ? "form: centroid"
+                                                          : "form: quadratic through 6 exact samples";
+            rec.Add(std::move(e));
+            Event g;
+            g.kind = EventKind::GuardDecision;
+            g.polygon = p.id;
+            g.label = FastPhongDecisionName(ft.decision);
+            g.operands = Ops({{"est_error", in.est_error}, {"tolerance", double(in.tolerance)},
+                          {"spread_deg", in.spread_deg}, {"depth", double(p.fast_depth)}});
+            g.result = in.est_error;
+            g.note = std::string(FastPhongDecisionName(ft.decision)) + ": estimated error " +
+                     std::to_string(in.est_error);
+            rec.Add(std::move(g));
+        }
+        // The edge table.
+        const Edge* table = &f.edges[p.first_edge];
+        for (uint32_t i = 0; i < p.edge_count; ++i) {
+            const Edge& ed = table[i];
+            const ScreenVertex& v1 = v[ed.v_top];
+            const ScreenVertex& v2 = v[ed.v_bot];
+            Event e;
+            e.kind = EventKind::EdgeSetup;
+            e.eq = p.kind == Kind::Gouraud ? Eq::Eq14_41 : p.kind == Kind::Phong ? Eq::Eq14_42 : Eq::None;
+            e.polygon = p.id;
+            e.edge = int32_t(i);
+            e.label = "edge";
+            e.operands = Ops({{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
+                          {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}}, 8);
+            auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
+            if (p.kind == Kind::Gouraud) {
+                e.operands.push_back({"I1", vec(v1.a, 0)});
+                e.operands.push_back({"I2", vec(v2.a, 0)});
+                e.operands.push_back({"dIdy", vec(ed.dady, 0)});
+                e.result = vec(ed.dady, 0);  // [Eq 14-41] (I2 - I1) / (y2 - y1), y down
+                e.label = "dIdy";
+            } else if (p.kind == Kind::Phong) {
+                e.operands.push_back({"N1", vec(v1.a, 0)});
+                e.operands.push_back({"N2", vec(v2.a, 0)});
+                e.operands.push_back({"dNdy", vec(ed.dady, 0)});
+                e.operands.push_back({"P1", vec(v1.a, 3)});
+                e.operands.push_back({"P2", vec(v2.a, 3)});
+                e.operands.push_back({"dPdy", vec(ed.dady, 3)});
+                e.result = vec(ed.dady, 0);
+                e.label = "dNdy";
+            } else {
+                e.result = ed.dxdy;
+                e.label = "dxdy";
+            }
+            if (p.attrs > AttrCount(p.kind) && AttrCount(p.kind) > 0) {
+                e.operands.push_back({"q1", double(v1.a[p.attrs - 1])});
+                e.operands.push_back({"q2", double(v2.a[p.attrs - 1])});
+                e.note = "perspective-correct: values are a/w, q = 1/w";
+            }
+            rec.Add(std::move(e));
+        }
+    }
+
+    void Polygon(const RasterPolygon& p, int y0, int y1, bool& header_done) {
+        const bool persp = p.attrs > AttrCount(p.kind);
+        const bool incr = f.incremental;
+#define SHADELAB_SCAN(KIND)                                                              \
+    if (persp) { if (incr) ScanPolygon<KIND, true, true>(p, y0, y1, header_done);        \
+                 else ScanPolygon<KIND, true, false>(p, y0, y1, header_done); }          \
+    else { if (incr) ScanPolygon<KIND, false, true>(p, y0, y1, header_done);             \
+           else ScanPolygon<KIND, false, false>(p, y0, y1, header_done); }
+        switch (p.kind) {
+            case Kind::Flat: ScanPolygon<Kind::Flat, false, false>(p, y0, y1, header_done); break;
+            case Kind::Gouraud: SHADELAB_SCAN(Kind::Gouraud) break;
+            case Kind::Phong: SHADELAB_SCAN(Kind::Phong) break;
+            case Kind::Quadratic:
+                if (incr) ScanPolygon<Kind::Quadratic, false, true>(p, y0, y1, header_done);
+                else ScanPolygon<Kind::Quadratic, false, false>(p, y0, y1, header_done);
+                break;
+        }
+#undef SHADELAB_SCAN
+    }
+};
+
+
+}  // namespace shadelab::raster

@@ -1,0 +1,366 @@
+// Steps 1 to 4 of the rasterizer (raster/rasterizer.cpp has the overview): a mesh face becomes a
+// screen polygon with its per-vertex values and its edge table, or is rejected (outside, culled,
+// degenerate) and counted.
+#include "raster/setup.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "shade/illumination.h"
+
+namespace shadelab::raster {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// 1.-3. Transform, clip, viewport
+// ---------------------------------------------------------------------------------------------
+
+bool Finite(const DVec4& c) {
+    return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
+}
+
+// Strict lexicographic order on clip coordinates: an edge's intersection with a plane is always
+// computed from the same end point, so the polygons on both sides of it agree to the bit.
+bool Before(const DVec4& a, const DVec4& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    if (a.z != b.z) return a.z < b.z;
+    return a.w < b.w;
+}
+
+ClipVertex Intersect(const ClipVertex& p, const ClipVertex& q, int attrs) {
+    const ClipVertex& a = Before(p.c, q.c) ? p : q;
+    const ClipVertex& b = Before(p.c, q.c) ? q : p;
+    const double da = a.c.z + a.c.w, db = b.c.z + b.c.w;  // distance to the near plane z = -w
+    const double t = da / (da - db);
+    ClipVertex r;
+    r.c = a.c + t * (b.c - a.c);
+    for (int k = 0; k < attrs; ++k) r.a[k] = float(a.a[k] + t * (double(b.a[k]) - a.a[k]));
+    return r;
+}
+
+// Sutherland-Hodgman against the near plane z >= -w (OpenGL clip space). Returns true when
+// the polygon was changed.
+bool ClipNear(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch, int attrs) {
+    bool any_out = false;
+    for (const ClipVertex& v : poly)
+        if (v.c.z + v.c.w < 0.0) { any_out = true; break; }
+    if (!any_out) return false;
+    scratch.clear();
+    const size_t n = poly.size();
+    for (size_t i = 0; i < n; ++i) {
+        const ClipVertex& p = poly[i];
+        const ClipVertex& q = poly[(i + 1) % n];
+        const bool p_in = p.c.z + p.c.w >= 0.0, q_in = q.c.z + q.c.w >= 0.0;
+        if (p_in) scratch.push_back(p);
+        if (p_in != q_in) scratch.push_back(Intersect(p, q, attrs));
+    }
+    poly.swap(scratch);
+    return true;
+}
+
+// Outcodes: a polygon with every vertex outside the same frustum plane is not drawn.
+unsigned Outcode(const DVec4& c) {
+    unsigned code = 0;
+    if (c.x < -c.w) code |= 1;
+    if (c.x > c.w) code |= 2;
+    if (c.y < -c.w) code |= 4;
+    if (c.y > c.w) code |= 8;
+    if (c.z < -c.w) code |= 16;
+    if (c.z > c.w) code |= 32;
+    return code;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// 4. Set-up
+// ---------------------------------------------------------------------------------------------
+
+// Screen polygon -> edge table, appended to `edges`, sorted by y_top. Returns the edge count.
+uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edge>& edges) {
+    const size_t first = edges.size();
+    for (int i = 0; i < n; ++i) {
+        int i1 = i, i2 = (i + 1) % n;
+        if (v[i1].y == v[i2].y) continue;  // horizontal edge: y1 = y2, no scanline crosses it
+        if (v[i1].y > v[i2].y) std::swap(i1, i2);  // i1 = upper end point (smaller y)
+        const ScreenVertex& a = v[i1];
+        const ScreenVertex& b = v[i2];
+        Edge e;
+        e.y_top = a.y;
+        e.y_bot = b.y;
+        e.x_top = a.x;
+        const double dy = b.y - a.y;
+        const bool tall = dy >= kMinEdgeHeight;
+        e.dxdy = tall ? (b.x - a.x) / dy : 0.0;
+        e.z_top = a.z;
+        e.dzdy = tall ? float((double(b.z) - a.z) / dy) : 0.0f;
+        for (int k = 0; k < attrs; ++k) {
+            e.a_top[k] = a.a[k];
+            // [Eq 14-41] the increment per scanline: (I2 - I1) / (y2 - y1), y down
+            e.dady[k] = tall ? float((double(b.a[k]) - a.a[k]) / dy) : 0.0f;
+        }
+        for (int k = attrs; k < kMaxAttr; ++k) e.a_top[k] = e.dady[k] = 0.0f;
+        e.v_top = i1;
+        e.v_bot = i2;
+        edges.push_back(e);
+    }
+    std::stable_sort(edges.begin() + first, edges.end(),
+                     [](const Edge& p, const Edge& q) { return p.y_top < q.y_top; });
+    return uint32_t(edges.size() - first);
+}
+
+Vec3 FaceNormal(const Mesh& mesh, size_t face) {
+    if (face < mesh.face_normals.size()) return mesh.face_normals[face];
+    const Vec3 n = NewellNormal(mesh, face);
+    const float len = glm::length(n);
+    return len > 0.0f ? n / len : Vec3(0.0f);
+}
+
+double SignedArea2(const ScreenVertex* v, int n) {  // shoelace, y down
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const ScreenVertex& a = v[i];
+        const ScreenVertex& b = v[(i + 1) % n];
+        s += a.x * b.y - b.x * a.y;
+    }
+    return s;
+}
+
+
+
+void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n) {
+    RasterPolygon p = proto;
+    p.first_vertex = uint32_t(out.vertices.size());
+    p.vertex_count = uint32_t(n);
+    out.vertices.insert(out.vertices.end(), v, v + n);
+    p.first_edge = uint32_t(out.edges.size());
+    p.edge_count = BuildEdgeTable(v, n, p.attrs, out.edges);
+    double y0 = v[0].y, y1 = v[0].y;
+    p.x_min = p.x_max = v[0].x;
+    for (int i = 1; i < n; ++i) {
+        y0 = std::min(y0, v[i].y); y1 = std::max(y1, v[i].y);
+        p.x_min = std::min(p.x_min, v[i].x); p.x_max = std::max(p.x_max, v[i].x);
+    }
+    // Scanline y is covered when y_top <= y + 0.5 < y_bot.
+    p.y_begin = int(std::clamp(std::ceil(y0 - 0.5), 0.0, double(f.height)));
+    p.y_end = int(std::clamp(std::ceil(y1 - 0.5), 0.0, double(f.height)));
+    if (p.y_begin >= p.y_end || p.x_max < -1.0 || p.x_min > f.width + 1.0) {
+        out.vertices.resize(p.first_vertex);
+        out.edges.resize(p.first_edge);
+        return;  // covers no scanline centre of the image
+    }
+    out.polygons.push_back(p);
+}
+
+// Screen triangles smaller than this (pixels) skip fast Phong's set-up for exact Phong.
+constexpr float kFastPhongMinArea = 48.0f;
+
+// Fast Phong for one screen triangle: accept its quadratics, subdivide at edge midpoints, or
+// fall back to exact Phong.
+void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
+                      int depth) {
+    const Scene& scene = *f.scene;
+    // Skip the set-up where it cannot pay: fitting the quadratics and the guard's checks cost
+    // about as much as exact Phong on kFastPhongMinArea pixels, so a smaller triangle is
+    // shaded by exact Phong directly (counted as a fallback; the trace's note says why).
+    const float area2 = std::fabs((tri[1].p.x - tri[0].p.x) * (tri[2].p.y - tri[0].p.y) -
+                                  (tri[2].p.x - tri[0].p.x) * (tri[1].p.y - tri[0].p.y));
+    if (depth == 0 && 0.5f * area2 < kFastPhongMinArea) {
+        ++out.counters.fp_fallback;
+        RasterPolygon p = proto;
+        p.kind = Kind::Phong;
+        p.attrs = 6;
+        p.fast = -1;  // no set-up was made: nothing for the trace's guard panel
+        AddPolygon(p, sv, 3);
+        return;
+    }
+    FastPhongTriangle t = SetupFastPhong(tri, scene, *proto.material, f.options.fast_phong,
+                                         f.options.fast_phong_tolerance, depth);
+    if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {
+        ++out.counters.fp_subdivide;
+        // Midpoints in screen space; N and P linearly, exactly as Phong interpolates them.
+        FastPhongVertex m[3];
+        ScreenVertex ms[3];
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            m[i].p = 0.5f * (tri[i].p + tri[j].p);
+            m[i].N = 0.5f * (tri[i].N + tri[j].N);
+            m[i].P = 0.5f * (tri[i].P + tri[j].P);
+            ms[i].x = 0.5 * (sv[i].x + sv[j].x);
+            ms[i].y = 0.5 * (sv[i].y + sv[j].y);
+            ms[i].z = 0.5f * (sv[i].z + sv[j].z);
+            for (int k = 0; k < kMaxAttr; ++k) ms[i].a[k] = 0.5f * (sv[i].a[k] + sv[j].a[k]);
+        }
+        const int sub[4][3] = {{0, -1, -3}, {-1, 1, -2}, {-3, -2, 2}, {-1, -2, -3}};
+        for (const auto& s : sub) {
+            FastPhongVertex ft[3];
+            ScreenVertex st[3];
+            for (int k = 0; k < 3; ++k) {
+                const int c = s[k];
+                ft[k] = c >= 0 ? tri[c] : m[-c - 1];
+                st[k] = c >= 0 ? sv[c] : ms[-c - 1];
+            }
+            FastPhong(proto, ft, st, depth + 1);
+        }
+        return;
+    }
+    RasterPolygon p = proto;
+    p.fast_depth = depth;
+    if (t.decision == FastPhongDecision::Accept) {
+        ++out.counters.fp_accept;
+        p.kind = Kind::Quadratic;
+        p.attrs = 0;
+        p.fast = int(out.fast.size());
+        out.fast.emplace_back(t);
+        if (keep_info) out.fast_info.push_back(t);
+    } else {
+        ++out.counters.fp_fallback;
+        p.kind = Kind::Phong;
+        p.attrs = 6;
+        if (f.options.shading == Shading::FastPhong && keep_info) {
+            t.decision = FastPhongDecision::Fallback;
+            p.fast = int(out.fast.size());   // kept for the trace's guard decision
+            out.fast.emplace_back(t);
+            out.fast_info.push_back(t);
+        }
+    }
+    AddPolygon(p, sv, 3);
+}
+
+void Setup::Face(size_t object, size_t face, bool wanted) {
+    const Scene& scene = *f.scene;
+    const Object& obj = scene.objects[object];
+    const Mesh& mesh = obj.mesh;
+    const uint32_t* idx = mesh.FaceBegin(face);
+    const int n = int(mesh.FaceSize(face));
+    const int32_t id = f.first_id[object] + int32_t(face);
+    const Shading shading = f.options.shading;
+
+    RasterPolygon proto;
+    proto.id = id;
+    proto.object = int32_t(object);
+    proto.face = int32_t(face);
+    proto.material = &obj.material;
+    proto.kind = shading == Shading::Flat      ? Kind::Flat
+                 : shading == Shading::Gouraud ? Kind::Gouraud
+                                               : Kind::Phong;
+    const int K = AttrCount(proto.kind);
+    proto.wanted = wanted;
+
+    auto note = [&](const char* what) {  // trace: why a polygon was skipped
+        if (proto.wanted && f.selection && !f.selection->polygons.empty()) {
+            Event e;
+            e.kind = EventKind::PolygonEnd;
+            e.polygon = id;
+            e.label = "skipped";
+            e.note = what;
+            out.events.push_back(std::move(e));
+        }
+    };
+
+    if (n < 3 || n > kMaxPolygonVertices) { ++out.counters.degenerate; note("degenerate: fewer than 3 corners"); return; }
+
+    // 1. Transform; reject polygons wholly outside one frustum plane.
+    const std::vector<DVec4>& clip = f.clip[object];
+    unsigned all_out = ~0u;
+    bool finite = true;
+    for (int i = 0; i < n; ++i) {
+        const DVec4& c = clip[idx[i]];
+        finite = finite && Finite(c) && IsFinite(mesh.normals.empty() ? Vec3(0.0f) : mesh.normals[idx[i]]);
+        all_out &= Outcode(c);
+    }
+    if (!finite) { ++out.counters.degenerate; note("degenerate: non-finite vertex"); return; }
+    if (all_out) { ++out.counters.outside; note("outside the view volume"); return; }
+
+    // Per-vertex values: Gouraud intensity (computed once per mesh vertex), Phong N and P.
+    poly.resize(size_t(n));
+    for (int i = 0; i < n; ++i) {
+        ClipVertex& v = poly[size_t(i)];
+        v.c = clip[idx[i]];
+        if (proto.kind == Kind::Gouraud) {
+            const Color& I = f.vertex_I[object][idx[i]];
+            v.a[0] = I.r; v.a[1] = I.g; v.a[2] = I.b;
+        } else if (proto.kind == Kind::Phong) {
+            const Vec3 N = mesh.normals.empty() ? FaceNormal(mesh, face) : mesh.normals[idx[i]];
+            const Vec3& P = mesh.positions[idx[i]];
+            v.a[0] = N.x; v.a[1] = N.y; v.a[2] = N.z;
+            v.a[3] = P.x; v.a[4] = P.y; v.a[5] = P.z;
+        }
+    }
+
+    // 2. Near-plane clipping.
+    if (ClipNear(poly, scratch, K)) {
+        ++out.counters.clipped;
+        if (poly.size() < 3) { ++out.counters.outside; note("clipped away by the near plane"); return; }
+    }
+
+    // 3. Viewport mapping (and q = 1/w for perspective-correct interpolation).
+    const int m = int(poly.size());
+    const int attrs = K + (f.perspective && K > 0 ? 1 : 0);
+    proto.attrs = attrs;
+    screen.resize(size_t(m));
+    for (int i = 0; i < m; ++i) {
+        const ClipVertex& c = poly[size_t(i)];
+        ScreenVertex& s = screen[size_t(i)];
+        const double q = 1.0 / c.c.w;
+        s.x = (c.c.x * q * 0.5 + 0.5) * f.width;
+        s.y = (0.5 - c.c.y * q * 0.5) * f.height;   // y = 0 at the top row
+        s.z = float(c.c.z * q * 0.5 + 0.5);
+        for (int k = 0; k < kMaxAttr; ++k) s.a[k] = 0.0f;
+        for (int k = 0; k < K; ++k) s.a[k] = f.perspective ? float(c.a[k] * q) : c.a[k];
+        if (attrs > K) s.a[K] = float(q);
+    }
+
+    // 4. Degenerate and back-facing polygons.
+    const double area2 = SignedArea2(screen.data(), m);
+    if (!std::isfinite(area2) || area2 == 0.0) { ++out.counters.degenerate; note("degenerate: zero area"); return; }
+    const bool cull = f.options.cull_backfaces.value_or(obj.closed);
+    if (cull && area2 > 0.0) { ++out.counters.culled; note("culled: back face"); return; }  // CCW (front) is negative with y down
+
+    if (proto.kind == Kind::Flat) {
+        // One intensity per polygon: the model at the centroid with the face normal.
+        Vec3 centroid(0.0f);
+        for (int i = 0; i < n; ++i) centroid += mesh.positions[idx[i]];
+        centroid /= float(n);
+        const Vec3 N = FaceNormal(mesh, face);
+        proto.flat = Illuminate(scene, obj.material, centroid, N, scene.camera.ToEye(centroid));
+    }
+
+    if (shading == Shading::FastPhong && 0.5 * std::fabs(area2) < kFastPhongMinArea * (m - 2)) {
+        // Too small for fast Phong's set-up to pay (see kFastPhongMinArea): exact Phong on the
+        // whole polygon, its triangles counted as fallbacks.
+        out.counters.fp_fallback += size_t(m - 2);
+        proto.kind = Kind::Phong;
+        proto.attrs = 6;
+        proto.fast = -1;
+        AddPolygon(proto, screen.data(), m);
+        return;
+    }
+    if (shading == Shading::FastPhong) {
+        // Fan-triangulate; each triangle gets its quadratics (screen-space N and P).
+        for (int i = 1; i + 1 < m; ++i) {
+            const int c[3] = {0, i, i + 1};
+            FastPhongVertex tri[3];
+            ScreenVertex sv[3];
+            for (int k = 0; k < 3; ++k) {
+                const ScreenVertex& s = screen[size_t(c[k])];
+                const ClipVertex& cv = poly[size_t(c[k])];
+                tri[k].p = Vec2(float(s.x), float(s.y));
+                tri[k].N = Vec3(cv.a[0], cv.a[1], cv.a[2]);
+                tri[k].P = Vec3(cv.a[3], cv.a[4], cv.a[5]);
+                sv[k] = s;
+            }
+            if (SignedArea2(sv, 3) == 0.0) continue;  // a zero-area fan triangle covers nothing
+            FastPhong(proto, tri, sv, 0);
+        }
+        return;
+    }
+    AddPolygon(proto, screen.data(), m);
+}
+
+
+}  // namespace shadelab::raster

@@ -1,0 +1,30 @@
+// Steps 1 to 4 of raster/rasterizer.cpp for one polygon: transform, clip, viewport, set-up.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "raster/raster_internal.h"
+
+namespace shadelab::raster {
+
+// 1. World -> clip coordinates by the view-projection matrix m (columns, double).
+inline DVec4 Transform(const DVec4 m[4], const Vec3& p) {
+    return m[0] * double(p.x) + m[1] * double(p.y) + m[2] * double(p.z) + m[3];
+}
+
+// Sets polygons up into a SetupChunk (one per worker, over a contiguous range of faces).
+struct Setup {
+    const FrameData& f;
+    SetupChunk& out;
+    std::vector<ClipVertex> poly, scratch;
+    std::vector<ScreenVertex> screen;
+    bool keep_info = false;  // trace mode: keep each fast-Phong triangle's full set-up
+    // Sets up face `face` of object `object` (wanted: the recorder wants this polygon).
+    void Face(size_t object, size_t face, bool wanted);
+    void AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n);
+    void FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
+                   int depth);
+};
+
+}  // namespace shadelab::raster
