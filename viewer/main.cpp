@@ -11,6 +11,7 @@
 
 #include "commands/commands.h"
 #include "core/error.h"
+#include "core/memory.h"
 #include "scene/scene_loader.h"
 
 using namespace shadelab;
@@ -37,6 +38,7 @@ const char* kShadings = "flat|gouraud|phong|fast-phong|raytrace|reference";
 }  // namespace
 
 int main(int argc, char** argv) {
+    shadelab::KeepFreedMemoryForReuse();
     CLI::App app{"shadelab: step through the shading models of classic computer graphics"};
     app.require_subcommand(0, 1);
     app.footer("With no subcommand: opens the viewer on the default lesson.");
