@@ -238,25 +238,29 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
             records.push_back(std::move(rec));
             done += 0.25;
         }
-        const int rounds = std::max(config.repeats, config.ray_repeats);
-        for (int round = 0; round < rounds; ++round) {
-            report(label + ": timed round " + std::to_string(round + 1) + "/" + std::to_string(rounds));
-            for (size_t m = 0; m < config.methods.size(); ++m) {
-                BenchRecord& rec = records[first + m];
-                const int repeats = IsRayMethod(config.methods[m]) ? config.ray_repeats : config.repeats;
-                if (!rec.available || round >= repeats) continue;
-                try {
-                    const double c0 = ProcessCpuMs();
-                    RenderResult r = Render(scene, options[m]);
-                    cpu[m].push_back(ProcessCpuMs() - c0);
-                    times[m].push_back(r.stats.ms);
-                    rec.stats = r.stats;
-                } catch (const std::exception& e) {  // should not happen after a good warm-up
-                    rec.available = false;
-                    rec.note = e.what();
+        // Scanline methods first, interleaved among themselves (a ray-traced frame between two
+        // 3 ms raster frames would leave the next one a cold cache), then the ray methods.
+        for (const bool ray : {false, true}) {
+            const int rounds = ray ? config.ray_repeats : config.repeats;
+            for (int round = 0; round < rounds; ++round) {
+                report(label + (ray ? ": ray tracing, round " : ": scanline methods, round ") +
+                       std::to_string(round + 1) + "/" + std::to_string(rounds));
+                for (size_t m = 0; m < config.methods.size(); ++m) {
+                    BenchRecord& rec = records[first + m];
+                    if (!rec.available || IsRayMethod(config.methods[m]) != ray) continue;
+                    try {
+                        const double c0 = ProcessCpuMs();
+                        RenderResult r = Render(scene, options[m]);
+                        cpu[m].push_back(ProcessCpuMs() - c0);
+                        times[m].push_back(r.stats.ms);
+                        rec.stats = r.stats;
+                    } catch (const std::exception& e) {  // should not happen after a good warm-up
+                        rec.available = false;
+                        rec.note = e.what();
+                    }
                 }
+                done += 0.375 * double(config.methods.size()) / double(rounds);
             }
-            done += 0.75 * double(config.methods.size()) / double(rounds);
         }
         for (size_t m = 0; m < config.methods.size(); ++m) {
             BenchRecord& rec = records[first + m];

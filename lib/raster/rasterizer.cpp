@@ -138,7 +138,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         f.first_id[o] = next_id;
         next_id += int32_t(obj.mesh.FaceCount());
         f.clip[o].resize(obj.mesh.VertexCount());
-        if (options.shading == Shading::Gouraud) f.vertex_I[o].resize(obj.mesh.VertexCount());
+        if (options.shading == Shading::Gouraud || options.shading == Shading::FastPhong)
+            f.vertex_I[o].resize(obj.mesh.VertexCount());
         f.shaders.push_back(std::make_unique<PixelShader>(scene, obj.material));
         f.pow_tables.push_back(options.shading == Shading::FastPhong ? std::make_unique<PowTable>(obj.material.n)
                                                                      : nullptr);
@@ -169,6 +170,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     f.vertex_I[o][v] = IsFinite(P) && IsFinite(N)
                                            ? Illuminate(scene, obj.material, P, N, scene.camera.ToEye(P))
                                            : Color(0.0f);
+                } else if (options.shading == Shading::FastPhong && !mesh.normals.empty()) {
+                    // Fast Phong's exact samples at the mesh vertices, once per vertex instead of
+                    // once per triangle corner (SetupFastPhong's vertex_I).
+                    const FastPhongVertex fv{Vec2(0.0f), mesh.normals[v], mesh.positions[v]};
+                    f.vertex_I[o][v] = IsFinite(fv.P) && IsFinite(fv.N) ? ExactPhongAtVertex(fv, scene, obj.material)
+                                                                       : Color(0.0f);
                 }
             }
         }

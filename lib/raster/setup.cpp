@@ -162,7 +162,7 @@ constexpr float kFastPhongMinArea = 48.0f;
 // Fast Phong for one screen triangle: accept its quadratics, subdivide at edge midpoints, or
 // fall back to exact Phong.
 void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
-                      int depth) {
+                      int depth, const Color* vertex_I) {
     const Scene& scene = *f.scene;
     // Skip the set-up where it cannot pay: fitting the quadratics and the guard's checks cost
     // about as much as exact Phong on kFastPhongMinArea pixels, so a smaller triangle is
@@ -178,7 +178,7 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
         AddPolygon(p, sv, 3);
         return;
     }
-    FastPhongTriangle t = SetupFastPhong(tri, scene, *proto.material, f.options.fast_phong,
+    FastPhongTriangle t = SetupFastPhong(tri, vertex_I, scene, *proto.material, f.options.fast_phong,
                                          f.options.fast_phong_tolerance, depth);
     if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {
         ++out.counters.fp_subdivide;
@@ -196,15 +196,20 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
             for (int k = 0; k < kMaxAttr; ++k) ms[i].a[k] = 0.5f * (sv[i].a[k] + sv[j].a[k]);
         }
         const int sub[4][3] = {{0, -1, -3}, {-1, 1, -2}, {-3, -2, 2}, {-1, -2, -3}};
+        // The children's corners are the parent's six samples (vertices 0, 1, 2, then the
+        // midpoints 01, 12, 20, whose exact values the Quadratic form has already computed).
+        const bool samples = f.options.fast_phong == FastPhongForm::Quadratic;
         for (const auto& s : sub) {
             FastPhongVertex ft[3];
             ScreenVertex st[3];
+            Color sI[3];
             for (int k = 0; k < 3; ++k) {
                 const int c = s[k];
                 ft[k] = c >= 0 ? tri[c] : m[-c - 1];
                 st[k] = c >= 0 ? sv[c] : ms[-c - 1];
+                sI[k] = t.info.sample_I[c >= 0 ? c : 3 + (-c - 1)];
             }
-            FastPhong(proto, ft, st, depth + 1);
+            FastPhong(proto, ft, st, depth + 1, samples ? sI : nullptr);
         }
         return;
     }
@@ -293,7 +298,8 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     }
 
     // 2. Near-plane clipping.
-    if (ClipNear(poly, scratch, K)) {
+    const bool clipped = ClipNear(poly, scratch, K);
+    if (clipped) {
         ++out.counters.clipped;
         if (poly.size() < 3) { ++out.counters.outside; note("clipped away by the near plane"); return; }
     }
@@ -355,7 +361,13 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
                 sv[k] = s;
             }
             if (SignedArea2(sv, 3) == 0.0) continue;  // a zero-area fan triangle covers nothing
-            FastPhong(proto, tri, sv, 0);
+            // The exact values at mesh vertices, computed once per vertex (not for clipped
+            // polygons' new corners, nor face normals).
+            Color vI[3];
+            const bool known = !clipped && !mesh.normals.empty();
+            if (known)
+                for (int k = 0; k < 3; ++k) vI[k] = f.vertex_I[object][idx[c[k]]];
+            FastPhong(proto, tri, sv, 0, known ? vI : nullptr);
         }
         return;
     }

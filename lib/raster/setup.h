@@ -23,8 +23,9 @@ struct Setup {
     // Sets up face `face` of object `object` (wanted: the recorder wants this polygon).
     void Face(size_t object, size_t face, bool wanted);
     void AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n);
+    // vertex_I: the exact intensities at the corners when known (else null).
     void FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
-                   int depth);
+                   int depth, const Color* vertex_I);
 };
 
 }  // namespace shadelab::raster
