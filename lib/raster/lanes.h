@@ -24,6 +24,9 @@
 
 namespace shadelab::raster {
 
+// Whether to take the AVX2 code paths: the processor has AVX2 and SHADELAB_NO_AVX2 is not set.
+bool ProcessorHasAvx2();
+
 // base^e by repeated squaring.
 inline float PowInt(float base, unsigned e) {
     float result = 1.0f;

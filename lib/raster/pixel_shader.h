@@ -54,7 +54,7 @@ struct PixelShader {
         blinn = scene.specular == SpecularModel::Blinn;
         ortho = scene.camera.projection == Projection::Orthographic;
 #if SHADELAB_HAS_AVX2_PATH
-        avx2 = __builtin_cpu_supports("avx2") && !std::getenv("SHADELAB_NO_AVX2");
+        avx2 = ProcessorHasAvx2();
 #endif
         eye = scene.camera.eye;
         fallback_V = glm::normalize(scene.camera.eye - scene.camera.target);
@@ -116,11 +116,12 @@ struct PixelShader {
         using L = LaneOps<F4>;
         using I4 = typename L::I;
         constexpr int W = int(sizeof(F4) / sizeof(float));
-        auto Splat = L::Splat;
-        auto Load = L::Load;
-        auto Store = L::Store;
-        auto Select = L::Select;
-        auto Sqrt = L::Sqrt;
+        // (lambdas, not function pointers: they are inlined in the four-lane build too)
+        auto Splat = [](float v) { return L::Splat(v); };
+        auto Load = [](const float* p) { return L::Load(p); };
+        auto Store = [](float* p, F4 v) { L::Store(p, v); };
+        auto Select = [](I4 mask, F4 a, F4 b) { return L::Select(mask, a, b); };
+        auto Sqrt = [](F4 v) { return L::Sqrt(v); };
         const F4 one = Splat(1.0f), zero = Splat(0.0f);
         // The interpolated attribute k (0-2: N, 3-5: P) of the lanes from pixel j of the chunk.
         auto Attr = [&](int k, int j) -> F4 {

@@ -81,7 +81,7 @@ int RunBench(const BenchArgs& args) {
     config.quick = args.quick;
     config.threads = args.threads;
     config.warmups = 1;
-    config.repeats = args.quick ? 3 : 7;
+    config.repeats = args.quick ? 11 : 21;  // scanline frames take milliseconds: many runs
     config.ray_repeats = args.quick ? 1 : 3;
     if (args.repeats > 0) {
         config.repeats = args.repeats;

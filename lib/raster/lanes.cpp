@@ -1,0 +1,15 @@
+#include "raster/lanes.h"
+
+#include <cstdlib>
+
+namespace shadelab::raster {
+
+bool ProcessorHasAvx2() {
+#if SHADELAB_HAS_AVX2_PATH
+    return __builtin_cpu_supports("avx2") && !std::getenv("SHADELAB_NO_AVX2");
+#else
+    return false;
+#endif
+}
+
+}  // namespace shadelab::raster
