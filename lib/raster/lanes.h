@@ -66,6 +66,13 @@ inline bool AnyLane(I4 mask) {  // some lane of a comparison's result is set
     return (mask[0] | mask[1] | mask[2] | mask[3]) != 0;
 #endif
 }
+inline bool AllLanes(I4 mask) {  // every lane of a comparison's result is set
+#if SHADELAB_HAS_AVX2_PATH
+    return _mm_movemask_ps(_mm_castsi128_ps(__m128i(mask))) == 0xF;
+#else
+    return (mask[0] & mask[1] & mask[2] & mask[3]) != 0;
+#endif
+}
 inline F4 Sqrt(F4 v) {
 #if SHADELAB_HAS_AVX2_PATH
     return _mm_sqrt_ps(v);
@@ -74,17 +81,31 @@ inline F4 Sqrt(F4 v) {
 #endif
 }
 
-// Four consecutive pixels' colours, given as lanes r, g, b, into the row of Colors (r g b r | g b
-// r g | b r g b), each pixel only where its `write` lane is set (the depth test's outcome).
-inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
+// The three 16-byte words of four consecutive pixels' colours in a row of Colors
+// (r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3).
+struct ColorWords4 {
+    F4 w[3];
+};
+inline ColorWords4 InterleaveColors4(F4 r, F4 g, F4 b) {
     static_assert(sizeof(Color) == 3 * sizeof(float));
-    const F4 out[3] = {SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(r, g, 0, 4, 0, 1), b, 0, 1, 4, 3),
-                       SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(g, b, 1, 5, 2, 2), r, 0, 1, 6, 3),
-                       SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(b, r, 2, 7, 3, 3), g, 0, 1, 7, 2)};
+    return {{SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(r, g, 0, 4, 0, 1), b, 0, 1, 4, 3),
+             SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(g, b, 1, 5, 2, 2), r, 0, 1, 6, 3),
+             SHADELAB_SHUFFLE2(SHADELAB_SHUFFLE2(b, r, 2, 7, 3, 3), g, 0, 1, 7, 2)}};
+}
+// Those words into the row, each pixel only where its `write` lane is set.
+inline void StoreColorWords4(Color* dst, const ColorWords4& c, I4 write) {
+    float* p = &dst[0].x;
+    if (AllLanes(write)) {  // the common case: no need to read what is there
+        for (int k = 0; k < 3; ++k) Store(p + 4 * k, c.w[k]);
+        return;
+    }
     const I4 mask[3] = {SHADELAB_SHUFFLE1(write, 0, 0, 0, 1), SHADELAB_SHUFFLE1(write, 1, 1, 2, 2),
                         SHADELAB_SHUFFLE1(write, 2, 3, 3, 3)};
-    float* p = &dst[0].x;
-    for (int k = 0; k < 3; ++k) Store(p + 4 * k, Select(mask[k], out[k], Load(p + 4 * k)));
+    for (int k = 0; k < 3; ++k) Store(p + 4 * k, Select(mask[k], c.w[k], Load(p + 4 * k)));
+}
+// Colours given as lanes r, g, b (pixels x .. x + 3), where `write` is set.
+inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
+    StoreColorWords4(dst, InterleaveColors4(r, g, b), write);
 }
 
 // The same operations on any lane type, for code written once for F4 and F8.

@@ -67,33 +67,20 @@ void ClearBand(Framebuffer& fb, int y0, int y1, bool colour, Color background) {
 
 // A band's rows after its polygons: the background where no polygon is visible (spans write
 // the colour of every pixel they cover, so each pixel's colour is written once, not cleared
-// first and then overwritten). Under flat shading (`flat`: each polygon's one intensity, by
-// polygon id) the spans write only depth and id, and every pixel's colour is written here: the
-// colour is a function of the visible polygon, looked up once per pixel.
-void ResolveBand(Framebuffer& fb, int y0, int y1, Color background, const Color* flat) {
+// first and then overwritten). Groups of four with no uncovered pixel are skipped.
+void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
     const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
     Color* colour = fb.color.pixels.data();
     const int32_t* polygon = fb.polygon.data();
-    auto one = [&](size_t i) {
-        if (polygon[i] < 0) colour[i] = background;
-        else if (flat) colour[i] = flat[polygon[i]];
-    };
     const F4 r = Splat(background.r), g = Splat(background.g), bl = Splat(background.b);
     const I4 zero = I4{0, 0, 0, 0};
     size_t i = b;
     for (; i + 4 <= e; i += 4) {
-        const I4 id = LoadI(polygon + i);
-        const I4 uncovered = id < zero;
-        if (!flat) {
-            if (AnyLane(uncovered)) StoreColors4(colour + i, r, g, bl, uncovered);
-        } else if (!AnyLane(id != SplatI(id[0]))) {  // one polygon (or none) in all four
-            const Color c = id[0] < 0 ? background : flat[id[0]];
-            StoreColors4(colour + i, Splat(c.r), Splat(c.g), Splat(c.b), SplatI(-1));  // all four
-        } else {
-            for (size_t k = i; k < i + 4; ++k) one(k);
-        }
+        const I4 uncovered = LoadI(polygon + i) < zero;
+        if (AnyLane(uncovered)) StoreColors4(colour + i, r, g, bl, uncovered);
     }
-    for (; i < e; ++i) one(i);
+    for (; i < e; ++i)
+        if (polygon[i] < 0) colour[i] = background;
 }
 
 
@@ -205,8 +192,6 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::vector<uint8_t> header_done;
     std::vector<size_t> polygon_pixels;
     std::vector<int64_t> event_owner;  // trace mode: per event, the polygon index (-1: none)
-    std::vector<Color> flat_by_id;     // flat shading: each polygon's intensity, by polygon id
-    const Color* flat_colour = nullptr;
     auto band_phase = [&](int t) {
         Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
         Counters& counters_t = band_counters[size_t(t)];
@@ -227,7 +212,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     scanner.Polygon(f.polygons[pi], y0, y1, header);
                 }
             }
-            if (!options.coverage_count) ResolveBand(fb, y0, y1, scene.background, flat_colour);
+            if (!options.coverage_count) ResolveBand(fb, y0, y1, scene.background);
         }
     };
 
@@ -264,11 +249,6 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     for (uint32_t i = 0; i < f.polygons.size(); ++i) {
         const RasterPolygon& p = f.polygons[i];
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
-    }
-    if (options.shading == Shading::Flat) {
-        flat_by_id.resize(size_t(next_id));
-        for (const RasterPolygon& p : f.polygons) flat_by_id[size_t(p.id)] = p.flat;
-        flat_colour = flat_by_id.data();
     }
     };
 

@@ -80,16 +80,19 @@ inline std::vector<Operand> Ops(std::initializer_list<Operand> list, size_t more
 // pixels must lie in the row (x + 4 <= width: the row belongs to this thread's band). Returns
 // the mask of pixels written (lanes -1).
 inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 inside, F4 z, I4 ids,
-                             F4 r, F4 g, F4 b) {
+                             const ColorWords4& colour) {
     const F4 zbuf = Load(drow + x);
     const I4 pass = (z < zbuf) & inside;  // z-buffer: nearer than what is there
     Store(drow + x, Select(pass, z, zbuf));
-    StoreI(prow + x, SelectI(pass, ids, LoadI(prow + x)));
-    if (crow) StoreColors4(crow + x, r, g, b, pass);  // null: flat (ResolveBand)
+    StoreI(prow + x, AllLanes(pass) ? ids : SelectI(pass, ids, LoadI(prow + x)));
+    StoreColorWords4(crow + x, colour, pass);
     return pass;
 }
 
 inline I4 LaneIndex(int i) { return I4{i, i + 1, i + 2, i + 3}; }
+// Which of four consecutive pixels each float of their three colour words belongs to
+// (r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3).
+inline constexpr F4 kWordPixel[3] = {{0, 0, 0, 1}, {1, 1, 2, 2}, {2, 3, 3, 3}};
 inline I4 SplatI(int v) { return I4{v, v, v, v}; }
 // How many of a span's n pixels from x the four-lane loop takes: all of them when the last
 // group of four stays in the row, else the whole groups (the scalar loop does the rest).
@@ -170,13 +173,20 @@ struct Scanner {
                         const I4 ids = I4{id, id, id, id};
                         I4 passed = I4{0, 0, 0, 0};
                         F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+                        // The coefficients laid out as the row's words (r g b r | g b r g | b r g b).
+                        const ColorWords4 Aw = InterleaveColors4(Splat(A[0]), Splat(A[1]), Splat(A[2])),
+                                          Bw = InterleaveColors4(Splat(Bc[0]), Splat(Bc[1]), Splat(Bc[2])),
+                                          Cw = InterleaveColors4(Splat(Cc[0]), Splat(Cc[1]), Splat(Cc[2]));
                         for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
                             const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
-                            F4 c[3];
-                            for (int k = 0; k < 3; ++k)  // [Eq 14-48] along the span
-                                c[k] = Splat(A[k]) + fi * (Splat(Bc[k]) + fi * Splat(Cc[k]));
+                            ColorWords4 c;
+                            const F4 base = Splat(float(i));
+                            for (int k = 0; k < 3; ++k) {  // [Eq 14-48] along the span, pixel i + o of word k
+                                const F4 fo = base + kWordPixel[k];
+                                c.w[k] = Aw.w[k] + fo * (Bw.w[k] + fo * Cw.w[k]);
+                            }
                             passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z,
-                                                         ids, c[0], c[1], c[2]);
+                                                         ids, c);
                         }
                         shaded += CountLanes(passed);
                     }
@@ -322,9 +332,9 @@ struct Scanner {
                         const I4 ids = I4{id, id, id, id};
                         I4 passed = I4{0, 0, 0, 0};
                         for (const int mv = VectorPixels(x0 + i0, m, t.width); j < mv; j += 4)
-                            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i0 + j, LaneIndex(j) < SplatI(m),
-                                                         Load(z + j), ids, Load(col[0] + j), Load(col[1] + j),
-                                                         Load(col[2] + j));
+                            passed += DepthTestAndWrite4(
+                                drow, prow, crow, x0 + i0 + j, LaneIndex(j) < SplatI(m), Load(z + j), ids,
+                                InterleaveColors4(Load(col[0] + j), Load(col[1] + j), Load(col[2] + j)));
                         shaded += CountLanes(passed);
                     }
                     for (; j < m; ++j) {
@@ -364,19 +374,33 @@ struct Scanner {
             const I4 ids = I4{id, id, id, id};
             F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
             I4 passed = I4{0, 0, 0, 0};
+            [[maybe_unused]] const ColorWords4 flat_words =
+                InterleaveColors4(Splat(p.flat.r), Splat(p.flat.g), Splat(p.flat.b));
+            // Gouraud: I0 and dI/dx laid out as the row's three words (r g b r | g b r g | b r g b).
+            [[maybe_unused]] const ColorWords4 a0_words = InterleaveColors4(Splat(s.a0[0]), Splat(s.a0[1]), Splat(s.a0[2]));
+            [[maybe_unused]] const ColorWords4 dadx_words =
+                InterleaveColors4(Splat(s.dadx[0]), Splat(s.dadx[1]), Splat(s.dadx[2]));
             for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
                 const I4 inside = LaneIndex(i) < SplatI(n);
                 const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);  // depth: linear in screen space
-                if constexpr (K == Kind::Gouraud) {
+                if constexpr (K == Kind::Gouraud && !Persp) {
+                    // [Eq 14-39] straight into the row's layout: word k holds channels c of
+                    // pixels i + o (o, c from kWordPixel, kWordChannel), I = I0 + (i + o) dI/dx.
+                    ColorWords4 c;
+                    const F4 base = Splat(float(i));
+                    for (int k = 0; k < 3; ++k) c.w[k] = a0_words.w[k] + (base + kWordPixel[k]) * dadx_words.w[k];
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, c);
+                } else if constexpr (K == Kind::Gouraud) {
                     F4 a[NA];
                     for (int k = 0; k < NA; ++k) a[k] = Splat(s.a0[k]) + fi * Splat(s.dadx[k]);  // [Eq 14-39]
                     if constexpr (Persp) {
                         const F4 w = Splat(1.0f) / a[NA - 1];  // perspective-correct: (a/w) / (1/w)
                         for (int k = 0; k < NA - 1; ++k) a[k] *= w;
                     }
-                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, a[0], a[1], a[2]);
-                } else {  // flat: depth and polygon id only, the colour comes from ResolveBand
-                    passed += DepthTestAndWrite4(drow, prow, nullptr, x0 + i, inside, z, ids, F4{}, F4{}, F4{});
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids,
+                                                 InterleaveColors4(a[0], a[1], a[2]));
+                } else {  // flat: the polygon's one colour, interleaved once per span
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, flat_words);
                 }
             }
             shaded += CountLanes(passed);
@@ -409,7 +433,7 @@ struct Scanner {
             }
             if (pass) {
                 drow[x0 + i] = z;
-                if constexpr (K != Kind::Flat) crow[x0 + i] = c;  // flat: ResolveBand writes it
+                crow[x0 + i] = c;
                 prow[x0 + i] = id;
                 ++shaded;
             }
