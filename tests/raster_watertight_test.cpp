@@ -6,6 +6,7 @@
 #include <random>
 
 #include "raster_test_scenes.h"
+#include "scene/scene_loader.h"
 #include "scene/generators.h"
 
 namespace shadelab {
@@ -115,6 +116,33 @@ TEST(RasterWatertight, ClosedSphereTwoLayersOrOne) {
         }
         EXPECT_EQ(bad, 0u) << (cull ? "culling on" : "culling off");
         EXPECT_GT(covered, 10000u);
+    }
+}
+
+// Fast Phong splits triangles whose quadratic fails the guard at their edge midpoints, which
+// leaves T-junctions against unsplit neighbours: a midpoint computed as (a + b) / 2 must not
+// open a crack or cover a pixel twice there. Coarse spheres subdivide the most; the coverage must
+// be exactly Gouraud's (the same silhouette, every pixel once).
+TEST(RasterWatertight, FastPhongSubdivisionLeavesNoCracks) {
+    for (int slices : {8, 12, 16}) {
+        Scene scene = BenchSphere(slices);
+        RenderOptions opt;
+        opt.width = opt.height = 400;
+        opt.coverage_count = true;
+        opt.shading = Shading::Gouraud;
+        const RenderResult gouraud = Render(scene, opt);
+        opt.shading = Shading::FastPhong;
+        const RenderResult fast = Render(scene, opt);
+        ASSERT_GT(fast.stats.fast_phong_subdivided, 0u) << slices << " slices: nothing was split";
+        size_t differ = 0, twice = 0;
+        for (size_t i = 0; i < fast.framebuffer.color.pixels.size(); ++i) {
+            const float c = fast.framebuffer.color.pixels[i].r;
+            twice += c > 1.0f;
+            differ += c != gouraud.framebuffer.color.pixels[i].r;
+        }
+        EXPECT_EQ(twice, 0u) << slices << " slices";
+        EXPECT_EQ(differ, 0u) << slices << " slices";
+        EXPECT_GT(fast.stats.pixels_shaded, 10000u);
     }
 }
 
