@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "raster/rasterizer.h"
 #include "ray/ray_tracer.h"
+#include "scene/scene_loader.h"
 
 namespace shadelab {
 
@@ -32,6 +33,9 @@ RenderOptions ResolveOptions(const Scene& scene, RenderOptions o, const std::str
         throw InputError(what, "supersample " + std::to_string(o.supersample) + " is out of range (1..16)");
     if (!(o.fast_phong_tolerance > 0.0f) || o.fast_phong_tolerance > 1.0f)
         throw InputError(what, "fast-phong tolerance must be in (0, 1]");
+    // The ray budget at the size and supersampling actually asked for (a scene file's own size is
+    // checked when it is loaded; --size and --supersample can ask for far more).
+    if (o.shading == Shading::Raytrace) CheckRayBudget(scene, o.width, o.height, o.supersample, what);
     return o;
 }
 

@@ -174,6 +174,18 @@ for f in "$corpus"/lesson/*.json; do
     cmp -s "$tmp/figs2/$stem/fig.png" "$tmp/sentinel" || { echo "FAIL $label: an existing figure was changed"; fail=1; }
 done
 
+# ---- options that would ask for hours of ray tracing are refused at once, naming the scene,
+# and leave no file (a scene file's own size is checked when it loads; --size and --supersample
+# can ask for much more).
+for args in "soft-shadow --size 8000x8000 --supersample 16" "mirror-sphere --size 8000x8000 --supersample 16"; do
+    scene=${args%% *}
+    # shellcheck disable=SC2086
+    run "ray budget: $args" "$bin" render $args --shading raytrace --out "$tmp/budget.png" || continue
+    expect_refusal "ray budget: $args" "$scene"
+    grep -q "rays" "$tmp/err" || { echo "FAIL ray budget: $args: the message does not say why"; fail=1; }
+    [ ! -e "$tmp/budget.png" ] || { echo "FAIL ray budget: $args: left an output file"; fail=1; }
+done
+
 # ---- odd but legal: loads and renders, and the result holds no NaN or infinity.
 no_nan() {  # no_nan LABEL FILE.pfm
     local header
