@@ -245,6 +245,54 @@ TEST(RasterTrace, PolygonSelection) {
     for (const Event& e : one.events) EXPECT_EQ(e.polygon, id);
 }
 
+// The trace lists each polygon's events together, opened by PolygonBegin, and Trace::polygons
+// in the same order (the viewer and the fast-Phong guard figure pair them up by position). With
+// fast Phong's subdivision several triangles share one polygon id, so the check is geometric:
+// every pixel a polygon's events record lies inside the screen triangle listed for it.
+TEST(RasterTrace, PolygonsAndTheirEventsComeInTheSameOrder) {
+    Scene scene = BenchSphere(8);  // coarse: the guard subdivides
+    RenderOptions o;
+    o.shading = Shading::FastPhong;
+    o.width = o.height = 160;
+    Selection sel;
+    sel.scanline_min = 0;
+    sel.scanline_max = 159;
+    RenderResult r;
+    const Trace t = RenderTrace(scene, o, sel, &r);
+    ASSERT_GT(r.stats.fast_phong_subdivided, 0u);
+    size_t begins = 0, pixels = 0, outside = 0;
+    const TracePolygon* current = nullptr;
+    auto inside = [](const std::vector<Vec3>& q, double x, double y) {
+        // Inside or within 1e-3 px of the convex polygon q (either winding).
+        int pos = 0, neg = 0;
+        for (size_t i = 0; i < q.size(); ++i) {
+            const Vec3& a = q[i];
+            const Vec3& b = q[(i + 1) % q.size()];
+            const double cross = (double(b.x) - a.x) * (y - a.y) - (double(b.y) - a.y) * (x - a.x);
+            const double len = std::hypot(double(b.x) - a.x, double(b.y) - a.y);
+            if (cross > 1e-3 * len) ++pos;
+            if (cross < -1e-3 * len) ++neg;
+        }
+        return pos == 0 || neg == 0;
+    };
+    for (const Event& e : t.events) {
+        if (e.kind == EventKind::PolygonBegin) {
+            ASSERT_LT(begins, t.polygons.size());
+            current = &t.polygons[begins++];
+            EXPECT_EQ(current->id, e.polygon);
+            continue;
+        }
+        if (e.kind != EventKind::FastPhongStep && e.kind != EventKind::Pixel) continue;
+        ASSERT_NE(current, nullptr);
+        ASSERT_EQ(current->id, e.polygon);
+        ++pixels;
+        outside += !inside(current->screen, e.x + 0.5, e.y + 0.5);
+    }
+    EXPECT_EQ(begins, t.polygons.size());
+    EXPECT_GT(pixels, 5000u);
+    EXPECT_EQ(outside, 0u) << "pixel events recorded under the wrong triangle";
+}
+
 // Float drift of incremental span evaluation over a 16384-pixel span: I += dI/dx accumulates
 // one rounding per pixel. Documented bound: 5e-4 (measured about 1.5e-4 in RESEARCH.md); the
 // direct form I0 + i dI/dx stays within 2e-6 of Eq 14-39.

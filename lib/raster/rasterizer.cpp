@@ -192,6 +192,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::vector<uint8_t> header_done;
     std::vector<size_t> polygon_pixels;
     std::vector<int64_t> event_owner;  // trace mode: per event, the polygon index (-1: none)
+    std::vector<int64_t> polygon_owner;  // trace mode: per TracePolygon, the polygon index
     auto band_phase = [&](int t) {
         Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
         Counters& counters_t = band_counters[size_t(t)];
@@ -207,6 +208,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     header_done[pi] = header;
                     polygon_pixels[pi] += counters_t.pixels_shaded - pixels_before;
                     event_owner.resize(rec.trace().events.size(), int64_t(pi));
+                    polygon_owner.resize(rec.trace().polygons.size(), int64_t(pi));
                 } else {
                     bool header = true;
                     scanner.Polygon(f.polygons[pi], y0, y1, header);
@@ -283,8 +285,16 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         sorted.reserve(events.size());
         for (size_t i : order) sorted.push_back(std::move(events[i]));
         events.swap(sorted);
-        std::stable_sort(rec.trace().polygons.begin(), rec.trace().polygons.end(),
-                         [](const TracePolygon& a, const TracePolygon& b) { return a.id < b.id; });
+        // The polygons' headers in the same order as their PolygonBegin events.
+        std::vector<TracePolygon>& polygons = rec.trace().polygons;
+        std::vector<size_t> porder(polygons.size());
+        for (size_t i = 0; i < porder.size(); ++i) porder[i] = i;
+        std::stable_sort(porder.begin(), porder.end(),
+                         [&](size_t a, size_t b) { return polygon_owner[a] < polygon_owner[b]; });
+        std::vector<TracePolygon> psorted;
+        psorted.reserve(polygons.size());
+        for (size_t i : porder) psorted.push_back(std::move(polygons[i]));
+        polygons.swap(psorted);
     } else {
         // One parallel region: transform and vertex shading, polygon set-up, (one thread) the
         // gathering into bands, then the bands; each phase waits for the one before.

@@ -27,13 +27,6 @@ const Shading kAllMethods[] = {Shading::Flat, Shading::Gouraud, Shading::Phong,
         throw;                                                                     \
     }
 
-// A bug found by this suite and reported to the rasterizer's owner: Gouraud hands the mesh's
-// vertex normals to the illumination model without normalizing them (rasterizer.cpp, "Gouraud
-// step 2"), so non-unit normals give wrong or infinite intensities. Until it is fixed the two
-// Gouraud cases below skip *only when they fail that way*; once fixed they assert normally.
-constexpr const char* kGouraudUnitNormalBug =
-    "KNOWN BUG (rasterizer): Gouraud does not normalize vertex normals before Illuminate()";
-
 size_t NonFinite(const Image& im) {
     size_t n = 0;
     for (const Color& c : im.pixels)
@@ -124,8 +117,6 @@ TEST_P(StressCaseTest, FiniteInRangeNoCracks) {
     const StressOutcome o = RunStressCase(c, s);
     if (!o.available) GTEST_SKIP() << o.note;
     SCOPED_TRACE(c.name + " / " + std::string(ShadingName(s)) + ": " + c.what);
-    if (c.name == "non-unit-normals" && s == Shading::Gouraud && o.nonfinite > 0)
-        GTEST_SKIP() << kGouraudUnitNormalBug << ": " << o.nonfinite << " non-finite channels";
     EXPECT_EQ(o.nonfinite, 0u);          // no NaN or infinite channel
     EXPECT_EQ(o.negative, 0u);           // intensities are sums of non-negative terms
     EXPECT_EQ(o.above_max, 0u) << "max " << c.max_value;  // k_a I_a + sum I_l (k_d + k_s)
@@ -209,8 +200,6 @@ TEST_P(NormalTest, UniformlyScaledNormalsShadeLikeUnitNormals) {
         for (Vec3& n : scaled.objects[0].mesh.normals) n *= k;
         const RenderResult r = Render(scaled, o);
         const ErrorStats e = CompareImages(r.framebuffer.color, base.framebuffer.color);
-        if (s == Shading::Gouraud && !(e.max_abs <= 1e-4))
-            GTEST_SKIP() << kGouraudUnitNormalBug << ": k " << k << " max difference " << e.max_abs;
         EXPECT_LE(e.max_abs, 1e-4) << "k " << k << " at " << e.max_x << "," << e.max_y;
     }
 }
