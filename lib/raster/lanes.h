@@ -13,6 +13,14 @@
 #include <cstring>
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+#define SHADELAB_X86 1
+#else
+#define SHADELAB_X86 0
+#endif
+// The eight-lane path needs GCC: it relies on GCC inlining default-target helpers into the
+// `flatten` AVX2 function, where Clang rejects any default-target function that takes or returns
+// a 256-bit vector. Clang builds (the fuzzers) take the four-lane path everywhere.
+#if SHADELAB_X86 && !defined(__clang__)
 #define SHADELAB_HAS_AVX2_PATH 1
 #define SHADELAB_AVX2 __attribute__((target("avx2")))
 #else
@@ -60,21 +68,21 @@ inline void StoreI(int32_t* p, I4 v) { std::memcpy(p, &v, sizeof v); }
 inline F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
 inline I4 SelectI(I4 mask, I4 a, I4 b) { return mask ? a : b; }
 inline bool AnyLane(I4 mask) {  // some lane of a comparison's result is set
-#if SHADELAB_HAS_AVX2_PATH
+#if SHADELAB_X86
     return _mm_movemask_ps(_mm_castsi128_ps(__m128i(mask))) != 0;
 #else
     return (mask[0] | mask[1] | mask[2] | mask[3]) != 0;
 #endif
 }
 inline bool AllLanes(I4 mask) {  // every lane of a comparison's result is set
-#if SHADELAB_HAS_AVX2_PATH
+#if SHADELAB_X86
     return _mm_movemask_ps(_mm_castsi128_ps(__m128i(mask))) == 0xF;
 #else
     return (mask[0] & mask[1] & mask[2] & mask[3]) != 0;
 #endif
 }
 inline F4 Sqrt(F4 v) {
-#if SHADELAB_HAS_AVX2_PATH
+#if SHADELAB_X86
     return _mm_sqrt_ps(v);
 #else
     return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
