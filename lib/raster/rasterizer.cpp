@@ -84,6 +84,19 @@ void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
 }
 
 
+// Reorders items so that owner[] (one per item) ascends; items with the same owner keep their
+// order.
+template <class T>
+void StableSortByOwner(std::vector<T>& items, const std::vector<int64_t>& owner) {
+    std::vector<size_t> order(items.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return owner[a] < owner[b]; });
+    std::vector<T> sorted;
+    sorted.reserve(items.size());
+    for (size_t i : order) sorted.push_back(std::move(items[i]));
+    items.swap(sorted);
+}
+
 template <class Rec>
 RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& rec,
                          const Selection* selection) {
@@ -276,25 +289,10 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             rec.Add(std::move(e));
             event_owner.push_back(int64_t(pi));
         }
-        std::vector<Event>& events = rec.trace().events;
-        std::vector<size_t> order(events.size());
-        for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-        std::stable_sort(order.begin(), order.end(),
-                         [&](size_t a, size_t b) { return event_owner[a] < event_owner[b]; });
-        std::vector<Event> sorted;
-        sorted.reserve(events.size());
-        for (size_t i : order) sorted.push_back(std::move(events[i]));
-        events.swap(sorted);
-        // The polygons' headers in the same order as their PolygonBegin events.
-        std::vector<TracePolygon>& polygons = rec.trace().polygons;
-        std::vector<size_t> porder(polygons.size());
-        for (size_t i = 0; i < porder.size(); ++i) porder[i] = i;
-        std::stable_sort(porder.begin(), porder.end(),
-                         [&](size_t a, size_t b) { return polygon_owner[a] < polygon_owner[b]; });
-        std::vector<TracePolygon> psorted;
-        psorted.reserve(polygons.size());
-        for (size_t i : porder) psorted.push_back(std::move(polygons[i]));
-        polygons.swap(psorted);
+        // Each polygon's events together, and the polygons' headers in the same order as their
+        // PolygonBegin events.
+        StableSortByOwner(rec.trace().events, event_owner);
+        StableSortByOwner(rec.trace().polygons, polygon_owner);
     } else {
         // One parallel region: transform and vertex shading, polygon set-up, (one thread) the
         // gathering into bands, then the bands; each phase waits for the one before.

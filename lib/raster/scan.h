@@ -384,8 +384,8 @@ struct Scanner {
                 const I4 inside = LaneIndex(i) < SplatI(n);
                 const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);  // depth: linear in screen space
                 if constexpr (K == Kind::Gouraud && !Persp) {
-                    // [Eq 14-39] straight into the row's layout: word k holds channels c of
-                    // pixels i + o (o, c from kWordPixel, kWordChannel), I = I0 + (i + o) dI/dx.
+                    // [Eq 14-39] straight into the row's layout: each float of word k is that of
+                    // pixel i + o (o from kWordPixel) of its channel: I = I0 + (i + o) dI/dx.
                     ColorWords4 c;
                     const F4 base = Splat(float(i));
                     for (int k = 0; k < 3; ++k) c.w[k] = a0_words.w[k] + (base + kWordPixel[k]) * dadx_words.w[k];
