@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "raster_test_scenes.h"
@@ -291,6 +292,39 @@ TEST(RasterTrace, PolygonsAndTheirEventsComeInTheSameOrder) {
     EXPECT_EQ(begins, t.polygons.size());
     EXPECT_GT(pixels, 5000u);
     EXPECT_EQ(outside, 0u) << "pixel events recorded under the wrong triangle";
+}
+
+// Each recorded depth test names the depth the pixel held when the test ran: replaying the
+// events in order (per pixel they come in drawing order) must give the same z-buffer. Culling is
+// off, so back faces are drawn and every covered pixel is tested more than once.
+TEST(RasterTrace, RecordedZBufferIsTheDepthBeforeTheTest) {
+    Scene scene = BenchSphere(12);
+    scene.objects[0].closed = false;
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        for (SpanEval se : {SpanEval::Direct, SpanEval::Incremental}) {
+            RenderOptions o;
+            o.shading = s;
+            o.span_eval = se;
+            o.cull_backfaces = false;
+            o.width = o.height = 96;
+            const Trace t = RenderTrace(scene, o, Selection::Scanline(40));
+            std::map<int, double> depth;  // x -> what the z-buffer holds
+            size_t tests = 0, retests = 0;
+            for (const Event& e : t.events) {
+                const Operand* z = e.Find("z");
+                const Operand* zbuf = e.Find("zbuffer");
+                if (!z || !zbuf || e.y != 40) continue;
+                const auto it = depth.find(e.x);
+                const double before = it == depth.end() ? 1.0 : it->second;
+                retests += it != depth.end();
+                EXPECT_EQ(zbuf->value[0], before) << ShadingName(s) << " x " << e.x;
+                if (e.note == "depth test passed") depth[e.x] = z->value[0];
+                ++tests;
+            }
+            EXPECT_GT(tests, 60u) << ShadingName(s);
+            EXPECT_GT(retests, 30u) << ShadingName(s);
+        }
+    }
 }
 
 // Float drift of incremental span evaluation over a 16384-pixel span: I += dI/dx accumulates

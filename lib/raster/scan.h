@@ -239,7 +239,8 @@ struct Scanner {
             const Color sc = ft.spec_scale;
             for (int i = 0; i < n; ++i) {
                 const float z = s.z0 + float(i) * s.dzdx;
-                const bool pass = z < drow[x0 + i];
+                [[maybe_unused]] const float zbuf = drow[x0 + i];
+                const bool pass = z < zbuf;
                 Color c(fr, fg, fb);
                 if (ft.has_spec) c += sc * (*pow_table)(fs);
                 if (pass) {
@@ -268,7 +269,7 @@ struct Scanner {
                         px.eq = Eq::DepthTest;
                         px.polygon = id; px.x = x0 + i; px.y = y;
                         px.label = "pixel";
-                        px.operands = Ops({{"z", double(z)}, {"zbuffer", double(pass ? 1.0f : drow[x0 + i])},
+                        px.operands = Ops({{"z", double(z)}, {"zbuffer", double(zbuf)},
                                        {"colour", c}});
                         px.result = c;
                         px.note = pass ? "depth test passed" : "depth test failed";
