@@ -207,26 +207,17 @@ struct Scanner {
                         if constexpr (Record) {
                             const int x = x0 + i;
                             if (rec.WantsPixel(x, y)) {
-                                Event e;
-                                e.kind = EventKind::FastPhongStep;
-                                e.eq = Eq::Eq14_48;
-                                e.polygon = id; e.x = x; e.y = y;
-                                e.label = "I";
                                 // The forward-difference state this pixel would have (f, delta, 2T5),
                                 // then the polynomial's coefficients actually used.
                                 const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
                                                  Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
-                                e.operands = Ops({{"i", double(i)}, {"f", c}, {"delta", delta},
-                                                  {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
-                                                  {"a", Vec3(A[0], A[1], A[2])},
-                                                  {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
-                                                  {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
-                                                  {"zbuffer", double(zbuf)}, {"colour", c}});
-                                e.result = c;
-                                e.has_direct = true;
-                                e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, yc);
-                                e.note = pass ? "depth test passed" : "depth test failed";
-                                rec.Add(std::move(e));
+                                RecordFastPhongStep(p, x, y, c, pass,
+                                                    Ops({{"i", double(i)}, {"f", c}, {"delta", delta},
+                                                         {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
+                                                         {"a", Vec3(A[0], A[1], A[2])},
+                                                         {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
+                                                         {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
+                                                         {"zbuffer", double(zbuf)}, {"colour", c}}));
                             }
                         }
                     }
@@ -251,19 +242,10 @@ struct Scanner {
                 }
                 if constexpr (Record) {
                     if (rec.WantsPixel(x0 + i, y)) {
-                        Event e;
-                        e.kind = EventKind::FastPhongStep;
-                        e.eq = Eq::Eq14_48;
-                        e.polygon = id; e.x = x0 + i; e.y = y;
-                        e.label = "I";
-                        e.operands = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
-                                      {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
-                        if (ft.has_spec) e.operands.push_back({"spec_base", double(fs)});
-                        e.result = c;
-                        e.has_direct = true;
-                        e.direct = f.fast_info[size_t(p.fast)].Evaluate(x0 + i + 0.5, yc);
-                        e.note = pass ? "depth test passed" : "depth test failed";
-                        rec.Add(std::move(e));
+                        std::vector<Operand> ops = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
+                                                        {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
+                        if (ft.has_spec) ops.push_back({"spec_base", double(fs)});
+                        RecordFastPhongStep(p, x0 + i, y, c, pass, std::move(ops));
                         Event px;
                         px.kind = EventKind::Pixel;
                         px.eq = Eq::DepthTest;
@@ -375,12 +357,15 @@ struct Scanner {
             const I4 ids = I4{id, id, id, id};
             F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
             I4 passed = I4{0, 0, 0, 0};
-            [[maybe_unused]] const ColorWords4 flat_words =
-                InterleaveColors4(Splat(p.flat.r), Splat(p.flat.g), Splat(p.flat.b));
-            // Gouraud: I0 and dI/dx laid out as the row's three words (r g b r | g b r g | b r g b).
-            [[maybe_unused]] const ColorWords4 a0_words = InterleaveColors4(Splat(s.a0[0]), Splat(s.a0[1]), Splat(s.a0[2]));
-            [[maybe_unused]] const ColorWords4 dadx_words =
-                InterleaveColors4(Splat(s.dadx[0]), Splat(s.dadx[1]), Splat(s.dadx[2]));
+            // The span's constants laid out as the row's three words (r g b r | g b r g | b r g b):
+            // flat, its one colour; screen-space Gouraud, I0 and dI/dx.
+            [[maybe_unused]] ColorWords4 base_words{}, step_words{};
+            if constexpr (K == Kind::Flat) {
+                base_words = InterleaveColors4(Splat(p.flat.r), Splat(p.flat.g), Splat(p.flat.b));
+            } else if constexpr (!Persp) {
+                base_words = InterleaveColors4(Splat(s.a0[0]), Splat(s.a0[1]), Splat(s.a0[2]));
+                step_words = InterleaveColors4(Splat(s.dadx[0]), Splat(s.dadx[1]), Splat(s.dadx[2]));
+            }
             for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
                 const I4 inside = LaneIndex(i) < SplatI(n);
                 const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);  // depth: linear in screen space
@@ -388,8 +373,8 @@ struct Scanner {
                     // [Eq 14-39] straight into the row's layout: each float of word k is that of
                     // pixel i + o (o from kWordPixel) of its channel: I = I0 + (i + o) dI/dx.
                     ColorWords4 c;
-                    const F4 base = Splat(float(i));
-                    for (int k = 0; k < 3; ++k) c.w[k] = a0_words.w[k] + (base + kWordPixel[k]) * dadx_words.w[k];
+                    const F4 first = Splat(float(i));  // the group's first pixel
+                    for (int k = 0; k < 3; ++k) c.w[k] = base_words.w[k] + (first + kWordPixel[k]) * step_words.w[k];
                     passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, c);
                 } else if constexpr (K == Kind::Gouraud) {
                     F4 a[NA];
@@ -401,7 +386,7 @@ struct Scanner {
                     passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids,
                                                  InterleaveColors4(a[0], a[1], a[2]));
                 } else {  // flat: the polygon's one colour, interleaved once per span
-                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, flat_words);
+                    passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, inside, z, ids, base_words);
                 }
             }
             shaded += CountLanes(passed);
@@ -446,6 +431,25 @@ struct Scanner {
         }
         counters.pixels_tested += size_t(n);
         counters.pixels_shaded += shaded;
+    }
+
+    // [Eq 14-48] at pixel (x, y) of fast-Phong polygon p: its operands, the result c, and the
+    // triangle's quadratic evaluated directly beside it.
+    void RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
+                             std::vector<Operand> operands) {
+        Event e;
+        e.kind = EventKind::FastPhongStep;
+        e.eq = Eq::Eq14_48;
+        e.polygon = p.id;
+        e.x = x;
+        e.y = y;
+        e.label = "I";
+        e.operands = std::move(operands);
+        e.result = c;
+        e.has_direct = true;
+        e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, y + 0.5);
+        e.note = pass ? "depth test passed" : "depth test failed";
+        rec.Add(std::move(e));
     }
 
     template <Kind K, bool Persp>
