@@ -79,6 +79,20 @@ void AdvancePlayback(AppState& s, bool worker_idle) {
 }
 
 // The fixed layout for a display of w x h.
+// A request to the render worker for the scene and options as they are now.
+RenderRequest RequestFor(const AppState& s, uint64_t id, Clock::time_point submitted) {
+    RenderRequest req;
+    req.id = id;
+    req.scene = std::make_shared<const Scene>(*s.scene);
+    req.options = s.options;
+    req.options.threads = 1;
+    req.scanline = s.scanline;
+    req.pick_x = s.pick_x;
+    req.pick_y = s.pick_y;
+    req.submitted = submitted;
+    return req;
+}
+
 struct Layout {
     PanelRect scene, raster, timeline, equation, side, status;
 };
@@ -288,15 +302,8 @@ int RunViewerWindow(const cli::ViewArgs& args) {
 
         // The new state goes to the worker (coalesced: one request per frame at most)
         if (s.render_dirty && s.scene) {
-            RenderRequest req;
-            req.id = s.next_request++;
-            req.scene = std::make_shared<const Scene>(*s.scene);
-            req.options = s.options;
-            req.options.threads = 1;
-            req.scanline = s.scanline;
-            req.pick_x = s.pick_x;
-            req.pick_y = s.pick_y;
-            req.submitted = s.dirty_since == Clock::time_point{} ? Clock::now() : s.dirty_since;
+            RenderRequest req = RequestFor(s, s.next_request++,
+                                           s.dirty_since == Clock::time_point{} ? Clock::now() : s.dirty_since);
             s.latency_request = req.id;
             latency_start = req.submitted;
             worker->Submit(std::move(req));
@@ -306,15 +313,8 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         // Every method at the pick, once the scene has been still for a few frames (so dragging a
         // slider never queues ray-traced images behind it)
         if (s.methods_dirty && !s.render_dirty && s.scene && s.frame_index - s.methods_change_frame >= s.methods_quiet_frames) {
-            RenderRequest req;
-            req.id = s.next_request - 1;  // the same scene as the last main request
-            req.scene = std::make_shared<const Scene>(*s.scene);
-            req.options = s.options;
-            req.options.threads = 1;
-            req.scanline = s.scanline;
-            req.pick_x = s.pick_x;
-            req.pick_y = s.pick_y;
-            req.submitted = Clock::now();
+            // The same id as the last main request: the same scene.
+            RenderRequest req = RequestFor(s, s.next_request - 1, Clock::now());
             worker->SubmitMethods(std::move(req));
             s.methods_dirty = false;
         }
