@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <type_traits>
 
 #include "core/error.h"
 #include "raster_test_scenes.h"
@@ -129,7 +131,7 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                 // The depth test's outcome, and the framebuffer holds the colour when it passed and
                 // this polygon is the visible one.
                 const double z = Scalar(e, "z"), zbuf = Scalar(e, "zbuffer");
-                EXPECT_EQ(e.note == "depth test passed", z < zbuf);
+                EXPECT_EQ(e.note == "z test passed", z < zbuf);
                 const size_t at = size_t(e.y) * size_t(fb.width()) + size_t(e.x);
                 if (fb.polygon[at] == e.polygon) {
                     EXPECT_LT(MaxDiff(colour, DVec3(fb.color.pixels[at])), 1e-7);
@@ -318,7 +320,7 @@ TEST(RasterTrace, RecordedZBufferIsTheDepthBeforeTheTest) {
                 const double before = it == depth.end() ? 1.0 : it->second;
                 retests += it != depth.end();
                 EXPECT_EQ(zbuf->value[0], before) << ShadingName(s) << " x " << e.x;
-                if (e.note == "depth test passed") depth[e.x] = z->value[0];
+                if (e.note == "z test passed") depth[e.x] = z->value[0];
                 ++tests;
             }
             EXPECT_GT(tests, 60u) << ShadingName(s);
@@ -439,7 +441,25 @@ TEST(TraceJson, RejectsMalformedFiles) {
     rejects(mutate("\"width\": 32", "\"width\": \"32\""), "width: expected an integer");
     rejects(mutate("\"y_down\": true", "\"y_down\": 1"), "y_down");
     rejects(mutate("\"events\": [", "\"events\": {\"a\": 1}, \"x\": ["), "events");
+    // Operand names are the lecture's short symbols, kept inline (Symbol): a longer one is an
+    // error naming the operand, not a truncation.
+    rejects(mutate("\"y4\",", "\"y4_and_then_some\","), "longer than 15 characters");
     EXPECT_THROW(ReadTraceJson("/nonexistent/trace.json"), InputError);
+}
+
+TEST(TraceSymbol, ComparesAndConvertsLikeAString) {
+    const Symbol s("dIdx");
+    EXPECT_EQ(s, "dIdx");
+    EXPECT_EQ(s, std::string("dIdx"));
+    EXPECT_EQ(s, std::string_view("dIdx"));
+    EXPECT_FALSE(s == "dId");
+    EXPECT_FALSE(s == "dIdxx");
+    EXPECT_EQ(s.size(), 4u);
+    EXPECT_EQ(std::string("I4 ") + s + " x", "I4 dIdx x");
+    EXPECT_EQ(Symbol("fifteen_chars__").size(), 15u);
+    EXPECT_THROW(Symbol("sixteen_chars___"), std::length_error);
+    EXPECT_TRUE(Symbol().empty());
+    static_assert(std::is_trivially_copyable_v<Operand>, "pixel events copy their span's operands as one block");
 }
 
 }  // namespace

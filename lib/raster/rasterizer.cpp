@@ -210,18 +210,28 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
         Counters& counters_t = band_counters[size_t(t)];
         Scanner<Rec> scanner{f, target, counters_t, rec};
+        NullRecorder no_recorder;
+        Scanner<NullRecorder> plain{f, target, counters_t, no_recorder};
         for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
             ClearBand(fb, y0, y1, options.coverage_count, scene.background);
+            // Trace mode: a band with no selected row has nothing to record; it runs the plain
+            // scanner, the very code of a frame without a recorder.
+            const bool recorded_band = rec.WantsRows(y0, y1);
             for (uint32_t pi : f.bands[size_t(band)]) {
                 if constexpr (Rec::kEnabled) {
                     const size_t pixels_before = counters_t.pixels_shaded;
-                    bool header = header_done[pi] != 0;
-                    scanner.Polygon(f.polygons[pi], y0, y1, header);
-                    header_done[pi] = header;
+                    if (recorded_band) {
+                        bool header = header_done[pi] != 0;
+                        scanner.Polygon(f.polygons[pi], y0, y1, header);
+                        header_done[pi] = header;
+                        event_owner.resize(rec.trace().events.size(), int64_t(pi));
+                        polygon_owner.resize(rec.trace().polygons.size(), int64_t(pi));
+                    } else {
+                        bool header = true;
+                        plain.Polygon(f.polygons[pi], y0, y1, header);
+                    }
                     polygon_pixels[pi] += counters_t.pixels_shaded - pixels_before;
-                    event_owner.resize(rec.trace().events.size(), int64_t(pi));
-                    polygon_owner.resize(rec.trace().polygons.size(), int64_t(pi));
                 } else {
                     bool header = true;
                     scanner.Polygon(f.polygons[pi], y0, y1, header);

@@ -246,7 +246,7 @@ struct Scanner {
                                                         {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
                         if (ft.has_spec) ops.push_back({"spec_base", double(fs)});
                         RecordFastPhongStep(p, x0 + i, y, c, pass, std::move(ops));
-                        Event px;
+                        Event& px = rec.NewEvent();
                         px.kind = EventKind::Pixel;
                         px.eq = Eq::DepthTest;
                         px.polygon = id; px.x = x0 + i; px.y = y;
@@ -254,8 +254,7 @@ struct Scanner {
                         px.operands = Ops({{"z", double(z)}, {"zbuffer", double(zbuf)},
                                        {"colour", c}});
                         px.result = c;
-                        px.note = pass ? "depth test passed" : "depth test failed";
-                        rec.Add(std::move(px));
+                        px.note = pass ? "z test passed" : "z test failed";
                     }
                 }
                 fr += dr; dr += ddr;  // [Eq 14-48] forward differences: two additions
@@ -437,7 +436,7 @@ struct Scanner {
     // triangle's quadratic evaluated directly beside it.
     void RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
                              std::vector<Operand> operands) {
-        Event e;
+        Event& e = rec.NewEvent();
         e.kind = EventKind::FastPhongStep;
         e.eq = Eq::Eq14_48;
         e.polygon = p.id;
@@ -448,68 +447,106 @@ struct Scanner {
         e.result = c;
         e.has_direct = true;
         e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, y + 0.5);
-        e.note = pass ? "depth test passed" : "depth test failed";
-        rec.Add(std::move(e));
+        e.note = pass ? "z test passed" : "z test failed";
+    }
+
+    // A recorded span's pixel events share most of their operands (x4, x5, I4, I5, dI/dx, I0 ...):
+    // they are laid out once per span, and each pixel's event copies them and sets its own
+    // (xp, i, z, zbuffer, colour ...). Operands are trivially copyable, so the copy is one block.
+    struct PixelOperands {
+        int32_t polygon = -1;
+        int y = -1, x_begin = -1;
+        std::vector<Operand> ops;
+        int xp = -1, i = -1, P = -1, N = -1, q = -1, value = -1, z = -1, zbuffer = -1, colour = -1;
+    };
+    PixelOperands pixel_ops{};
+
+    template <Kind K, bool Persp>
+    void LayOutPixelOperands(const RasterPolygon& p, const Span& s) {
+        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        PixelOperands& c = pixel_ops;
+        c.polygon = p.id;
+        c.y = s.y;
+        c.x_begin = s.x_begin;
+        c.ops.clear();
+        auto add = [&](const char* name, Value v) {
+            c.ops.push_back({name, v});
+            return int(c.ops.size()) - 1;
+        };
+        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
+        c.xp = add("xp", 0.0);
+        add("x4", s.x4);
+        add("x5", s.x5);
+        c.i = add("i", 0.0);
+        add("t0", double((s.x_begin + 0.5) - s.x4));
+        if constexpr (K == Kind::Gouraud) {
+            add("I4", vec(s.a4, 0));
+            add("I5", vec(s.a5, 0));
+            add("dIdx", vec(s.dadx, 0));
+            add("I0", vec(s.a0, 0));
+        } else if constexpr (K == Kind::Phong) {
+            add("N4", vec(s.a4, 0));
+            add("N5", vec(s.a5, 0));
+            add("dNdx", vec(s.dadx, 0));
+            add("N0", vec(s.a0, 0));
+            add("P4", vec(s.a4, 3));
+            add("P5", vec(s.a5, 3));
+            c.P = add("P", Vec3(0.0f));
+            c.N = add("N_unit", Vec3(0.0f));
+        }
+        if constexpr (Persp && NA > 0) {
+            c.q = add("q", 0.0);
+            c.value = add("value", Vec3(0.0f));
+        }
+        c.z = add("z", 0.0);
+        c.zbuffer = add("zbuffer", 0.0);
+        c.colour = add("colour", Vec3(0.0f));
     }
 
     template <Kind K, bool Persp>
     void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw, const float* a, const Vec3& N,
                      const Color& c, float z, float zbuf, bool pass) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
+        if (pixel_ops.polygon != p.id || pixel_ops.y != s.y || pixel_ops.x_begin != s.x_begin)
+            LayOutPixelOperands<K, Persp>(p, s);
+        const PixelOperands& po = pixel_ops;
         const int x = s.x_begin + i;
         const double xp = x + 0.5;
-        Event e;
+        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
+        Event& e = rec.NewEvent();
         e.kind = EventKind::Pixel;
         e.eq = K == Kind::Gouraud ? Eq::Eq14_39 : K == Kind::Phong ? Eq::Eq14_39 : Eq::DepthTest;
         e.polygon = p.id;
         e.x = x;
         e.y = s.y;
         e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
-        e.operands = Ops({{"xp", xp}, {"x4", s.x4}, {"x5", s.x5}}, 17);
-        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
-        // The interpolated (before any perspective division) and Eq 14-39 as written.
-        auto lerp39 = [&](int o) {
+        e.operands = po.ops;
+        Operand* ops = e.operands.data();
+        ops[po.xp].value = xp;
+        ops[po.i].value = double(i);
+        if constexpr (K == Kind::Gouraud || K == Kind::Phong) {
+            // The interpolated value (before any perspective division), and Eq 14-39 as written.
+            e.result = vec(raw, 0);
+            e.has_direct = true;
             const double w = s.x5 - s.x4;
-            DVec3 a4(s.a4[o], s.a4[o + 1], s.a4[o + 2]), a5(s.a5[o], s.a5[o + 1], s.a5[o + 2]);
-            if (!(w >= kMinSpanWidth)) return a4;
-            return (s.x5 - xp) / w * a4 + (xp - s.x4) / w * a5;  // [Eq 14-39]
-        };
-        e.operands.push_back({"i", double(i)});
-        e.operands.push_back({"t0", double((s.x_begin + 0.5) - s.x4)});
-        if constexpr (K == Kind::Gouraud) {
-            e.operands.push_back({"I4", vec(s.a4, 0)});
-            e.operands.push_back({"I5", vec(s.a5, 0)});
-            e.operands.push_back({"dIdx", vec(s.dadx, 0)});
-            e.operands.push_back({"I0", vec(s.a0, 0)});
-            e.result = vec(raw, 0);
-            e.has_direct = true;
-            e.direct = lerp39(0);
-        } else if constexpr (K == Kind::Phong) {
-            e.operands.push_back({"N4", vec(s.a4, 0)});
-            e.operands.push_back({"N5", vec(s.a5, 0)});
-            e.operands.push_back({"dNdx", vec(s.dadx, 0)});
-            e.operands.push_back({"N0", vec(s.a0, 0)});
-            e.operands.push_back({"P4", vec(s.a4, 3)});
-            e.operands.push_back({"P5", vec(s.a5, 3)});
-            e.operands.push_back({"P", vec(a, 3)});
-            e.operands.push_back({"N_unit", N});
-            e.result = vec(raw, 0);
-            e.has_direct = true;
-            e.direct = lerp39(0);
+            const DVec3 a4(s.a4[0], s.a4[1], s.a4[2]), a5(s.a5[0], s.a5[1], s.a5[2]);
+            e.direct = w >= kMinSpanWidth ? (s.x5 - xp) / w * a4 + (xp - s.x4) / w * a5  // [Eq 14-39]
+                                          : a4;
         } else {
             e.result = c;
         }
-        if constexpr (Persp) {
-            if constexpr (NA > 0) {
-                e.operands.push_back({"q", double(raw[NA - 1])});
-                e.operands.push_back({"value", vec(a, 0)});
-            }
+        if constexpr (K == Kind::Phong) {
+            ops[po.P].value = vec(a, 3);
+            ops[po.N].value = N;
         }
-        e.operands.push_back({"z", double(z)});
-        e.operands.push_back({"zbuffer", double(zbuf)});
-        e.operands.push_back({"colour", c});
-        e.note = pass ? "depth test passed" : "depth test failed";
-        rec.Add(std::move(e));
+        if constexpr (Persp && NA > 0) {
+            ops[po.q].value = double(raw[NA - 1]);
+            ops[po.value].value = vec(a, 0);
+        }
+        ops[po.z].value = double(z);
+        ops[po.zbuffer].value = double(zbuf);
+        ops[po.colour].value = c;
+        e.note = pass ? "z test passed" : "z test failed";
     }
 
     // ----- span set-up -------------------------------------------------------------------------
@@ -550,7 +587,7 @@ struct Scanner {
     template <Kind K, bool Persp>
     void RecordSpanSetup(const RasterPolygon& p, const Span& s) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
-        Event e;
+        Event& e = rec.NewEvent();
         e.kind = EventKind::SpanSetup;
         e.eq = K == Kind::Gouraud || K == Kind::Phong ? Eq::Eq14_39 : Eq::None;
         e.polygon = p.id;
@@ -585,7 +622,6 @@ struct Scanner {
             e.operands.push_back({"dqdx", double(s.dadx[NA - 1])});
             e.note = "perspective-correct: values are a/w, q = 1/w";
         }
-        rec.Add(std::move(e));
     }
 
     void RecordEdgeStep(const RasterPolygon& p, const ActiveEdge& ae, int y, int attrs, bool left,
@@ -596,7 +632,7 @@ struct Scanner {
         const ScreenVertex& v2 = v[e.v_bot];
         const double y4 = y + 0.5;
         // x of the intersection (always direct).
-        Event ex;
+        Event& ex = rec.NewEvent();
         ex.kind = EventKind::EdgeStep;
         ex.eq = Eq::None;
         ex.polygon = p.id; ex.edge = ae.index; ex.y = y;
@@ -606,7 +642,6 @@ struct Scanner {
         ex.has_direct = true;
         ex.direct = v1.x + (y4 - v1.y) * (v2.x - v1.x) / (v2.y - v1.y);
         ex.note = "x = x1 + (y4 - y1)(x2 - x1)/(y2 - y1)";
-        rec.Add(std::move(ex));
         if (attrs == 0 || p.kind == Kind::Quadratic) return;
         auto lerp = [&](int o) {  // [Eq 14-38] / [Eq 14-40] / [Eq 14-42] as written
             DVec3 a1(v1.a[o], v1.a[o + 1], v1.a[o + 2]), a2(v2.a[o], v2.a[o + 1], v2.a[o + 2]);
@@ -615,7 +650,7 @@ struct Scanner {
         auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
         const int groups = p.kind == Kind::Phong ? 2 : 1;
         for (int g = 0; g < groups; ++g) {
-            Event ev;
+            Event& ev = rec.NewEvent();
             ev.kind = EventKind::EdgeStep;
             const char* sym = p.kind == Kind::Gouraud ? "I" : g == 0 ? "N" : "P";
             ev.eq = p.kind == Kind::Gouraud ? Eq::Eq14_38 : Eq::Eq14_42;
@@ -630,7 +665,6 @@ struct Scanner {
             ev.direct = lerp(3 * g);
             ev.note = incr ? "incremental: [Eq 14-41] I' = I + dIdy from the band's first scanline"
                            : "direct: a_top + (y4 - y1) dIdy";
-            rec.Add(std::move(ev));
         }
     }
 
@@ -733,7 +767,7 @@ struct Scanner {
                 tp.values.push_back(Vec3(v[i].a[0], v[i].a[1], v[i].a[2]));
         }
         rec.AddPolygon(std::move(tp));
-        Event b;
+        Event& b = rec.NewEvent();
         b.kind = EventKind::PolygonBegin;
         b.polygon = p.id;
         b.label = "polygon";
@@ -745,7 +779,6 @@ struct Scanner {
                              : p.kind == Kind::Phong   ? (p.fast >= 0 ? "fast-phong fallback: exact phong" : "phong")
                                                        : "fast-phong");
         if (p.kind == Kind::Flat) b.operands.push_back({"I", p.flat});
-        rec.Add(std::move(b));
         // Vertex shading: the model at the mesh vertices of this face (Gouraud).
         if (p.kind == Kind::Gouraud) {
             const uint32_t* idx = mesh.FaceBegin(size_t(p.face));
@@ -754,7 +787,7 @@ struct Scanner {
                 const Vec3 N = mesh.normals[idx[i]];
                 const Vec3 V = scene.camera.ToEye(P);
                 IlluminationTerms terms = IlluminateTerms(scene, obj.material, P, N, V);
-                Event e;
+                Event& e = rec.NewEvent();
                 e.kind = EventKind::VertexShade;
                 e.eq = Eq::Illumination;
                 e.polygon = p.id;
@@ -769,14 +802,13 @@ struct Scanner {
                 }
                 e.result = f.vertex_I[size_t(p.object)][idx[i]];
                 e.note = "[Eq 14-37] vertex normal from the mesh";
-                rec.Add(std::move(e));
             }
         }
         // Fast Phong: the set-up and the guard's decision.
         if (p.fast >= 0) {
             const FastPhongTriangle& ft = f.fast_info[size_t(p.fast)];
             const FastPhongSetupInfo& in = ft.info;
-            Event e;
+            Event& e = rec.NewEvent();
             e.kind = EventKind::FastPhongSetup;
             e.eq = in.form == FastPhongForm::Quadratic ? Eq::Eq14_48 : Eq::Eq14_47;
             e.polygon = p.id;
@@ -796,8 +828,7 @@ struct Scanner {
             e.note = in.form == FastPhongForm::Vertex     ? "form: vertex (textbook)"
                      : in.form == FastPhongForm::Centroid ? "form: centroid"
                                                           : "form: quadratic through 6 exact samples";
-            rec.Add(std::move(e));
-            Event g;
+            Event& g = rec.NewEvent();
             g.kind = EventKind::GuardDecision;
             g.polygon = p.id;
             g.label = FastPhongDecisionName(ft.decision);
@@ -806,7 +837,6 @@ struct Scanner {
             g.result = in.est_error;
             g.note = std::string(FastPhongDecisionName(ft.decision)) + ": estimated error " +
                      std::to_string(in.est_error);
-            rec.Add(std::move(g));
         }
         // The edge table.
         const Edge* table = &f.edges[p.first_edge];
@@ -814,7 +844,7 @@ struct Scanner {
             const Edge& ed = table[i];
             const ScreenVertex& v1 = v[ed.v_top];
             const ScreenVertex& v2 = v[ed.v_bot];
-            Event e;
+            Event& e = rec.NewEvent();
             e.kind = EventKind::EdgeSetup;
             e.eq = p.kind == Kind::Gouraud ? Eq::Eq14_41 : p.kind == Kind::Phong ? Eq::Eq14_42 : Eq::None;
             e.polygon = p.id;
@@ -847,7 +877,6 @@ struct Scanner {
                 e.operands.push_back({"q2", double(v2.a[p.attrs - 1])});
                 e.note = "perspective-correct: values are a/w, q = 1/w";
             }
-            rec.Add(std::move(e));
         }
     }
 

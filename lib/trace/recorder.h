@@ -2,8 +2,9 @@
 //
 // NullRecorder is the default: kEnabled is false, so every `if constexpr (Rec::kEnabled)` in
 // the hot loops compiles to nothing. TraceRecorder records only what its Selection asks for;
-// the renderers ask it once per polygon and once per span (never per pixel) whether to take the
-// recording path, so the rest of the frame runs the plain loop.
+// the rasterizer asks it once per band of rows (bands with no selected row run the plain
+// NullRecorder scanner), then once per polygon and once per span (never per pixel) whether to
+// take the recording path, so the rest of the frame runs the plain loop.
 #pragma once
 
 #include <utility>
@@ -16,6 +17,7 @@ struct NullRecorder {
     static constexpr bool kEnabled = false;
     bool WantsPolygon(int32_t) const { return false; }
     bool WantsScanline(int) const { return false; }
+    bool WantsRows(int, int) const { return false; }
     bool WantsPixel(int, int) const { return false; }
     void Add(Event&&) {}
     void AddPolygon(TracePolygon&&) {}
@@ -30,9 +32,13 @@ public:
 
     bool WantsPolygon(int32_t id) const { return trace_.selection.WantsPolygon(id); }
     bool WantsScanline(int y) const { return trace_.selection.WantsScanline(y); }
+    bool WantsRows(int y0, int y1) const { return trace_.selection.WantsRows(y0, y1); }
     bool WantsPixel(int x, int y) const { return trace_.selection.WantsPixel(x, y); }
 
     void Add(Event&& e) { trace_.events.push_back(std::move(e)); }
+    // A new event at the end of the trace, to be filled in place (no copy, no move). The
+    // reference holds until the next event is added.
+    Event& NewEvent() { return trace_.events.emplace_back(); }
     void AddPolygon(TracePolygon&& p) { trace_.polygons.push_back(std::move(p)); }
     void AddRayTree(RayTree&& t) { trace_.rays.push_back(std::move(t)); }
 

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,8 +74,43 @@ struct Value {
     Vec3 vec3() const { return Vec3(float(v[0]), float(v[1]), float(v[2])); }
 };
 
+// A short name kept inline, without an allocation: the lecture's symbols ("y4", "dIdx",
+// "zbuffer"). A pixel event has a dozen operands and a recorded scanline a thousand events, so
+// std::string's construction was a third of the cost of recording (docs/hardening.md).
+class Symbol {
+public:
+    static constexpr size_t kCapacity = 15;
+
+    Symbol() = default;
+    Symbol(const char* s) : Symbol(std::string_view(s)) {}        // NOLINT: implicit on purpose
+    Symbol(const std::string& s) : Symbol(std::string_view(s)) {}  // NOLINT
+    Symbol(std::string_view s) {                                    // NOLINT
+        if (s.size() > kCapacity) throw std::length_error("a name longer than 15 characters: " + std::string(s));
+        size_ = uint8_t(s.size());
+        for (size_t i = 0; i < s.size(); ++i) chars_[i] = s[i];
+    }
+    operator std::string_view() const { return {chars_, size_}; }  // NOLINT
+    std::string_view view() const { return {chars_, size_}; }
+    const char* data() const { return chars_; }  // not NUL-terminated: use size()
+    std::string str() const { return std::string(chars_, size_); }
+    size_t size() const { return size_; }
+    bool empty() const { return size_ == 0; }
+    friend bool operator==(const Symbol& a, const Symbol& b) { return a.view() == b.view(); }
+    friend bool operator==(const Symbol& a, std::string_view b) { return a.view() == b; }
+    friend bool operator==(const Symbol& a, const char* b) { return a.view() == std::string_view(b); }
+    friend bool operator==(const Symbol& a, const std::string& b) { return a.view() == std::string_view(b); }
+    friend std::string operator+(const std::string& a, const Symbol& b) { return a + std::string(b.view()); }
+    friend std::string operator+(const Symbol& a, const std::string& b) { return a.str() + b; }
+    friend std::string operator+(const char* a, const Symbol& b) { return std::string(a) + b.str(); }
+    friend std::string operator+(const Symbol& a, const char* b) { return a.str() + b; }
+
+private:
+    char chars_[kCapacity] = {};
+    uint8_t size_ = 0;
+};
+
 struct Operand {
-    std::string name;  // the lecture's symbol: "y4", "I1", "x5", "dIdx", "N1", "T0" ...
+    Symbol name;  // the lecture's symbol: "y4", "I1", "x5", "dIdx", "N1", "T0" ...
     Value value;
 };
 
@@ -90,7 +126,8 @@ struct Event {
     // Incremental steps also carry the direct formula's value, so their difference shows.
     bool has_direct = false;
     Value direct;
-    std::string note;      // short free text: "depth test failed", "subdivided: spread 31 deg"
+    std::string note;      // short free text: "z test failed", "subdivided: spread 31 deg"
+                           // (up to 15 characters are kept inline: a pixel's note allocates nothing)
 
     const Operand* Find(std::string_view name) const {
         for (const Operand& o : operands)
@@ -151,6 +188,10 @@ struct Selection {
     }
     bool HasRect() const { return rect_x1 >= rect_x0; }
     bool WantsScanline(int y) const { return y >= scanline_min && y <= scanline_max; }
+    // Whether any scanline of [y0, y1) is wanted.
+    bool WantsRows(int y0, int y1) const {
+        return scanline_max >= scanline_min && scanline_max >= y0 && scanline_min < y1;
+    }
     bool WantsPixel(int x, int y) const {
         return WantsScanline(y) && (!HasRect() || (x >= rect_x0 && x <= rect_x1));
     }

@@ -157,7 +157,10 @@ public:
         for (size_t i = 0; i < ops.size(); ++i) {
             const std::string wo = w + ".operands[" + std::to_string(i) + "]";
             if (!ops[i].is_array() || ops[i].size() != 2) Fail(wo, "expected [name, value]");
-            e.operands.push_back({String(ops[i][0], wo + "[0]"), ValueOf(ops[i][1], wo + "[1]")});
+            const std::string name = String(ops[i][0], wo + "[0]");
+            if (name.size() > Symbol::kCapacity)
+                Fail(wo + "[0]", "operand name '" + name + "' is longer than 15 characters");
+            e.operands.push_back({name, ValueOf(ops[i][1], wo + "[1]")});
         }
         e.result = ValueOf(Field(j, w, "result"), w + ".result");
         if (const Json* d = Optional(j, "direct")) {

@@ -35,7 +35,7 @@ Trace TwoPolygons() {
     t.events[1].edge = 0;
     t.events[1].label = "x4";
     t.events[1].result = 1.25;
-    t.events[8].note = "depth test failed";
+    t.events[8].note = "z test failed";
     return t;
 }
 

@@ -28,7 +28,7 @@ void OperandTable(const Event& e, bool hide_result) {
     for (const Operand& o : e.operands) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(o.name.c_str());
+        ImGui::TextUnformatted(o.name.data(), o.name.data() + o.name.size());
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(FormatValue(o.value, 7).c_str());
     }
