@@ -222,8 +222,18 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                 if constexpr (Rec::kEnabled) {
                     const size_t pixels_before = counters_t.pixels_shaded;
                     if (recorded_band) {
-                        bool header = header_done[pi] != 0;
-                        scanner.Polygon(f.polygons[pi], y0, y1, header);
+                        // With direct span values every row is computed on its own, so the rows
+                        // around the selected ones can take the plain scanner too; incremental
+                        // values are stepped from the band's top row, so that band runs whole.
+                        int r0 = y0, r1 = y1;
+                        if (!f.incremental) {
+                            r0 = std::clamp(selection->scanline_min, y0, y1);
+                            r1 = std::clamp(selection->scanline_max + 1, r0, y1);
+                        }
+                        bool header = header_done[pi] != 0, plain_header = true;
+                        if (r0 > y0) plain.Polygon(f.polygons[pi], y0, r0, plain_header);
+                        scanner.Polygon(f.polygons[pi], r0, r1, header);
+                        if (r1 < y1) plain.Polygon(f.polygons[pi], r1, y1, plain_header);
                         header_done[pi] = header;
                         event_owner.resize(rec.trace().events.size(), int64_t(pi));
                         polygon_owner.resize(rec.trace().polygons.size(), int64_t(pi));

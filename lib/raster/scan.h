@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -64,6 +65,15 @@ struct Target {
 inline Vec3 Normalized(Vec3 N) {
     const float len2 = glm::dot(N, N);
     return len2 > 0.0f ? N * (1.0f / std::sqrt(len2)) : N;  // a zero normal stays zero (no NaN)
+}
+
+// "NdotL0", "T3", "Ir_T5": a symbol and a number after it, without a std::string on the way.
+inline Symbol Indexed(std::string_view stem, size_t k) {
+    char buf[Symbol::kCapacity];
+    const size_t n = std::min(stem.size(), sizeof buf);
+    std::copy_n(stem.data(), n, buf);
+    const auto end = std::to_chars(buf + n, buf + sizeof buf, k).ptr;
+    return Symbol(std::string_view(buf, size_t(end - buf)));
 }
 
 // An operand list with room for the `more` operands pushed after it (one allocation per event).
@@ -792,13 +802,12 @@ struct Scanner {
                 e.eq = Eq::Illumination;
                 e.polygon = p.id;
                 e.edge = int32_t(i);
-                e.label = "Iv" + std::to_string(i);  // the face's corner i (before clipping)
+                e.label = Indexed("Iv", i);  // the face's corner i (before clipping)
                 e.operands = Ops({{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}}, 3 * terms.lights.size());
                 for (size_t l = 0; l < terms.lights.size(); ++l) {
-                    const std::string s = std::to_string(l);
-                    e.operands.push_back({"NdotL" + s, double(terms.lights[l].NdotL)});
-                    e.operands.push_back({"diffuse" + s, terms.lights[l].diffuse});
-                    e.operands.push_back({"specular" + s, terms.lights[l].specular});
+                    e.operands.push_back({Indexed("NdotL", l), double(terms.lights[l].NdotL)});
+                    e.operands.push_back({Indexed("diffuse", l), terms.lights[l].diffuse});
+                    e.operands.push_back({Indexed("specular", l), terms.lights[l].specular});
                 }
                 e.result = f.vertex_I[size_t(p.object)][idx[i]];
                 e.note = "[Eq 14-37] vertex normal from the mesh";
@@ -815,10 +824,10 @@ struct Scanner {
             e.label = "T";
             e.operands = Ops({{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
                           {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 29);
-            for (int k = 0; k < 6; ++k) e.operands.push_back({"T" + std::to_string(k), in.T[k]});
+            for (size_t k = 0; k < 6; ++k) e.operands.push_back({Indexed("T", k), in.T[k]});
             for (int c = 0; c < 3; ++c)
-                for (int k = 0; k < 6; ++k)
-                    e.operands.push_back({"I" + std::string(1, "rgb"[c]) + "_T" + std::to_string(k), ft.I[c].T[k]});
+                for (size_t k = 0; k < 6; ++k)
+                    e.operands.push_back({Indexed(c == 0 ? "Ir_T" : c == 1 ? "Ig_T" : "Ib_T", k), ft.I[c].T[k]});
             e.operands.push_back({"ox", ft.I[0].ox});
             e.operands.push_back({"oy", ft.I[0].oy});
             e.operands.push_back({"est_error", in.est_error});
