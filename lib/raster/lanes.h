@@ -35,13 +35,13 @@ namespace shadelab::raster {
 // Whether to take the AVX2 code paths: the processor has AVX2 and SHADELAB_NO_AVX2 is not set.
 bool ProcessorHasAvx2();
 
-// base^e by repeated squaring.
+// base^e by repeated squaring (no square beyond the last bit of e).
 inline float PowInt(float base, unsigned e) {
     float result = 1.0f;
     while (e) {
         if (e & 1u) result *= base;
-        base *= base;
         e >>= 1u;
+        if (e) base *= base;
     }
     return result;
 }

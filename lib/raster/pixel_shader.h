@@ -3,7 +3,9 @@
 // once per pixel (operator()) or for a chunk of pixels in lanes (ShadeChunk).
 #pragma once
 
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 #include "raster/lanes.h"
@@ -24,6 +26,10 @@ struct PixelShader {
     Color kd_Od{0.0f}, ks_Os{0.0f};
     float k_d = 0.0f, k_s = 0.0f, n = 1.0f;
     int int_n = 0;
+    // Specular bases below this have base^n below the smallest normal float: their term is 0
+    // (it could not change a colour of at least one ulp of 1e-38), and no power goes through
+    // the processor's slow subnormal arithmetic (which made Phong frames 30% slower).
+    float min_base = 0.0f;
     bool blinn = false, ortho = false;
     bool avx2 = false;  // ShadeChunk takes the eight-lane AVX2 path
     Vec3 eye{0.0f}, ortho_V{0.0f}, fallback_V{0.0f};
@@ -50,6 +56,11 @@ struct PixelShader {
         k_d = m.k_d; k_s = m.k_s; n = m.n;
         // Integer exponents by repeated squaring (a few ulp from std::pow, many times faster).
         int_n = (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0;
+        if (int_n > 0) {
+            min_base = float(std::pow(double(std::numeric_limits<float>::min()), 1.0 / int_n));
+            while (PowInt(min_base, unsigned(int_n)) < std::numeric_limits<float>::min())
+                min_base = std::nextafter(min_base, 1.0f);
+        }
         kd_Od = m.color; ks_Os = m.specular_color;
         blinn = scene.specular == SpecularModel::Blinn;
         ortho = scene.camera.projection == Projection::Orthographic;
@@ -77,7 +88,7 @@ struct PixelShader {
     // except that unit vectors are formed with one reciprocal and three products (within an ulp
     // of Illuminate's three divisions). N is renormalized here (a zero normal stays zero) and the
     // unit normals are returned in Nu. `lanes` is a multiple of kLanes, at most kChunk.
-    static constexpr int kChunk = 16;
+    static constexpr int kChunk = 32;
     static constexpr int kLanes = 8;
     bool vectorizable() const { return !checker && (n == 0.0f || int_n > 0); }
     //
@@ -192,10 +203,11 @@ struct PixelShader {
                     const I4 ok = len2 > zero;
                     base = Select(ok, (nx * hx + ny * hy + nz * hz) / Sqrt(Select(ok, len2, one)), zero);
                 }
-                Store(Base + j, Select(base > zero, base, zero));
+                const I4 visible = base >= Splat(min_base) & base > zero;
+                Store(Base + j, Select(visible, base, zero));
                 Store(Fa + j, f);
                 Store(Lit + j, Select(lit, one, zero));
-                highlight |= (base > zero) & lit;
+                highlight |= visible & lit;
             }
             if (k_s == 0.0f) continue;
             // No highlight in the chunk: every specular term is 0 (for n >= 1; 0^0 = 1), so
@@ -209,10 +221,12 @@ struct PixelShader {
                 square[k] = k * W < lanes ? Load(Base + k * W) : zero;
                 power[k] = one;
             }
-            for (unsigned e = unsigned(int_n); e; e >>= 1u) {
+            for (unsigned e = unsigned(int_n); e;) {  // (no square beyond base^n: it could be subnormal)
                 if (e & 1u)
                     for (int k = 0; k < G; ++k) power[k] *= square[k];
-                for (int k = 0; k < G; ++k) square[k] *= square[k];
+                e >>= 1u;
+                if (e)
+                    for (int k = 0; k < G; ++k) square[k] *= square[k];
             }
             float Spec[kChunk];
             for (int k = 0; k < G; ++k)
@@ -258,7 +272,7 @@ struct PixelShader {
                 float len = glm::length(H);
                 base = len > 0.0f ? glm::dot(N, H) / len : 0.0f;
             }
-            base = base > 0.0f ? base : 0.0f;
+            base = base > 0.0f && base >= min_base ? base : 0.0f;
             float spec = n == 0.0f ? 1.0f : int_n > 0 ? PowInt(base, unsigned(int_n)) : std::pow(base, n);
             I += I_l * (k_s * spec) * ks_Os;
         }

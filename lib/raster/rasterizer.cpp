@@ -247,6 +247,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     scanner.Polygon(f.polygons[pi], y0, y1, header);
                 }
             }
+            scanner.FlushPhong();  // the band's last deferred Phong pixels
+            if constexpr (Rec::kEnabled) plain.FlushPhong();
             if (!options.coverage_count) ResolveBand(fb, y0, y1, scene.background);
         }
     };

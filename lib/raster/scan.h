@@ -99,6 +99,16 @@ inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 
     return pass;
 }
 
+// The same test writing only the depth and the polygon id (deferred Phong: the colour comes
+// later, from PhongQueue).
+inline I4 DepthTestAndWriteDepth4(float* drow, int32_t* prow, int x, I4 inside, F4 z, I4 ids) {
+    const F4 zbuf = Load(drow + x);
+    const I4 pass = (z < zbuf) & inside;
+    Store(drow + x, Select(pass, z, zbuf));
+    StoreI(prow + x, AllLanes(pass) ? ids : SelectI(pass, ids, LoadI(prow + x)));
+    return pass;
+}
+
 inline I4 LaneIndex(int i) { return I4{i, i + 1, i + 2, i + 3}; }
 // Which of four consecutive pixels each float of their three colour words belongs to
 // (r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3).
@@ -112,12 +122,57 @@ inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of wri
     return size_t(-(passed[0] + passed[1] + passed[2] + passed[3]));
 }
 
+// Phong pixels that passed the depth test, waiting for the illumination model: their N and P
+// (interpolated, [Eq 14-39]) and where their colour goes. The model runs on a full batch of
+// kChunk pixels at a time, whichever spans and polygons they came from: a span of 20 pixels shaded
+// on its own leaves lanes idle and gives the processor too little independent work (8 lanes at a
+// time cost 5.9 ns a pixel, 32 lanes 3.1 ns; docs/bench.md). Each pixel's arithmetic is the same
+// whatever batch it is in, so the image is the same bits as shading span by span.
+struct PhongQueue {
+    static constexpr int kCapacity = PixelShader::kChunk;
+    alignas(32) float attr[6][kCapacity];
+    alignas(16) uint32_t pixel[kCapacity];  // index of the pixel in the frame
+    const PixelShader* shader = nullptr;
+    int n = 0;
+    PhongQueue() {
+        for (int k = 0; k < 6; ++k)
+            for (int j = 0; j < kCapacity; ++j) attr[k][j] = k == 2 ? 1.0f : 0.0f;  // idle lanes: N = z
+    }
+};
+
 template <class Rec>
 struct Scanner {
     const FrameData& f;
     Target t;
     Counters& counters;
     Rec& rec;
+    PhongQueue phong{};
+
+    // The waiting Phong pixels: shaded, and their colours written. Called before any other colour
+    // write (so a later polygon's colour is never overwritten by an earlier one's) and at the
+    // end of each band.
+    void FlushPhong() {
+        PhongQueue& q = phong;
+        if (q.n == 0) return;
+        constexpr int C = PixelShader::kChunk;
+        const int lanes = (q.n + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);
+        PixelShader::Input in;
+        for (int k = 0; k < 6; ++k) in.attr[k] = q.attr[k];
+        float Nu[3][C], col[3][C];
+        q.shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
+        int j = 0;
+        for (; j + 4 <= q.n; j += 4) {
+            const uint32_t p0 = q.pixel[j];
+            if (q.pixel[j + 1] == p0 + 1 && q.pixel[j + 2] == p0 + 2 && q.pixel[j + 3] == p0 + 3) {  // neighbours
+                StoreColors4(t.color + p0, Load(col[0] + j), Load(col[1] + j), Load(col[2] + j),
+                             SplatI(-1));
+                continue;
+            }
+            for (int l = j; l < j + 4; ++l) t.color[q.pixel[l]] = Color(col[0][l], col[1][l], col[2][l]);
+        }
+        for (; j < q.n; ++j) t.color[q.pixel[j]] = Color(col[0][j], col[1][j], col[2][j]);
+        q.n = 0;
+    }
 
     // ----- the pixel loop of one span --------------------------------------------------------
     // Record = false is the fast path; Record = true is the same code emitting Pixel events.
@@ -132,6 +187,11 @@ struct Scanner {
         const int x0 = s.x_begin;
         const int32_t id = p.id;
         size_t shaded = 0;
+
+        // Deferred Phong: the plain direct span queues its pixels (below); any other span writes
+        // colours now, so the queue goes first.
+        constexpr bool kQueued = K == Kind::Phong && !Record && !Incr;
+        if (!kQueued || !f.shaders[size_t(p.object)]->vectorizable()) FlushPhong();
 
         if (f.options.coverage_count) {  // watertightness test: count every covered sample
             for (int i = 0; i < n; ++i) crow[x0 + i].r += 1.0f;
@@ -277,6 +337,82 @@ struct Scanner {
             return;
         }
 
+        if constexpr (kQueued) {
+            if (shader->vectorizable()) {
+                // Phong, plain direct span: the depth test and the depth and id writes now, four
+                // pixels at a time; N and P ([Eq 14-39] for each component, divided by q when
+                // perspective-correct) of the pixels that passed go to the queue, whose batches
+                // the shader renormalizes and lights (FlushPhong).
+                PhongQueue& q = phong;
+                if (q.shader != shader) FlushPhong();
+                q.shader = shader;
+                const uint32_t row = uint32_t(size_t(y) * size_t(t.width));
+                const I4 ids = I4{id, id, id, id};
+                I4 passed = I4{0, 0, 0, 0};
+                // The span's constants in registers, and the queue's fill in a local (stores to
+                // the queue could alias them as far as the compiler knows).
+                F4 a0[kMaxAttr], dadx[kMaxAttr];
+                for (int k = 0; k < NA; ++k) { a0[k] = Splat(s.a0[k]); dadx[k] = Splat(s.dadx[k]); }
+                const F4 z0 = Splat(s.z0), dzdx = Splat(s.dzdx);
+                int qn = q.n;
+                auto flush_if_full = [&] {
+                    if (qn > PhongQueue::kCapacity - 4) {
+                        q.n = qn;
+                        FlushPhong();
+                        qn = 0;
+                    }
+                };
+                int i = 0;
+                for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4) {
+                    const F4 idx = F4{float(i), float(i + 1), float(i + 2), float(i + 3)};
+                    const F4 z = z0 + idx * dzdx;  // depth: linear in screen space
+                    const I4 pass = DepthTestAndWriteDepth4(drow, prow, x0 + i, LaneIndex(i) < SplatI(n), z, ids);
+                    passed += pass;
+                    if (!AnyLane(pass)) continue;
+                    F4 a[kMaxAttr];
+                    for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // [Eq 14-39] I0 + i dI/dx
+                    if constexpr (Persp) {
+                        const F4 w = Splat(1.0f) / a[NA - 1];  // (a/w) / (1/w)
+                        for (int k = 0; k < 6; ++k) a[k] *= w;
+                    }
+                    const uint32_t at = row + uint32_t(x0 + i);
+                    if (AllLanes(pass)) {
+                        for (int k = 0; k < 6; ++k) Store(q.attr[k] + qn, a[k]);
+                        StoreI(reinterpret_cast<int32_t*>(q.pixel) + qn, SplatI(int32_t(at)) + LaneIndex(0));
+                        qn += 4;
+                    } else {
+                        for (int l = 0; l < 4; ++l) {
+                            if (!pass[l]) continue;
+                            for (int k = 0; k < 6; ++k) q.attr[k][qn] = a[k][l];
+                            q.pixel[qn++] = at + uint32_t(l);
+                        }
+                    }
+                    flush_if_full();
+                }
+                shaded += CountLanes(passed);
+                for (; i < n; ++i) {  // the last pixels of a span at the row's end
+                    const float fi = float(i);
+                    const float z = s.z0 + fi * s.dzdx;
+                    if (!(z < drow[x0 + i])) continue;
+                    drow[x0 + i] = z;
+                    prow[x0 + i] = id;
+                    ++shaded;
+                    float a[kMaxAttr];
+                    for (int k = 0; k < NA; ++k) a[k] = s.a0[k] + fi * s.dadx[k];  // [Eq 14-39]
+                    if constexpr (Persp) {
+                        const float w = 1.0f / a[NA - 1];
+                        for (int k = 0; k < 6; ++k) a[k] *= w;
+                    }
+                    for (int k = 0; k < 6; ++k) q.attr[k][qn] = a[k];
+                    q.pixel[qn++] = row + uint32_t(x0 + i);
+                    flush_if_full();
+                }
+                q.n = qn;
+                counters.pixels_tested += size_t(n);
+                counters.pixels_shaded += shaded;
+                return;
+            }
+        }
         if constexpr (K == Kind::Phong) {
             if (shader->vectorizable()) {
                 // Phong, kChunk pixels at a time: interpolate N and P ([Eq 14-39] for each
