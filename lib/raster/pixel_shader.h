@@ -203,7 +203,7 @@ struct PixelShader {
                     const I4 ok = len2 > zero;
                     base = Select(ok, (nx * hx + ny * hy + nz * hz) / Sqrt(Select(ok, len2, one)), zero);
                 }
-                const I4 visible = base >= Splat(min_base) & base > zero;
+                const I4 visible = (base >= Splat(min_base)) & (base > zero);
                 Store(Base + j, Select(visible, base, zero));
                 Store(Fa + j, f);
                 Store(Lit + j, Select(lit, one, zero));

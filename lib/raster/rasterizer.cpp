@@ -206,6 +206,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::vector<size_t> polygon_pixels;
     std::vector<int64_t> event_owner;  // trace mode: per event, the polygon index (-1: none)
     std::vector<int64_t> polygon_owner;  // trace mode: per TracePolygon, the polygon index
+    std::vector<int64_t> end_event;      // trace mode: per polygon, its PolygonEnd event (-1: none yet)
     auto band_phase = [&](int t) {
         Target target{fb.color.pixels.data(), fb.depth.data(), fb.polygon.data(), f.width};
         Counters& counters_t = band_counters[size_t(t)];
@@ -235,6 +236,19 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                         scanner.Polygon(f.polygons[pi], r0, r1, header);
                         if (r1 < y1) plain.Polygon(f.polygons[pi], r1, y1, plain_header);
                         header_done[pi] = header;
+                        // The polygon's last recorded band closes it with a PolygonEnd (its pixel
+                        // count, of the whole polygon, is filled in when the frame is done).
+                        const RasterPolygon& rp = f.polygons[pi];
+                        const int last_band =
+                            std::min(rp.y_end - 1, std::min(f.height - 1, selection->scanline_max)) / kBandRows;
+                        if (header && end_event[pi] < 0 && band >= last_band) {
+                            Event& e = rec.NewEvent();
+                            e.kind = EventKind::PolygonEnd;
+                            e.polygon = rp.id;
+                            e.label = "pixels";
+                            e.note = "pixels written by this polygon (whole polygon)";
+                            end_event[pi] = int64_t(rec.trace().events.size()) - 1;
+                        }
                         event_owner.resize(rec.trace().events.size(), int64_t(pi));
                         polygon_owner.resize(rec.trace().polygons.size(), int64_t(pi));
                     } else {
@@ -299,22 +313,15 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         header_done.assign(f.polygons.size(), 0);
         polygon_pixels.assign(f.polygons.size(), 0);
         event_owner.assign(rec.trace().events.size(), -1);  // set-up events (skipped polygons) first
+        end_event.assign(f.polygons.size(), -1);
         band_phase(0);
-        for (size_t pi = 0; pi < f.polygons.size(); ++pi) {
-            if (!header_done[pi]) continue;
-            Event e;
-            e.kind = EventKind::PolygonEnd;
-            e.polygon = f.polygons[pi].id;
-            e.label = "pixels";
-            e.result = double(polygon_pixels[pi]);
-            e.note = "pixels written by this polygon (whole polygon)";
-            rec.Add(std::move(e));
-            event_owner.push_back(int64_t(pi));
-        }
+        for (size_t pi = 0; pi < f.polygons.size(); ++pi)
+            if (end_event[pi] >= 0) rec.trace().events[size_t(end_event[pi])].result = double(polygon_pixels[pi]);
         // Each polygon's events together, and the polygons' headers in the same order as their
-        // PolygonBegin events.
-        StableSortByOwner(rec.trace().events, event_owner);
-        StableSortByOwner(rec.trace().polygons, polygon_owner);
+        // PolygonBegin events (a selection within one band is in that order already).
+        if (!std::is_sorted(event_owner.begin(), event_owner.end())) StableSortByOwner(rec.trace().events, event_owner);
+        if (!std::is_sorted(polygon_owner.begin(), polygon_owner.end()))
+            StableSortByOwner(rec.trace().polygons, polygon_owner);
     } else {
         // One parallel region: transform and vertex shading, polygon set-up, (one thread) the
         // gathering into bands, then the bands; each phase waits for the one before.
