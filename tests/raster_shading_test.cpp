@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 
+#include "raster/pixel_shader.h"
 #include "raster_test_scenes.h"
 #include "scene/generators.h"
 #include "scene/scene_loader.h"
@@ -298,6 +299,87 @@ TEST(RasterDeterminism, Avx2AndSse2PhongLanesAgreeBitForBit) {
         EXPECT_TRUE(SameFramebuffer(lanes8.framebuffer, lanes4.framebuffer));
         EXPECT_GT(lanes8.stats.pixels_shaded, 5000u);
     }
+}
+
+// Plain Phong spans queue their pixels and shade them in batches of 32 from any spans and
+// polygons (raster/scan.h, PhongQueue); a recorded span shades and writes its pixels at once.
+// Three overlapping spheres of three materials (the third a checkerboard, which the batched
+// shader does not take) make the queue change shaders and give way to immediate writes in
+// the middle of rows: the frame must still be the same bits as recording every pixel.
+TEST(RasterDeterminism, BatchedPhongEqualsSpanBySpanAcrossMaterials) {
+    Scene scene = BenchSphere(24);
+    Object second = scene.objects[0];
+    second.mesh = UvSphere(24, 12, 0.6f, Vec3(0.5f, 0.2f, 0.4f));
+    second.material.color = Color(0.9f, 0.3f, 0.2f);
+    second.material.n = 8.0f;
+    Object third = second;
+    third.mesh = UvSphere(16, 8, 0.5f, Vec3(-0.5f, -0.3f, 0.5f));
+    third.material.checker = true;
+    scene.objects.push_back(second);
+    scene.objects.push_back(third);
+    for (Interpolation in : {Interpolation::Screen, Interpolation::Perspective}) {
+        RenderOptions o = Opts(Shading::Phong, 123, 97);
+        o.interpolation = in;
+        RenderResult plain = Render(scene, o);
+        o.threads = 2;
+        RenderResult two = Render(scene, o);
+        RenderResult traced;
+        Trace t = RenderTrace(scene, o, Selection::Rect(0, 0, 122, 96), &traced);
+        EXPECT_TRUE(SameFramebuffer(plain.framebuffer, traced.framebuffer));
+        EXPECT_TRUE(SameFramebuffer(plain.framebuffer, two.framebuffer));
+        std::map<int32_t, int> per_object;
+        const int32_t second_first = int32_t(scene.objects[0].mesh.FaceCount());
+        const int32_t third_first = second_first + int32_t(scene.objects[1].mesh.FaceCount());
+        for (int32_t id : plain.framebuffer.polygon) per_object[id < 0 ? -1 : id < second_first ? 0 : id < third_first ? 1 : 2]++;
+        EXPECT_GT(per_object[0], 500);  // all three are in view
+        EXPECT_GT(per_object[1], 500);
+        EXPECT_GT(per_object[2], 500);
+    }
+    // A checkerboard quad in front of a Phong quad, both filling the frame: in every band the
+    // Phong quad's last pixels are still queued when the checkerboard overwrites them. They
+    // must be shaded and written first, or they would land on top at the end of the band.
+    const int W = 70, H = 64;
+    Scene quads = PixelScene(W, H);
+    Material shiny = DiffuseOnly();
+    shiny.k_s = 0.5f;
+    shiny.n = 8.0f;
+    Material board = shiny;
+    board.checker = true;
+    const std::vector<Vec2> frame = {{0, 0}, {float(W), 0}, {float(W), float(H)}, {0, float(H)}};
+    const std::vector<Vec3> n4(4, Vec3(0.0f, 0.0f, 1.0f));
+    Mesh back, front;
+    AddPixelPolygon(back, W, H, frame, n4, 0.0f);
+    AddPixelPolygon(front, W, H, frame, n4, 1.0f);
+    quads.objects.push_back(MeshObjectOf(back, shiny));
+    quads.objects.push_back(MeshObjectOf(front, board));
+    RenderOptions o = Opts(Shading::Phong, W, H);
+    RenderResult plain = Render(quads, o);
+    RenderResult traced;
+    RenderTrace(quads, o, Selection::Rect(0, 0, W - 1, H - 1), &traced);
+    EXPECT_TRUE(SameFramebuffer(plain.framebuffer, traced.framebuffer));
+    for (int32_t id : plain.framebuffer.polygon) EXPECT_EQ(id, 1);  // the front quad everywhere
+}
+
+// The batched shader's specular power: a base whose n-th power would be subnormal gives no
+// specular term (the term is below 1e-38: no colour changes by it), every other base gives
+// base^n by repeated squaring, within n float roundings of std::pow (each squaring doubles
+// the relative error before it).
+TEST(RasterPhong, SpecularPowerIsNeverSubnormal) {
+    for (float n : {1.0f, 2.0f, 5.0f, 32.0f, 100.0f, 1000.0f}) {
+        Scene scene = BenchSphere(8);
+        scene.objects[0].material.n = n;
+        const raster::PixelShader shader(scene, scene.objects[0].material);
+        const float fmin = std::numeric_limits<float>::min();
+        EXPECT_GE(raster::PowInt(shader.min_base, unsigned(n)), fmin) << n;
+        EXPECT_LT(raster::PowInt(std::nextafter(shader.min_base, 0.0f), unsigned(n)), fmin) << n;
+        for (float b : {shader.min_base, 0.1f, 0.5f, 0.9f, 1.0f})
+            if (b >= shader.min_base)
+                EXPECT_NEAR(raster::PowInt(b, unsigned(n)), std::pow(double(b), double(n)),
+                            1.2e-7 * n * std::pow(double(b), double(n))) << b << "^" << n;
+    }
+    EXPECT_EQ(raster::PowInt(0.5f, 10), 1.0f / 1024.0f);
+    EXPECT_EQ(raster::PowInt(0.7f, 1), 0.7f);
+    EXPECT_EQ(raster::PowInt(0.7f, 0), 1.0f);
 }
 
 // Direct (Eq 14-39 as I4 + (xp - x4) dI/dx) and incremental (I += dI/dx, Eq 14-41 along edges)

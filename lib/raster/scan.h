@@ -363,8 +363,8 @@ struct Scanner {
                     }
                 };
                 int i = 0;
-                for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4) {
-                    const F4 idx = F4{float(i), float(i + 1), float(i + 2), float(i + 3)};
+                F4 idx = F4{0.0f, 1.0f, 2.0f, 3.0f};  // i .. i + 3 (exact: spans are short of 2^24)
+                for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, idx += Splat(4.0f)) {
                     const F4 z = z0 + idx * dzdx;  // depth: linear in screen space
                     const I4 pass = DepthTestAndWriteDepth4(drow, prow, x0 + i, LaneIndex(i) < SplatI(n), z, ids);
                     passed += pass;
