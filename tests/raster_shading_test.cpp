@@ -372,10 +372,11 @@ TEST(RasterPhong, SpecularPowerIsNeverSubnormal) {
         const float fmin = std::numeric_limits<float>::min();
         EXPECT_GE(raster::PowInt(shader.min_base, unsigned(n)), fmin) << n;
         EXPECT_LT(raster::PowInt(std::nextafter(shader.min_base, 0.0f), unsigned(n)), fmin) << n;
-        for (float b : {shader.min_base, 0.1f, 0.5f, 0.9f, 1.0f})
-            if (b >= shader.min_base)
-                EXPECT_NEAR(raster::PowInt(b, unsigned(n)), std::pow(double(b), double(n)),
-                            1.2e-7 * n * std::pow(double(b), double(n))) << b << "^" << n;
+        for (float b : {shader.min_base, 0.1f, 0.5f, 0.9f, 1.0f}) {
+            if (b < shader.min_base) continue;
+            EXPECT_NEAR(raster::PowInt(b, unsigned(n)), std::pow(double(b), double(n)),
+                        1.2e-7 * n * std::pow(double(b), double(n))) << b << "^" << n;
+        }
     }
     EXPECT_EQ(raster::PowInt(0.5f, 10), 1.0f / 1024.0f);
     EXPECT_EQ(raster::PowInt(0.7f, 1), 0.7f);

@@ -127,7 +127,6 @@ struct LaneOps<F4> {
     static void Store(float* p, F4 v) { raster::Store(p, v); }
     static F4 Select(I4 mask, F4 a, F4 b) { return mask ? a : b; }
     static F4 Sqrt(F4 v) { return raster::Sqrt(v); }
-    static F4 Iota() { return F4{0.0f, 1.0f, 2.0f, 3.0f}; }
     static bool Any(I4 mask) { return AnyLane(mask); }
 };
 #if SHADELAB_HAS_AVX2_PATH
@@ -140,7 +139,6 @@ struct LaneOps<F8> {
     SHADELAB_AVX2 static void Store(float* p, F8 v) { std::memcpy(p, &v, sizeof v); }
     SHADELAB_AVX2 static F8 Select(I8 mask, F8 a, F8 b) { return mask ? a : b; }
     SHADELAB_AVX2 static F8 Sqrt(F8 v) { return _mm256_sqrt_ps(v); }
-    SHADELAB_AVX2 static F8 Iota() { return F8{0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f}; }
     SHADELAB_AVX2 static bool Any(I8 mask) { return _mm256_movemask_ps(_mm256_castsi256_ps(__m256i(mask))) != 0; }
 };
 #endif

@@ -83,8 +83,10 @@ struct PixelShader {
     // time with AVX2 where the processor has it, else four (raster/lanes.h; GCC vector
     // extensions: the compiler would not vectorize float compares under -ftrapping-math). One
     // pixel's model is a long chain of dependent divisions and square roots; in passes, the
-    // groups of a chunk are independent work the processor overlaps. Every division and square root is unconditional
-    // on a safe operand, selects come after; the arithmetic is Illuminate()'s, lane by lane,
+    // groups of a chunk are independent work the processor overlaps, so the chunk should be
+    // full: 32 pixels cost 3.1 ns each, 8 pixels 5.9 ns (the rasterizer queues pixels from
+    // many spans into one chunk: PhongQueue in raster/scan.h). Every division and square root
+    // is unconditional on a safe operand, selects come after; the arithmetic is Illuminate()'s, lane by lane,
     // except that unit vectors are formed with one reciprocal and three products (within an ulp
     // of Illuminate's three divisions). N is renormalized here (a zero normal stays zero) and the
     // unit normals are returned in Nu. `lanes` is a multiple of kLanes, at most kChunk.
@@ -92,14 +94,9 @@ struct PixelShader {
     static constexpr int kLanes = 8;
     bool vectorizable() const { return !checker && (n == 0.0f || int_n > 0); }
     //
-    // The chunk's N and P (interpolated, not yet renormalized) come either as arrays (N x, y, z,
-    // P x, y, z in `attr`) or straight from the span: attr_k(i) = a0[k] + (i0 + i) dadx[k],
-    // [Eq 14-39] as the rasterizer's span loop computes it (the same bits), without storing them.
+    // The chunk's N and P (interpolated, not yet renormalized) as arrays: N x, y, z, P x, y, z.
     struct Input {
         const float* attr[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
-        const float* a0 = nullptr;    // from the span when set
-        const float* dadx = nullptr;
-        int i0 = 0;
     };
     void ShadeChunk(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
                     float* b) const {
@@ -109,19 +106,17 @@ struct PixelShader {
             return;
         }
 #endif
-        if (in.a0) ShadeChunkLanes<F4, true>(lanes, in, Nux, Nuy, Nuz, r, g, b);
-        else ShadeChunkLanes<F4, false>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+        ShadeChunkLanes<F4>(lanes, in, Nux, Nuy, Nuz, r, g, b);
     }
 #if SHADELAB_HAS_AVX2_PATH
     // The eight-lane instantiations, compiled for AVX2 (flatten: every call inside is inlined,
     // so all of it is AVX2 code).
     SHADELAB_AVX2 __attribute__((flatten)) void ShadeChunkAvx2(int lanes, const Input& in, float* Nux, float* Nuy,
                                                                float* Nuz, float* r, float* g, float* b) const {
-        if (in.a0) ShadeChunkLanes<F8, true>(lanes, in, Nux, Nuy, Nuz, r, g, b);
-        else ShadeChunkLanes<F8, false>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+        ShadeChunkLanes<F8>(lanes, in, Nux, Nuy, Nuz, r, g, b);
     }
 #endif
-    template <class F4, bool FromSpan>  // F4 or F8: four or eight lanes
+    template <class F4>  // F4 or F8: four or eight lanes
     void ShadeChunkLanes(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
                          float* b) const {
         using L = LaneOps<F4>;
@@ -135,12 +130,7 @@ struct PixelShader {
         auto Sqrt = [](F4 v) { return L::Sqrt(v); };
         const F4 one = Splat(1.0f), zero = Splat(0.0f);
         // The interpolated attribute k (0-2: N, 3-5: P) of the lanes from pixel j of the chunk.
-        auto Attr = [&](int k, int j) -> F4 {
-            if constexpr (FromSpan)
-                return Splat(in.a0[k]) + (Splat(float(in.i0 + j)) + L::Iota()) * Splat(in.dadx[k]);
-            else
-                return Load(in.attr[k] + j);
-        };
+        auto Attr = [&](int k, int j) -> F4 { return Load(in.attr[k] + j); };
         float Vx[kChunk], Vy[kChunk], Vz[kChunk];
         // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
         for (int j = 0; j < lanes; j += W) {

@@ -415,12 +415,11 @@ struct Scanner {
         }
         if constexpr (K == Kind::Phong) {
             if (shader->vectorizable()) {
-                // Phong, kChunk pixels at a time: interpolate N and P ([Eq 14-39] for each
-                // component), renormalize N, the illumination model per pixel; then the depth
-                // test and the writes.
+                // Phong, recorded or incremental spans, kChunk pixels at a time: interpolate N
+                // and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]), renormalize N,
+                // the illumination model per pixel (the same lanes as the queue's batches); then
+                // the depth test and the writes.
                 constexpr int C = PixelShader::kChunk;
-                // The plain screen-space direct span: the shader interpolates N and P itself.
-                constexpr bool kFromSpan = !Record && !Incr && !Persp;
                 for (int i0 = 0; i0 < n; i0 += C) {
                     const int m = std::min(C, n - i0);
                     const int lanes = (m + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);  // whole groups
@@ -437,7 +436,7 @@ struct Scanner {
                     for (int j = 0; j < lanes; j += 4) {
                         const F4 idx = F4{float(i0 + j), float(i0 + j + 1), float(i0 + j + 2), float(i0 + j + 3)};
                         Store(z + j, Splat(s.z0) + idx * Splat(s.dzdx));  // depth: linear in screen space
-                        if constexpr (!Incr && !kFromSpan)
+                        if constexpr (!Incr)
                             for (int k = 0; k < NA; ++k)  // [Eq 14-39] I0 + i dI/dx, I0 at the first centre
                                 Store(raw[k] + j, Splat(s.a0[k]) + idx * Splat(s.dadx[k]));
                         if constexpr (Persp) {
@@ -447,13 +446,7 @@ struct Scanner {
                     }
                     float Nu[3][C], col[3][C];
                     PixelShader::Input in;
-                    if constexpr (kFromSpan) {
-                        in.a0 = s.a0;
-                        in.dadx = s.dadx;
-                        in.i0 = i0;
-                    } else {
-                        for (int k = 0; k < 6; ++k) in.attr[k] = a[k];
-                    }
+                    for (int k = 0; k < 6; ++k) in.attr[k] = a[k];
                     shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
                     int j = 0;
                     if constexpr (!Record) {  // the depth test and the writes, four pixels at a time
