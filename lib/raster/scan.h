@@ -126,7 +126,7 @@ inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of wri
 // (interpolated, [Eq 14-39]) and where their colour goes. The model runs on a full batch of
 // kChunk pixels at a time, whichever spans and polygons they came from: a span of 20 pixels shaded
 // on its own leaves lanes idle and gives the processor too little independent work (8 lanes at a
-// time cost 5.9 ns a pixel, 32 lanes 3.1 ns; docs/bench.md). Each pixel's arithmetic is the same
+// time cost 3.5 ns a pixel, 32 lanes 2.7 ns: BM_PhongShaderBatch). Each pixel's arithmetic is the same
 // whatever batch it is in, so the image is the same bits as shading span by span.
 struct PhongQueue {
     static constexpr int kCapacity = PixelShader::kChunk;

@@ -18,6 +18,7 @@
 #include <random>
 #include <vector>
 
+#include "raster/pixel_shader.h"
 #include "raster/fast_phong.h"
 #include "ray/bvh.h"
 #include "render/render.h"
@@ -92,6 +93,29 @@ void BM_PhongSpanInline(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     state.SetItemsProcessed(state.iterations() * n);
+}
+
+void BM_PhongShaderBatch(benchmark::State& state) {
+    // The rasterizer's Phong shader (raster/pixel_shader.h) on one batch of `lanes` pixels of
+    // bench-sphere's light and material: eight lanes (a short span on its own) leave the
+    // processor little independent work; the rasterizer queues pixels into batches of kChunk.
+    const int lanes = int(state.range(0));
+    const Scene scene = BenchSphere(8);
+    const raster::PixelShader shader(scene, scene.objects[0].material);
+    constexpr int C = raster::PixelShader::kChunk;
+    alignas(32) float attr[6][C], Nu[3][C], c[3][C];
+    for (int j = 0; j < C; ++j) {
+        const Vec3 N = glm::normalize(Vec3(0.3f + 0.1f * float(j) / C, 0.4f, 0.8f - 0.1f * float(j) / C));
+        for (int k = 0; k < 3; ++k) attr[k][j] = attr[k + 3][j] = N[k];  // on the unit sphere: P = N
+    }
+    raster::PixelShader::Input in;
+    for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
+    for (auto _ : state) {
+        shader.ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], c[0], c[1], c[2]);
+        benchmark::DoNotOptimize(c[0][0]);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * lanes);
 }
 
 void BM_PhongSpanIlluminate(benchmark::State& state) {
@@ -329,6 +353,7 @@ BENCHMARK(BM_GouraudSpanDirect)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_GouraudSpanIncremental)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_PhongSpanInline)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_PhongSpanIlluminate)->Arg(64)->Arg(1024)->Apply(Configure);
+BENCHMARK(BM_PhongShaderBatch)->Arg(8)->Arg(16)->Arg(raster::PixelShader::kChunk)->Apply(Configure);
 BENCHMARK(BM_FastPhongSpanForwardDiff<float>)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_FastPhongSpanForwardDiff<double>)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_FastPhongSpanDirect)->Arg(64)->Arg(1024)->Apply(Configure);
