@@ -28,7 +28,7 @@ struct PixelShader {
     int int_n = 0;
     // Specular bases below this have base^n below the smallest normal float: their term is 0
     // (it could not change a colour of at least one ulp of 1e-38), and no power goes through
-    // the processor's slow subnormal arithmetic (which made Phong frames 30% slower).
+    // the processor's slow subnormal arithmetic (docs/hardening.md).
     float min_base = 0.0f;
     bool blinn = false, ortho = false;
     bool avx2 = false;  // ShadeChunk takes the eight-lane AVX2 path

@@ -280,6 +280,21 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     for (SetupChunk& c : chunks) {
         const uint32_t vbase = uint32_t(f.vertices.size()), ebase = uint32_t(f.edges.size());
         const int fbase = int(f.fast.size());
+        if (&c == &chunks.front()) {  // the first chunk's arrays become the frame's (no copy)
+            const size_t np = f.polygons.capacity(), nv = f.vertices.capacity(), ne = f.edges.capacity(),
+                         nf = f.fast.capacity();
+            f.polygons = std::move(c.polygons);
+            f.vertices = std::move(c.vertices);
+            f.edges = std::move(c.edges);
+            f.fast = std::move(c.fast);
+            f.fast_info = std::move(c.fast_info);
+            f.polygons.reserve(np); f.vertices.reserve(nv); f.edges.reserve(ne); f.fast.reserve(nf);
+            if constexpr (Rec::kEnabled)
+                for (Event& e : c.events) rec.Add(std::move(e));
+            counters.Add(c.counters);
+            c = SetupChunk();
+            continue;
+        }
         for (RasterPolygon p : c.polygons) {
             p.first_vertex += vbase;
             p.first_edge += ebase;
@@ -297,6 +312,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         c = SetupChunk();
     }
     f.bands.resize(size_t(nbands));
+    {
+        std::vector<uint32_t> count(size_t(nbands), 0);  // counted first: one allocation per band
+        for (const RasterPolygon& p : f.polygons)
+            for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) ++count[size_t(b)];
+        for (int b = 0; b < nbands; ++b) f.bands[size_t(b)].reserve(count[size_t(b)]);
+    }
     for (uint32_t i = 0; i < f.polygons.size(); ++i) {
         const RasterPolygon& p = f.polygons[i];
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
