@@ -84,7 +84,7 @@ struct PixelShader {
     // extensions: the compiler would not vectorize float compares under -ftrapping-math). One
     // pixel's model is a long chain of dependent divisions and square roots; in passes, the
     // groups of a chunk are independent work the processor overlaps, so the chunk should be
-    // full: 32 pixels cost 2.7 ns each, 8 pixels 3.5 ns (BM_PhongShaderBatch; the rasterizer queues pixels from
+    // full: 16 or 32 pixels cost 2.9 ns each, 8 pixels 3.3 ns (BM_PhongShaderBatch; the rasterizer queues pixels from
     // many spans into one chunk: PhongQueue in raster/scan.h). Every division and square root
     // is unconditional on a safe operand, selects come after; the arithmetic is Illuminate()'s, lane by lane,
     // except that unit vectors are formed with one reciprocal and three products (within an ulp

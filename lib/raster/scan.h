@@ -126,7 +126,7 @@ inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of wri
 // (interpolated, [Eq 14-39]) and where their colour goes. The model runs on a full batch of
 // kChunk pixels at a time, whichever spans and polygons they came from: a span of 20 pixels shaded
 // on its own leaves lanes idle and gives the processor too little independent work (8 lanes at a
-// time cost 3.5 ns a pixel, 32 lanes 2.7 ns: BM_PhongShaderBatch). Each pixel's arithmetic is the same
+// time cost 3.3 ns a pixel, 16 or 32 lanes 2.9 ns: BM_PhongShaderBatch). Each pixel's arithmetic is the same
 // whatever batch it is in, so the image is the same bits as shading span by span.
 struct PhongQueue {
     static constexpr int kCapacity = PixelShader::kChunk;
@@ -190,7 +190,7 @@ struct Scanner {
 
         // Deferred Phong: the plain direct span queues its pixels (below); any other span writes
         // colours now, so the queue goes first.
-        constexpr bool kQueued = K == Kind::Phong && !Record && !Incr;
+        constexpr bool kQueued = K == Kind::Phong && !Record;
         if (!kQueued || !f.shaders[size_t(p.object)]->vectorizable()) FlushPhong();
 
         if (f.options.coverage_count) {  // watertightness test: count every covered sample
@@ -339,10 +339,10 @@ struct Scanner {
 
         if constexpr (kQueued) {
             if (shader->vectorizable()) {
-                // Phong, plain direct span: the depth test and the depth and id writes now, four
-                // pixels at a time; N and P ([Eq 14-39] for each component, divided by q when
-                // perspective-correct) of the pixels that passed go to the queue, whose batches
-                // the shader renormalizes and lights (FlushPhong).
+                // Phong, plain span: the depth test and the depth and id writes now, four pixels at
+                // a time; N and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]; divided
+                // by q when perspective-correct) of the pixels that passed go to the queue, whose
+                // batches the shader renormalizes and lights (FlushPhong).
                 PhongQueue& q = phong;
                 if (q.shader != shader) FlushPhong();
                 q.shader = shader;
@@ -368,9 +368,17 @@ struct Scanner {
                     const F4 z = z0 + idx * dzdx;  // depth: linear in screen space
                     const I4 pass = DepthTestAndWriteDepth4(drow, prow, x0 + i, LaneIndex(i) < SplatI(n), z, ids);
                     passed += pass;
-                    if (!AnyLane(pass)) continue;
                     F4 a[kMaxAttr];
-                    for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // [Eq 14-39] I0 + i dI/dx
+                    if constexpr (Incr) {  // [Eq 14-41] along x, pixel after pixel: I += dI/dx
+                        for (int k = 0; k < NA; ++k) {
+                            float v[4];
+                            for (int l = 0; l < 4; ++l) { v[l] = inc[k]; inc[k] += s.dadx[k]; }
+                            a[k] = F4{v[0], v[1], v[2], v[3]};
+                        }
+                    }
+                    if (!AnyLane(pass)) continue;
+                    if constexpr (!Incr)
+                        for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // [Eq 14-39] I0 + i dI/dx
                     if constexpr (Persp) {
                         const F4 w = Splat(1.0f) / a[NA - 1];  // (a/w) / (1/w)
                         for (int k = 0; k < 6; ++k) a[k] *= w;
@@ -393,12 +401,15 @@ struct Scanner {
                 for (; i < n; ++i) {  // the last pixels of a span at the row's end
                     const float fi = float(i);
                     const float z = s.z0 + fi * s.dzdx;
+                    float a[kMaxAttr];
+                    for (int k = 0; k < NA; ++k) {
+                        if constexpr (Incr) { a[k] = inc[k]; inc[k] += s.dadx[k]; }  // [Eq 14-41]
+                        else a[k] = s.a0[k] + fi * s.dadx[k];  // [Eq 14-39]
+                    }
                     if (!(z < drow[x0 + i])) continue;
                     drow[x0 + i] = z;
                     prow[x0 + i] = id;
                     ++shaded;
-                    float a[kMaxAttr];
-                    for (int k = 0; k < NA; ++k) a[k] = s.a0[k] + fi * s.dadx[k];  // [Eq 14-39]
                     if constexpr (Persp) {
                         const float w = 1.0f / a[NA - 1];
                         for (int k = 0; k < 6; ++k) a[k] *= w;
@@ -415,7 +426,7 @@ struct Scanner {
         }
         if constexpr (K == Kind::Phong) {
             if (shader->vectorizable()) {
-                // Phong, recorded or incremental spans, kChunk pixels at a time: interpolate N
+                // Phong, recorded spans, kChunk pixels at a time: interpolate N
                 // and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]), renormalize N,
                 // the illumination model per pixel (the same lanes as the queue's batches); then
                 // the depth test and the writes.
