@@ -333,22 +333,6 @@ void TaylorCoefficients(const RationalCoeffs& k, double T[6]) {
     T[5] = (3.0 * c * g * g - 4.0 * c * d * i - 4.0 * a * g * i) * i2;
 }
 
-ForwardDiff SpanStart(const Quadratic& q, double x0, double y) {
-    const double dx = x0 - q.ox, dy = y - q.oy;
-    ForwardDiff fd;
-    fd.f = q(x0, y);
-    // q(x+1) - q(x) = T2 + T4 dy + T5 (2 dx + 1); second difference 2 T5.
-    fd.d = q.T[2] + q.T[4] * dy + q.T[5] * (2.0 * dx + 1.0);
-    fd.dd = 2.0 * q.T[5];
-    return fd;
-}
-
-SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y) {
-    const double dx = x0 - q.ox, dy = y - q.oy;
-    // [Eq 14-48] on scanline y about x0: T5 (dx + i)^2 + T4 (dx + i) dy + T2 (dx + i) + ...
-    return {q(x0, y), q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx, q.T[5]};
-}
-
 Color ExactPhongAt(const FastPhongVertex v[3], const Scene& scene, const Material& m, double x,
                    double y) {
     const Barycentric b = MakeBarycentric(v, x, y);

@@ -147,14 +147,27 @@ struct ForwardDiff {
         d += dd;
     }
 };
-ForwardDiff SpanStart(const Quadratic& q, double x0, double y);
+// (Inline: the rasterizer calls these once per span and channel.)
+inline ForwardDiff SpanStart(const Quadratic& q, double x0, double y) {
+    const double dx = x0 - q.ox, dy = y - q.oy;
+    ForwardDiff fd;
+    fd.f = q(x0, y);
+    // q(x+1) - q(x) = T2 + T4 dy + T5 (2 dx + 1); second difference 2 T5.
+    fd.d = q.T[2] + q.T[4] * dy + q.T[5] * (2.0 * dx + 1.0);
+    fd.dd = 2.0 * q.T[5];
+    return fd;
+}
 // The same span evaluated directly (no loop-carried chain, so it vectorizes):
 // q(x0 + i, y) = a + i (b + i c).
 struct SpanPoly {
     double a, b, c;
     double operator()(double i) const { return a + i * (b + i * c); }
 };
-SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y);
+inline SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y) {
+    const double dx = x0 - q.ox, dy = y - q.oy;
+    // [Eq 14-48] on scanline y about x0: T5 (dx + i)^2 + T4 (dx + i) dy + T2 (dx + i) + ...
+    return {q(x0, y), q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx, q.T[5]};
+}
 
 // x^n for x in [0, 1] by a table with linear interpolation (Bishop & Weimer's "one memory
 // reference"), for the per-pixel specular power of has_spec triangles. Absolute error below

@@ -261,7 +261,10 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     scanner.Polygon(f.polygons[pi], y0, y1, header);
                 }
             }
-            scanner.FlushPhong();  // the band's last deferred Phong pixels
+            // The band's last deferred Phong pixels. (In trace mode the two scanners keep their
+            // own queues; they never hold the same pixel: each row of the band goes to the same
+            // one of them for every polygon.)
+            scanner.FlushPhong();
             if constexpr (Rec::kEnabled) plain.FlushPhong();
             if (!options.coverage_count) ResolveBand(fb, y0, y1, scene.background);
         }
@@ -278,8 +281,6 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         f.polygons.reserve(np); f.vertices.reserve(nv); f.edges.reserve(ne); f.fast.reserve(nf);
     }
     for (SetupChunk& c : chunks) {
-        const uint32_t vbase = uint32_t(f.vertices.size()), ebase = uint32_t(f.edges.size());
-        const int fbase = int(f.fast.size());
         if (&c == &chunks.front()) {  // the first chunk's arrays become the frame's (no copy)
             const size_t np = f.polygons.capacity(), nv = f.vertices.capacity(), ne = f.edges.capacity(),
                          nf = f.fast.capacity();
@@ -289,23 +290,21 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             f.fast = std::move(c.fast);
             f.fast_info = std::move(c.fast_info);
             f.polygons.reserve(np); f.vertices.reserve(nv); f.edges.reserve(ne); f.fast.reserve(nf);
-            if constexpr (Rec::kEnabled)
-                for (Event& e : c.events) rec.Add(std::move(e));
-            counters.Add(c.counters);
-            c = SetupChunk();
-            continue;
+        } else {  // the others appended, their indices shifted
+            const uint32_t vbase = uint32_t(f.vertices.size()), ebase = uint32_t(f.edges.size());
+            const int fbase = int(f.fast.size());
+            for (RasterPolygon p : c.polygons) {
+                p.first_vertex += vbase;
+                p.first_edge += ebase;
+                if (p.fast >= 0) p.fast += fbase;
+                f.polygons.push_back(p);
+            }
+            f.vertices.insert(f.vertices.end(), c.vertices.begin(), c.vertices.end());
+            f.edges.insert(f.edges.end(), c.edges.begin(), c.edges.end());
+            f.fast.insert(f.fast.end(), c.fast.begin(), c.fast.end());
+            f.fast_info.insert(f.fast_info.end(), std::make_move_iterator(c.fast_info.begin()),
+                               std::make_move_iterator(c.fast_info.end()));
         }
-        for (RasterPolygon p : c.polygons) {
-            p.first_vertex += vbase;
-            p.first_edge += ebase;
-            if (p.fast >= 0) p.fast += fbase;
-            f.polygons.push_back(p);
-        }
-        f.vertices.insert(f.vertices.end(), c.vertices.begin(), c.vertices.end());
-        f.edges.insert(f.edges.end(), c.edges.begin(), c.edges.end());
-        f.fast.insert(f.fast.end(), c.fast.begin(), c.fast.end());
-        f.fast_info.insert(f.fast_info.end(), std::make_move_iterator(c.fast_info.begin()),
-                           std::make_move_iterator(c.fast_info.end()));
         if constexpr (Rec::kEnabled)
             for (Event& e : c.events) rec.Add(std::move(e));
         counters.Add(c.counters);

@@ -84,29 +84,34 @@ inline std::vector<Operand> Ops(std::initializer_list<Operand> list, size_t more
     return v;
 }
 
-// The z-buffer test and the writes for the four pixels x .. x + 3 of a row: where the lane is
-// `inside` the span and z is nearer than what is there, the depth, the polygon id and the colour
-// (lanes r, g, b). Lanes outside the span are read and written back unchanged, so the four
-// pixels must lie in the row (x + 4 <= width: the row belongs to this thread's band). Returns
-// the mask of pixels written (lanes -1).
-inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 inside, F4 z, I4 ids,
-                             const ColorWords4& colour) {
+// The z-buffer test for the four pixels x .. x + 3 of a row, and the depth and polygon id
+// written where the lane is `inside` the span and z is nearer than what is there. Lanes outside
+// the span are read and written back unchanged, so the four pixels must lie in the row
+// (x + 4 <= width: the row belongs to this thread's band). Returns the mask of pixels written
+// (lanes -1). Deferred Phong calls this alone (its colours come later, from PhongQueue).
+inline I4 DepthTestAndWriteDepth4(float* drow, int32_t* prow, int x, I4 inside, F4 z, I4 ids) {
     const F4 zbuf = Load(drow + x);
     const I4 pass = (z < zbuf) & inside;  // z-buffer: nearer than what is there
     Store(drow + x, Select(pass, z, zbuf));
     StoreI(prow + x, AllLanes(pass) ? ids : SelectI(pass, ids, LoadI(prow + x)));
+    return pass;
+}
+// The same, and the colour (the row's three words) where the pixel was written.
+inline I4 DepthTestAndWrite4(float* drow, int32_t* prow, Color* crow, int x, I4 inside, F4 z, I4 ids,
+                             const ColorWords4& colour) {
+    const I4 pass = DepthTestAndWriteDepth4(drow, prow, x, inside, z, ids);
     StoreColorWords4(crow + x, colour, pass);
     return pass;
 }
-
-// The same test writing only the depth and the polygon id (deferred Phong: the colour comes
-// later, from PhongQueue).
-inline I4 DepthTestAndWriteDepth4(float* drow, int32_t* prow, int x, I4 inside, F4 z, I4 ids) {
-    const F4 zbuf = Load(drow + x);
-    const I4 pass = (z < zbuf) & inside;
-    Store(drow + x, Select(pass, z, zbuf));
-    StoreI(prow + x, AllLanes(pass) ? ids : SelectI(pass, ids, LoadI(prow + x)));
-    return pass;
+// One pixel of the scalar loops: its depth, colour and polygon id when it passed the depth test.
+// Returns the number of pixels written (0 or 1).
+inline size_t WriteIfPassed(bool pass, float* drow, Color* crow, int32_t* prow, int x, float z, const Color& c,
+                            int32_t id) {
+    if (!pass) return 0;
+    drow[x] = z;
+    crow[x] = c;
+    prow[x] = id;
+    return 1;
 }
 
 inline I4 LaneIndex(int i) { return I4{i, i + 1, i + 2, i + 3}; }
@@ -188,10 +193,13 @@ struct Scanner {
         const int32_t id = p.id;
         size_t shaded = 0;
 
-        // Deferred Phong: the plain direct span queues its pixels (below); any other span writes
+        [[maybe_unused]] const PixelShader* shader = nullptr;
+        if constexpr (K == Kind::Phong) shader = f.shaders[size_t(p.object)].get();
+        // Deferred Phong: a plain Phong span queues its pixels (below); any other span writes
         // colours now, so the queue goes first.
-        constexpr bool kQueued = K == Kind::Phong && !Record;
-        if (!kQueued || !f.shaders[size_t(p.object)]->vectorizable()) FlushPhong();
+        bool queued = false;
+        if constexpr (K == Kind::Phong && !Record) queued = shader->vectorizable();
+        if (!queued) FlushPhong();
 
         if (f.options.coverage_count) {  // watertightness test: count every covered sample
             for (int i = 0; i < n; ++i) crow[x0 + i].r += 1.0f;
@@ -202,9 +210,6 @@ struct Scanner {
 
         [[maybe_unused]] float inc[kMaxAttr];  // Incremental: running values
         if constexpr (Incr) for (int k = 0; k < NA; ++k) inc[k] = s.a0[k];
-
-        [[maybe_unused]] const PixelShader* shader = nullptr;
-        if constexpr (K == Kind::Phong) shader = f.shaders[size_t(p.object)].get();
 
         if constexpr (K == Kind::Quadratic) {
             // Fast Phong: each channel's quadratic (Eq 14-48) by forward differences along the
@@ -232,11 +237,10 @@ struct Scanner {
                     // lecture's two additions per pixel).
                     float A[3], Bc[3], Cc[3];
                     for (int c = 0; c < 3; ++c) {
-                        const Quadratic& q = ft.I[c];
-                        const double dx0 = xc - q.ox, dy = yc - q.oy;
-                        A[c] = float(q(xc, yc));
-                        Bc[c] = float(q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx0);
-                        Cc[c] = float(q.T[5]);
+                        const SpanPoly sp = SpanPolynomial(ft.I[c], xc, yc);
+                        A[c] = float(sp.a);
+                        Bc[c] = float(sp.b);
+                        Cc[c] = float(sp.c);
                     }
                     int i = 0;
                     if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
@@ -268,12 +272,7 @@ struct Scanner {
                         // [Eq 14-48] along the span
                         const Color c(A[0] + fi * (Bc[0] + fi * Cc[0]), A[1] + fi * (Bc[1] + fi * Cc[1]),
                                       A[2] + fi * (Bc[2] + fi * Cc[2]));
-                        if (pass) {
-                            drow[x0 + i] = z;
-                            crow[x0 + i] = c;
-                            prow[x0 + i] = id;
-                            ++shaded;
-                        }
+                        shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
                         if constexpr (Record) {
                             const int x = x0 + i;
                             if (rec.WantsPixel(x, y)) {
@@ -300,16 +299,11 @@ struct Scanner {
             const Color sc = ft.spec_scale;
             for (int i = 0; i < n; ++i) {
                 const float z = s.z0 + float(i) * s.dzdx;
-                [[maybe_unused]] const float zbuf = drow[x0 + i];
+                const float zbuf = drow[x0 + i];
                 const bool pass = z < zbuf;
                 Color c(fr, fg, fb);
                 if (ft.has_spec) c += sc * (*pow_table)(fs);
-                if (pass) {
-                    drow[x0 + i] = z;
-                    crow[x0 + i] = c;
-                    prow[x0 + i] = id;
-                    ++shaded;
-                }
+                shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
                 if constexpr (Record) {
                     if (rec.WantsPixel(x0 + i, y)) {
                         std::vector<Operand> ops = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
@@ -337,8 +331,8 @@ struct Scanner {
             return;
         }
 
-        if constexpr (kQueued) {
-            if (shader->vectorizable()) {
+        if constexpr (K == Kind::Phong && !Record) {
+            if (queued) {
                 // Phong, plain span: the depth test and the depth and id writes now, four pixels at
                 // a time; N and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]; divided
                 // by q when perspective-correct) of the pixels that passed go to the queue, whose
@@ -424,7 +418,7 @@ struct Scanner {
                 return;
             }
         }
-        if constexpr (K == Kind::Phong) {
+        if constexpr (K == Kind::Phong && Record) {
             if (shader->vectorizable()) {
                 // Phong, recorded spans, kChunk pixels at a time: interpolate N
                 // and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]), renormalize N,
@@ -459,35 +453,18 @@ struct Scanner {
                     PixelShader::Input in;
                     for (int k = 0; k < 6; ++k) in.attr[k] = a[k];
                     shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
-                    int j = 0;
-                    if constexpr (!Record) {  // the depth test and the writes, four pixels at a time
-                        const I4 ids = I4{id, id, id, id};
-                        I4 passed = I4{0, 0, 0, 0};
-                        for (const int mv = VectorPixels(x0 + i0, m, t.width); j < mv; j += 4)
-                            passed += DepthTestAndWrite4(
-                                drow, prow, crow, x0 + i0 + j, LaneIndex(j) < SplatI(m), Load(z + j), ids,
-                                InterleaveColors4(Load(col[0] + j), Load(col[1] + j), Load(col[2] + j)));
-                        shaded += CountLanes(passed);
-                    }
-                    for (; j < m; ++j) {
+                    for (int j = 0; j < m; ++j) {
                         const int x = x0 + i0 + j;
                         const float zbuf = drow[x];
                         const bool pass = z[j] < zbuf;  // z-buffer
                         const Color c(col[0][j], col[1][j], col[2][j]);
-                        if (pass) {
-                            drow[x] = z[j];
-                            crow[x] = c;
-                            prow[x] = id;
-                            ++shaded;
-                        }
-                        if constexpr (Record) {
-                            if (rec.WantsPixel(x, y)) {
-                                float rv[kMaxAttr], av[kMaxAttr];
-                                for (int k = 0; k < NA; ++k) rv[k] = raw[k][j];
-                                for (int k = 0; k < 6; ++k) av[k] = a[k][j];
-                                RecordPixel<K, Persp>(p, s, i0 + j, rv, av, Vec3(Nu[0][j], Nu[1][j], Nu[2][j]), c,
-                                                      z[j], zbuf, pass);
-                            }
+                        shaded += WriteIfPassed(pass, drow, crow, prow, x, z[j], c, id);
+                        if (rec.WantsPixel(x, y)) {
+                            float rv[kMaxAttr], av[kMaxAttr];
+                            for (int k = 0; k < NA; ++k) rv[k] = raw[k][j];
+                            for (int k = 0; k < 6; ++k) av[k] = a[k][j];
+                            RecordPixel<K, Persp>(p, s, i0 + j, rv, av, Vec3(Nu[0][j], Nu[1][j], Nu[2][j]), c,
+                                                  z[j], zbuf, pass);
                         }
                     }
                 }
@@ -543,8 +520,8 @@ struct Scanner {
         for (; i < n; ++i) {
             const float fi = float(i);
             const float z = s.z0 + fi * s.dzdx;  // depth: linear in screen space
-            [[maybe_unused]] const float zbuf = drow[x0 + i];
-            const bool pass = z < drow[x0 + i];  // z-buffer: nearer than what is there
+            const float zbuf = drow[x0 + i];
+            const bool pass = z < zbuf;  // z-buffer: nearer than what is there
             float raw[kMaxAttr], a[kMaxAttr];
             for (int k = 0; k < NA; ++k) {
                 if constexpr (Incr) raw[k] = inc[k];
@@ -566,12 +543,7 @@ struct Scanner {
                     c = (*shader)(Vec3(a[3], a[4], a[5]), N);  // the illumination model per pixel
                 }
             }
-            if (pass) {
-                drow[x0 + i] = z;
-                crow[x0 + i] = c;
-                prow[x0 + i] = id;
-                ++shaded;
-            }
+            shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
             if constexpr (Record) {
                 if (rec.WantsPixel(x0 + i, y)) RecordPixel<K, Persp>(p, s, i, raw, a, N, c, z, zbuf, pass);
             }

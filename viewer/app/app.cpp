@@ -78,7 +78,6 @@ void AdvancePlayback(AppState& s, bool worker_idle) {
     }
 }
 
-// The fixed layout for a display of w x h.
 // A request to the render worker for the scene and options as they are now.
 RenderRequest RequestFor(const AppState& s, uint64_t id, Clock::time_point submitted) {
     RenderRequest req;
@@ -93,6 +92,7 @@ RenderRequest RequestFor(const AppState& s, uint64_t id, Clock::time_point submi
     return req;
 }
 
+// The fixed layout for a display of w x h.
 struct Layout {
     PanelRect scene, raster, timeline, equation, side, status;
 };
