@@ -186,6 +186,21 @@ for args in "soft-shadow --size 8000x8000 --supersample 16" "mirror-sphere --siz
     [ ! -e "$tmp/budget.png" ] || { echo "FAIL ray budget: $args: left an output file"; fail=1; }
 done
 
+# ---- a trace file whose operand name is longer than the 15 characters names are kept in:
+# refused, naming the file and the operand.
+run "trace: long operand name (write)" "$bin" trace bench-sphere --size 32x32 --shading gouraud --scanline 16 \
+    --out "$tmp/good_trace.json"
+if [ "$code" = 0 ]; then
+    sed '0,/"y4",/s//"y4_and_then_some",/' "$tmp/good_trace.json" >"$tmp/long_name.json"
+    if run "trace: long operand name" "$bin" diff "$tmp/long_name.json" "$tmp/good_trace.json"; then
+        expect_refusal "trace: long operand name" "long_name.json"
+        grep -q "y4_and_then_some" "$tmp/err" || { echo "FAIL trace: long operand name: the operand is not named"; fail=1; }
+    fi
+    rm -f "$tmp/good_trace.json" "$tmp/long_name.json"
+else
+    echo "FAIL trace: long operand name: could not write the trace to alter (exit $code)"; fail=1
+fi
+
 # ---- odd but legal: loads and renders, and the result holds no NaN or infinity.
 no_nan() {  # no_nan LABEL FILE.pfm
     local header
