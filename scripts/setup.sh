@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libimgui-dev libglfw3-dev libglm-dev libopenmesh-dev libstb-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth libegl-dev libegl-mesa0 libgl1-mesa-dri
   clang libclang-rt-14-dev ccache
 )
 

@@ -21,6 +21,15 @@ if(SHADELAB_VIEWER)
                         PRIVATE shadelab_warnings nlohmann_json::nlohmann_json)
   target_compile_definitions(shadelab_app PUBLIC SHADELAB_HAVE_VIEWER=1)
   target_compile_definitions(shadelab_commands PRIVATE SHADELAB_HAVE_VIEWER=1)  # cmd_view.cpp calls the app
+
+  # Mesa's llvmpipe through EGL's surfaceless platform, for `shadelab bench --llvmpipe`.
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  file(GLOB SHADELAB_LLVMPIPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/llvmpipe/*.cpp)
+  add_library(shadelab_llvmpipe STATIC ${SHADELAB_LLVMPIPE_SOURCES})
+  target_include_directories(shadelab_llvmpipe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(shadelab_llvmpipe PUBLIC shadelab_core PRIVATE OpenGL::OpenGL OpenGL::EGL shadelab_warnings)
+  target_link_libraries(shadelab_commands PRIVATE shadelab_llvmpipe)
+  target_compile_definitions(shadelab_commands PRIVATE SHADELAB_HAVE_LLVMPIPE=1)
 endif()
 
 add_executable(shadelab main.cpp)

@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
     c_bench->add_option("--threads", bench.threads, "Threads for the main table");
     c_bench->add_option("--repeats", bench.repeats, "Timed runs per record (after a warm-up)");
     c_bench->add_flag("--no-progress", bench.no_progress, "No progress bar");
+    c_bench->add_flag("--llvmpipe", bench.llvmpipe,
+                      "Instead: shadelab against Mesa's llvmpipe (OpenGL), same mesh, size and shading, one thread each");
 
     // mesh
     MeshArgs mesh;

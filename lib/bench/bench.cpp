@@ -221,15 +221,7 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
                 rec.available = true;
                 rec.stats = last.stats;
                 rec.pixels_shaded = last.stats.pixels_shaded;
-                if (reference) {
-                    const ErrorStats e = CompareToReference(last.framebuffer, *reference, scene.background);
-                    rec.rms_error = e.rms;
-                    rec.max_error = e.max_abs;
-                    rec.psnr = e.psnr;
-                    rec.pixels_compared = e.pixels;
-                    rec.only_method = e.only_a;
-                    rec.only_reference = e.only_b;
-                }
+                if (reference) rec.SetError(CompareToReference(last.framebuffer, *reference, scene.background));
                 if (s == Shading::Phong) phong = std::move(last.framebuffer);
                 if (s == Shading::FastPhong) fast_phong = std::move(last.framebuffer);
             } catch (const std::exception& e) {

@@ -103,6 +103,16 @@ struct BenchRecord {
     double rms_vs_phong = 0.0, max_vs_phong = 0.0;
     int max_vs_phong_x = -1, max_vs_phong_y = -1;  // where that maximum is
     RenderStats stats;                  // the last timed run's statistics
+
+    // rms_error ... only_reference from a comparison against the reference.
+    void SetError(const ErrorStats& e) {
+        rms_error = e.rms;
+        max_error = e.max_abs;
+        psnr = e.psnr;
+        pixels_compared = e.pixels;
+        only_method = e.only_a;
+        only_reference = e.only_b;
+    }
 };
 
 // Every method of config.methods on every case, each with its error against the reference of

@@ -19,6 +19,6 @@ endforeach()
 
 # The viewer's logic without a window (replay cursor, equation text, script parser).
 find_package(GTest CONFIG REQUIRED)
-add_executable(shadelab_viewer_tests replay_test.cpp)
-target_link_libraries(shadelab_viewer_tests PRIVATE shadelab_app GTest::gtest_main shadelab_warnings)
+add_executable(shadelab_viewer_tests replay_test.cpp llvmpipe_test.cpp)
+target_link_libraries(shadelab_viewer_tests PRIVATE shadelab_app shadelab_llvmpipe GTest::gtest_main shadelab_warnings)
 gtest_discover_tests(shadelab_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS viewer)

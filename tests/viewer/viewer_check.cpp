@@ -10,6 +10,11 @@
 //   viewer_check pixel STATE.json RENDER.png [RAY.png]
 //       the picked pixel's rasterized colour, quantized as the PNG writer does, equals
 //       `shadelab render`'s PNG at that pixel (and the ray-traced colour the raytrace PNG's)
+//   viewer_check llvmpipe-bench SIDE.json
+//       `shadelab bench --llvmpipe`'s records: shadelab and llvmpipe each drew flat, Gouraud and
+//       Phong on bench-sphere 64 with positive times; llvmpipe's errors fall flat > Gouraud >
+//       Phong, its Phong error is a float GL rasterizer's (0.0012 within a third), and flat
+//       (the same model at the same centroids) has the same error for both
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -139,6 +144,38 @@ int CheckPixel(const std::string& state_path, const std::string& render_png, con
     return failures ? 1 : 0;
 }
 
+int CheckLlvmpipeBench(const char* path) {
+    const json records = json::parse(ReadWholeFile(path));
+    auto find = [&](const std::string& method) -> const json* {
+        for (const json& r : records)
+            if (r.value("method", "") == method && r.value("slices", 0) == 64) return &r;
+        Fail(std::string(path) + ": no record for " + method + " at 64 slices");
+        return nullptr;
+    };
+    double gl_rms[3] = {0, 0, 0}, ours_rms[3] = {0, 0, 0};
+    const char* methods[3] = {"flat", "gouraud", "phong"};
+    for (int k = 0; k < 3; ++k) {
+        for (const std::string& m : {std::string(methods[k]), "llvmpipe-" + std::string(methods[k])}) {
+            const json* r = find(m);
+            if (!r) continue;
+            if (!r->value("available", false) || !((*r)["ms_min"].is_number() && (*r)["ms_min"].get<double>() > 0.0))
+                Fail(m + ": not timed");
+            if (!(*r)["rms_error"].is_number()) { Fail(m + ": no rms_error"); continue; }
+            (m.rfind("llvmpipe-", 0) == 0 ? gl_rms : ours_rms)[k] = (*r)["rms_error"].get<double>();
+        }
+    }
+    if (!(gl_rms[0] > gl_rms[1] && gl_rms[1] > gl_rms[2]))
+        Fail("llvmpipe's errors are not flat > gouraud > phong: " + std::to_string(gl_rms[0]) + " " +
+             std::to_string(gl_rms[1]) + " " + std::to_string(gl_rms[2]));
+    if (!(gl_rms[2] > 0.0008 && gl_rms[2] < 0.0016)) Fail("llvmpipe's Phong error " + std::to_string(gl_rms[2]));
+    if (!(std::fabs(gl_rms[0] - ours_rms[0]) < 0.01 * ours_rms[0]))
+        Fail("flat errors differ: llvmpipe " + std::to_string(gl_rms[0]) + ", shadelab " + std::to_string(ours_rms[0]));
+    if (!failures)
+        std::printf("viewer_check: llvmpipe RMS flat %.4g gouraud %.4g phong %.4g; shadelab %.4g %.4g %.4g\n", gl_rms[0],
+                    gl_rms[1], gl_rms[2], ours_rms[0], ours_rms[1], ours_rms[2]);
+    return failures ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,10 +184,11 @@ int main(int argc, char** argv) {
         if (mode == "png" && argc == 5) return CheckPng(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
         if (mode == "step" && argc == 4) return CheckStep(argv[2], argv[3]);
         if (mode == "pixel" && (argc == 4 || argc == 5)) return CheckPixel(argv[2], argv[3], argc == 5 ? argv[4] : nullptr);
+        if (mode == "llvmpipe-bench" && argc == 3) return CheckLlvmpipeBench(argv[2]);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "viewer_check: %s\n", e.what());
         return 1;
     }
-    std::fprintf(stderr, "usage: viewer_check png SHOT W H | step STATE TRACE | pixel STATE RENDER [RAY]\n");
+    std::fprintf(stderr, "usage: viewer_check png SHOT W H | step STATE TRACE | pixel STATE RENDER [RAY] | llvmpipe-bench SIDE\n");
     return 2;
 }

@@ -12,6 +12,9 @@
 #include "commands/commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#if SHADELAB_HAVE_LLVMPIPE
+#include "llvmpipe/side_by_side.h"
+#endif
 
 namespace shadelab::cli {
 
@@ -49,6 +52,34 @@ private:
     bool drawn_ = false;
 };
 
+// `shadelab bench --llvmpipe`: bench-sphere at 16, 64 and 256 slices (--quick: 64), flat,
+// Gouraud and Phong, shadelab and llvmpipe frame by frame (llvmpipe/side_by_side.h).
+int RunLlvmpipeSideBySide(const BenchArgs& args) {
+#if SHADELAB_HAVE_LLVMPIPE
+    if (args.threads != 1) throw InputError("--threads", "the llvmpipe comparison runs one thread each");
+    llvmpipe::SideBySideConfig config;
+    if (args.quick) config.slices = {64};
+    config.repeats = args.repeats > 0 ? args.repeats : args.quick ? 11 : 21;
+    ProgressBar bar(!args.no_progress && isatty(fileno(stderr)));
+    llvmpipe::SideBySide result;
+    try {
+        result = llvmpipe::RunSideBySide(config, [&](double f, const std::string& what) { bar.Update(f, what); });
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::runtime_error& e) {
+        bar.Clear();
+        return ReportError(e.what());  // no EGL, no surfaceless platform, not llvmpipe
+    }
+    bar.Clear();
+    std::fputs(llvmpipe::FormatSideBySide(result, config).c_str(), stdout);
+    if (!args.json.empty()) WriteFileAtomically(args.json, BenchJson(llvmpipe::SideBySideRecords(result, config)));
+    return 0;
+#else
+    (void)args;
+    return ReportError("--llvmpipe: this build has no OpenGL (configured with SHADELAB_VIEWER=OFF)");
+#endif
+}
+
 }  // namespace
 
 int RunBench(const BenchArgs& args) {
@@ -76,6 +107,8 @@ int RunBench(const BenchArgs& args) {
     // pages instead of faulting fresh ones in: the timings then measure rendering, not the kernel.
     mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
     mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+
+    if (args.llvmpipe) return RunLlvmpipeSideBySide(args);
 
     BenchConfig config;
     config.quick = args.quick;

@@ -63,6 +63,7 @@ struct BenchArgs {
     int threads = 1;
     int repeats = 0;           // 0: default for the mode
     bool no_progress = false;
+    bool llvmpipe = false;     // side by side with Mesa's llvmpipe instead of the full run
 };
 
 struct MeshArgs {
