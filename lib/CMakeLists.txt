@@ -4,6 +4,10 @@ file(GLOB_RECURSE SHADELAB_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(shadelab_core STATIC ${SHADELAB_LIB_SOURCES})
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CXX17)
+# No fused multiply-adds anywhere (PUBLIC: the shader is a header, instantiated where it is used):
+# the AVX-512 shader (raster/pixel_shader_lanes.inc) could fuse, and
+# then its lanes would no longer give the SSE2 and AVX2 lanes' bits (raster/lanes.h).
+target_compile_options(shadelab_core PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 target_link_libraries(shadelab_core
   PUBLIC glm::glm Threads::Threads
   PRIVATE shadelab_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB)

@@ -279,9 +279,11 @@ TEST(RasterDeterminism, LaneLoopsEqualTheRecordedScalarLoop) {
     }
 }
 
-// The Phong shader's eight AVX2 lanes and its four SSE2 lanes do the same arithmetic: the same
-// image whichever the processor takes (SHADELAB_NO_AVX2 turns the AVX2 path off).
-TEST(RasterDeterminism, Avx2AndSse2PhongLanesAgreeBitForBit) {
+// The Phong shader's sixteen AVX-512 lanes, eight AVX2 lanes and four SSE2 lanes do the same
+// arithmetic: the same image whichever the processor takes (SHADELAB_NO_AVX512 turns the
+// AVX-512 path off, SHADELAB_NO_AVX2 both). On a processor without them the paths coincide and
+// the test compares a path with itself.
+TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
     Scene scene = BenchSphere(24);
     scene.lights.push_back(scene.lights[0]);
     scene.lights[1].position = Vec3(-3.0f, 1.0f, 2.0f);
@@ -292,10 +294,15 @@ TEST(RasterDeterminism, Avx2AndSse2PhongLanesAgreeBitForBit) {
         scene.specular = model;
         RenderOptions o = Opts(Shading::Phong, 160, 120);
         unsetenv("SHADELAB_NO_AVX2");
+        unsetenv("SHADELAB_NO_AVX512");
+        RenderResult lanes16 = Render(scene, o);
+        setenv("SHADELAB_NO_AVX512", "1", 1);
         RenderResult lanes8 = Render(scene, o);
         setenv("SHADELAB_NO_AVX2", "1", 1);
         RenderResult lanes4 = Render(scene, o);
         unsetenv("SHADELAB_NO_AVX2");
+        unsetenv("SHADELAB_NO_AVX512");
+        EXPECT_TRUE(SameFramebuffer(lanes16.framebuffer, lanes8.framebuffer));
         EXPECT_TRUE(SameFramebuffer(lanes8.framebuffer, lanes4.framebuffer));
         EXPECT_GT(lanes8.stats.pixels_shaded, 5000u);
     }

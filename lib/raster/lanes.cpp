@@ -12,4 +12,14 @@ bool ProcessorHasAvx2() {
 #endif
 }
 
+bool ProcessorHasAvx512() {
+#if SHADELAB_HAS_AVX2_PATH
+    return ProcessorHasAvx2() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+           !std::getenv("SHADELAB_NO_AVX512");
+#else
+    return false;
+#endif
+}
+
 }  // namespace shadelab::raster

@@ -1,11 +1,12 @@
 // Lanes for the span loops and the Phong pixel shader (GCC/Clang vector extensions).
 //
 // F4 is four floats (SSE2, which every x86-64 has). F8 is eight floats for code compiled for
-// AVX2 (SHADELAB_AVX2 functions, chosen at run time where the processor has it, see
-// PixelShader::ShadeChunk). Every lane does exactly the scalar arithmetic it replaces (IEEE
-// additions, products, divisions and square roots, never fused multiply-adds: the project builds
-// without -march and AVX2 code is compiled without FMA), so four lanes, eight lanes and the scalar
-// loop the trace records give the same bits.
+// AVX2 (SHADELAB_AVX2 functions), F16 sixteen for AVX-512 (SHADELAB_AVX512), each chosen at run
+// time where the processor has it (PixelShader::ShadeChunk). Every lane does exactly the scalar
+// arithmetic it replaces (IEEE additions, products, divisions and square roots, never fused
+// multiply-adds: the project builds without -march, AVX2 code is compiled without FMA, and
+// lib/ is compiled with -ffp-contract=off because AVX-512 code could fuse), so four, eight and
+// sixteen lanes and the scalar loop the trace records give the same bits.
 #pragma once
 
 #include <cmath>
@@ -23,9 +24,13 @@
 #if SHADELAB_X86 && !defined(__clang__)
 #define SHADELAB_HAS_AVX2_PATH 1
 #define SHADELAB_AVX2 __attribute__((target("avx2")))
+// With DQ (mask <-> vector moves) GCC keeps the vector extensions' compares and selects in mask
+// registers; with AVX-512F alone it takes them apart lane by lane.
+#define SHADELAB_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw")))
 #else
 #define SHADELAB_HAS_AVX2_PATH 0
 #define SHADELAB_AVX2
+#define SHADELAB_AVX512
 #endif
 
 #include "core/math.h"
@@ -34,6 +39,9 @@ namespace shadelab::raster {
 
 // Whether to take the AVX2 code paths: the processor has AVX2 and SHADELAB_NO_AVX2 is not set.
 bool ProcessorHasAvx2();
+// The same for the AVX-512 paths (F, DQ, VL and BW; SHADELAB_NO_AVX512 turns them off, and so
+// does SHADELAB_NO_AVX2: then only SSE2 is left).
+bool ProcessorHasAvx512();
 
 // base^e by repeated squaring (no square beyond the last bit of e).
 inline float PowInt(float base, unsigned e) {
@@ -50,6 +58,8 @@ typedef float F4 __attribute__((vector_size(16)));
 typedef int32_t I4 __attribute__((vector_size(16)));
 typedef float F8 __attribute__((vector_size(32)));
 typedef int32_t I8 __attribute__((vector_size(32)));
+typedef float F16 __attribute__((vector_size(64)));
+typedef int32_t I16 __attribute__((vector_size(64)));
 
 // Lane shuffles: GCC and Clang spell them differently.
 #if defined(__clang__)
@@ -140,6 +150,20 @@ struct LaneOps<F8> {
     SHADELAB_AVX2 static F8 Select(I8 mask, F8 a, F8 b) { return mask ? a : b; }
     SHADELAB_AVX2 static F8 Sqrt(F8 v) { return _mm256_sqrt_ps(v); }
     SHADELAB_AVX2 static bool Any(I8 mask) { return _mm256_movemask_ps(_mm256_castsi256_ps(__m256i(mask))) != 0; }
+};
+// Only ever inlined into SHADELAB_AVX512 functions.
+template <>
+struct LaneOps<F16> {
+    using I = I16;
+    SHADELAB_AVX512 static F16 Splat(float v) { return F16{v, v, v, v, v, v, v, v, v, v, v, v, v, v, v, v}; }
+    SHADELAB_AVX512 static F16 Load(const float* p) { F16 v; std::memcpy(&v, p, sizeof v); return v; }
+    SHADELAB_AVX512 static void Store(float* p, F16 v) { std::memcpy(p, &v, sizeof v); }
+    SHADELAB_AVX512 static F16 Select(I16 mask, F16 a, F16 b) { return mask ? a : b; }
+    // (as _mm512_sqrt_ps, without its "undefined" pass-through operand, which GCC 12 warns about)
+    SHADELAB_AVX512 static F16 Sqrt(F16 v) {
+        return __builtin_ia32_sqrtps512_mask(v, v, __mmask16(-1), _MM_FROUND_CUR_DIRECTION);
+    }
+    SHADELAB_AVX512 static bool Any(I16 mask) { return _mm512_movepi32_mask(__m512i(mask)) != 0; }
 };
 #endif
 

@@ -31,7 +31,8 @@ struct PixelShader {
     // the processor's slow subnormal arithmetic (docs/hardening.md).
     float min_base = 0.0f;
     bool blinn = false, ortho = false;
-    bool avx2 = false;  // ShadeChunk takes the eight-lane AVX2 path
+    bool avx2 = false;    // ShadeChunk takes the eight-lane AVX2 path
+    bool avx512 = false;  // ... or the sixteen-lane AVX-512 path
     Vec3 eye{0.0f}, ortho_V{0.0f}, fallback_V{0.0f};
     // Checkerboard materials: O_d varies with P (DiffuseColorAt), so no constant folding.
     bool checker = false;
@@ -66,6 +67,7 @@ struct PixelShader {
         ortho = scene.camera.projection == Projection::Orthographic;
 #if SHADELAB_HAS_AVX2_PATH
         avx2 = ProcessorHasAvx2();
+        avx512 = ProcessorHasAvx512();
 #endif
         eye = scene.camera.eye;
         fallback_V = glm::normalize(scene.camera.eye - scene.camera.target);
@@ -79,9 +81,10 @@ struct PixelShader {
         return len > 0.0f ? d / len : fallback_V;
     }
 
-    // The same model for up to kChunk pixels at once, in passes over the chunk, eight lanes at a
-    // time with AVX2 where the processor has it, else four (raster/lanes.h; GCC vector
-    // extensions: the compiler would not vectorize float compares under -ftrapping-math). One
+    // The same model for up to kChunk pixels at once, in passes over the chunk, sixteen lanes at
+    // a time with AVX-512 where the processor has it, eight with AVX2, else four (raster/lanes.h;
+    // GCC vector extensions: the compiler would not vectorize float compares under
+    // -ftrapping-math). One
     // pixel's model is a long chain of dependent divisions and square roots; in passes, the
     // groups of a chunk are independent work the processor overlaps, so the chunk should be
     // full: 16 or 32 pixels cost 2.9 ns each, 8 pixels 3.3 ns (BM_PhongShaderBatch; the rasterizer queues pixels from
@@ -89,9 +92,12 @@ struct PixelShader {
     // is unconditional on a safe operand, selects come after; the arithmetic is Illuminate()'s, lane by lane,
     // except that unit vectors are formed with one reciprocal and three products (within an ulp
     // of Illuminate's three divisions). N is renormalized here (a zero normal stays zero) and the
-    // unit normals are returned in Nu. `lanes` is a multiple of kLanes, at most kChunk.
+    // unit normals are returned in Nu. `lanes` is a multiple of LaneGroup(), at most kChunk; every
+    // array holds kChunk floats.
     static constexpr int kChunk = 32;
-    static constexpr int kLanes = 8;
+    int LaneGroup() const { return avx512 ? 16 : 8; }
+    // `pixels` rounded up to whole lane groups.
+    int RoundToLanes(int pixels) const { return (pixels + LaneGroup() - 1) & ~(LaneGroup() - 1); }
     bool vectorizable() const { return !checker && (n == 0.0f || int_n > 0); }
     //
     // The chunk's N and P (interpolated, not yet renormalized) as arrays: N x, y, z, P x, y, z.
@@ -101,137 +107,35 @@ struct PixelShader {
     void ShadeChunk(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
                     float* b) const {
 #if SHADELAB_HAS_AVX2_PATH
+        if (avx512) {
+            ShadeChunkLanesAvx512<F16>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+            return;
+        }
         if (avx2) {
-            ShadeChunkAvx2(lanes, in, Nux, Nuy, Nuz, r, g, b);
+            ShadeChunkLanesAvx2<F8>(lanes, in, Nux, Nuy, Nuz, r, g, b);
             return;
         }
 #endif
         ShadeChunkLanes<F4>(lanes, in, Nux, Nuy, Nuz, r, g, b);
     }
+    // ShadeChunkLanes<F4>, ShadeChunkLanesAvx2<F8>, ShadeChunkLanesAvx512<F16>: the same passes.
+#define SHADELAB_LANES_NAME ShadeChunkLanes
+#define SHADELAB_LANES_TARGET
+#include "raster/pixel_shader_lanes.inc"
+#undef SHADELAB_LANES_NAME
+#undef SHADELAB_LANES_TARGET
 #if SHADELAB_HAS_AVX2_PATH
-    // The eight-lane instantiations, compiled for AVX2 (flatten: every call inside is inlined,
-    // so all of it is AVX2 code).
-    SHADELAB_AVX2 __attribute__((flatten)) void ShadeChunkAvx2(int lanes, const Input& in, float* Nux, float* Nuy,
-                                                               float* Nuz, float* r, float* g, float* b) const {
-        ShadeChunkLanes<F8>(lanes, in, Nux, Nuy, Nuz, r, g, b);
-    }
+#define SHADELAB_LANES_NAME ShadeChunkLanesAvx2
+#define SHADELAB_LANES_TARGET SHADELAB_AVX2
+#include "raster/pixel_shader_lanes.inc"
+#undef SHADELAB_LANES_NAME
+#undef SHADELAB_LANES_TARGET
+#define SHADELAB_LANES_NAME ShadeChunkLanesAvx512
+#define SHADELAB_LANES_TARGET SHADELAB_AVX512
+#include "raster/pixel_shader_lanes.inc"
+#undef SHADELAB_LANES_NAME
+#undef SHADELAB_LANES_TARGET
 #endif
-    template <class F4>  // F4 or F8: four or eight lanes
-    void ShadeChunkLanes(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
-                         float* b) const {
-        using L = LaneOps<F4>;
-        using I4 = typename L::I;
-        constexpr int W = int(sizeof(F4) / sizeof(float));
-        // (lambdas, not function pointers: they are inlined in the four-lane build too)
-        auto Splat = [](float v) { return L::Splat(v); };
-        auto Load = [](const float* p) { return L::Load(p); };
-        auto Store = [](float* p, F4 v) { L::Store(p, v); };
-        auto Select = [](I4 mask, F4 a, F4 b) { return L::Select(mask, a, b); };
-        auto Sqrt = [](F4 v) { return L::Sqrt(v); };
-        const F4 one = Splat(1.0f), zero = Splat(0.0f);
-        // The interpolated attribute k (0-2: N, 3-5: P) of the lanes from pixel j of the chunk.
-        auto Attr = [&](int k, int j) -> F4 { return Load(in.attr[k] + j); };
-        float Vx[kChunk], Vy[kChunk], Vz[kChunk];
-        // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
-        for (int j = 0; j < lanes; j += W) {
-            const F4 nx = Attr(0, j), ny = Attr(1, j), nz = Attr(2, j);
-            const F4 len2 = nx * nx + ny * ny + nz * nz;
-            const F4 inv = one / Sqrt(Select(len2 > zero, len2, one));
-            Store(Nux + j, nx * inv); Store(Nuy + j, ny * inv); Store(Nuz + j, nz * inv);
-            F4 vx = Splat(ortho_V.x), vy = Splat(ortho_V.y), vz = Splat(ortho_V.z);
-            if (!ortho) {
-                const F4 dx = Splat(eye.x) - Attr(3, j), dy = Splat(eye.y) - Attr(4, j),
-                         dz = Splat(eye.z) - Attr(5, j);
-                const F4 d2 = dx * dx + dy * dy + dz * dz;
-                const I4 ok = d2 > zero;
-                const F4 vinv = one / Sqrt(Select(ok, d2, one));  // one division, three products
-                vx = Select(ok, dx * vinv, vx); vy = Select(ok, dy * vinv, vy); vz = Select(ok, dz * vinv, vz);
-            }
-            Store(Vx + j, vx); Store(Vy + j, vy); Store(Vz + j, vz);
-            Store(r + j, Splat(ambient.r)); Store(g + j, Splat(ambient.g)); Store(b + j, Splat(ambient.b));
-        }
-        for (const PointLight& l : lights) {
-            float Fa[kChunk], Base[kChunk], Lit[kChunk];
-            I4 highlight = I4{} != I4{};  // some lit lane has a positive specular base
-            // 2. L and the attenuation f; N.L and the diffuse term; the specular base.
-            for (int j = 0; j < lanes; j += W) {
-                const F4 nx = Load(Nux + j), ny = Load(Nuy + j), nz = Load(Nuz + j);
-                F4 lx = Splat(l.L_dir.x), ly = Splat(l.L_dir.y), lz = Splat(l.L_dir.z), f = one;
-                if (!l.directional) {
-                    const F4 dx = Splat(l.position.x) - Attr(3, j), dy = Splat(l.position.y) - Attr(4, j),
-                             dz = Splat(l.position.z) - Attr(5, j);
-                    const F4 d2 = dx * dx + dy * dy + dz * dz;
-                    const I4 ok = d2 > zero;
-                    const F4 d = Sqrt(Select(ok, d2, one));
-                    const F4 inv = one / d;
-                    lx = Select(ok, dx * inv, zero);  // a light exactly on the surface lights nothing
-                    ly = Select(ok, dy * inv, zero);
-                    lz = Select(ok, dz * inv, zero);
-                    if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
-                        const F4 dd = Select(ok, d, zero);
-                        const F4 denom = Splat(l.att.a0) + dd * (Splat(l.att.a1) + dd * Splat(l.att.a2));
-                        f = Select(denom <= one, one, one / Select(denom <= one, one, denom));
-                    }
-                }
-                const F4 NdotL = nx * lx + ny * ly + nz * lz;
-                const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
-                const F4 Ir = Splat(l.I_l.r) * f, Ig = Splat(l.I_l.g) * f, Ib = Splat(l.I_l.b) * f;
-                const F4 diff = Select(lit, Splat(k_d) * NdotL, zero);
-                Store(r + j, Load(r + j) + Ir * diff * Splat(kd_Od.r));
-                Store(g + j, Load(g + j) + Ig * diff * Splat(kd_Od.g));
-                Store(b + j, Load(b + j) + Ib * diff * Splat(kd_Od.b));
-                if (k_s == 0.0f) continue;
-                const F4 vx = Load(Vx + j), vy = Load(Vy + j), vz = Load(Vz + j);
-                F4 base;
-                if (!blinn) {  // V.R, R = 2 (N.L) N - L
-                    const F4 two = Splat(2.0f);
-                    const F4 rx = two * NdotL * nx - lx, ry = two * NdotL * ny - ly, rz = two * NdotL * nz - lz;
-                    base = vx * rx + vy * ry + vz * rz;
-                } else {  // N.H, H = (L + V)/|L + V|
-                    const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
-                    const F4 len2 = hx * hx + hy * hy + hz * hz;
-                    const I4 ok = len2 > zero;
-                    base = Select(ok, (nx * hx + ny * hy + nz * hz) / Sqrt(Select(ok, len2, one)), zero);
-                }
-                const I4 visible = (base >= Splat(min_base)) & (base > zero);
-                Store(Base + j, Select(visible, base, zero));
-                Store(Fa + j, f);
-                Store(Lit + j, Select(lit, one, zero));
-                highlight |= visible & lit;
-            }
-            if (k_s == 0.0f) continue;
-            // No highlight in the chunk: every specular term is 0 (for n >= 1; 0^0 = 1), so
-            // adding them would change nothing.
-            if (int_n > 0 && !L::Any(highlight)) continue;
-            // 3. base^n by repeated squaring, every group of the chunk at each step (in
-            // registers: G independent chains).
-            constexpr int G = kChunk / W;
-            F4 power[G], square[G];
-            for (int k = 0; k < G; ++k) {
-                square[k] = k * W < lanes ? Load(Base + k * W) : zero;
-                power[k] = one;
-            }
-            for (unsigned e = unsigned(int_n); e;) {  // (no square beyond base^n: it could be subnormal)
-                if (e & 1u)
-                    for (int k = 0; k < G; ++k) power[k] *= square[k];
-                e >>= 1u;
-                if (e)
-                    for (int k = 0; k < G; ++k) square[k] *= square[k];
-            }
-            float Spec[kChunk];
-            for (int k = 0; k < G; ++k)
-                if (k * W < lanes) Store(Spec + k * W, power[k]);
-            // 4. The specular term.
-            for (int j = 0; j < lanes; j += W) {
-                const F4 f = Load(Fa + j);
-                const F4 Ir = Splat(l.I_l.r) * f, Ig = Splat(l.I_l.g) * f, Ib = Splat(l.I_l.b) * f;
-                const F4 ks = Select(Load(Lit + j) > zero, Splat(k_s) * Load(Spec + j), zero);
-                Store(r + j, Load(r + j) + Ir * ks * Splat(ks_Os.r));
-                Store(g + j, Load(g + j) + Ig * ks * Splat(ks_Os.g));
-                Store(b + j, Load(b + j) + Ib * ks * Splat(ks_Os.b));
-            }
-        }
-    }
 
     // Illuminate(scene, m, P, N, V): ambient + per light diffuse and specular.
     Color operator()(const Vec3& P, const Vec3& N) const {

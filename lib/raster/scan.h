@@ -160,7 +160,7 @@ struct Scanner {
         PhongQueue& q = phong;
         if (q.n == 0) return;
         constexpr int C = PixelShader::kChunk;
-        const int lanes = (q.n + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);
+        const int lanes = q.shader->RoundToLanes(q.n);
         PixelShader::Input in;
         for (int k = 0; k < 6; ++k) in.attr[k] = q.attr[k];
         float Nu[3][C], col[3][C];
@@ -427,7 +427,7 @@ struct Scanner {
                 constexpr int C = PixelShader::kChunk;
                 for (int i0 = 0; i0 < n; i0 += C) {
                     const int m = std::min(C, n - i0);
-                    const int lanes = (m + PixelShader::kLanes - 1) & ~(PixelShader::kLanes - 1);  // whole groups
+                    const int lanes = shader->RoundToLanes(m);  // whole groups
                     float raw[kMaxAttr][C], z[C];
                     [[maybe_unused]] float divided[Persp ? 6 : 1][C];  // perspective: raw / q
                     float (*a)[C] = Persp ? divided : raw;  // the N and P the shader gets

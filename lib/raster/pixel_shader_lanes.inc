@@ -1,0 +1,119 @@
+// The Phong shader's passes over a chunk (PixelShader::ShadeChunk, raster/pixel_shader.h),
+// included inside PixelShader once per instruction set with
+//   SHADELAB_LANES_NAME    the member's name,
+//   SHADELAB_LANES_TARGET  its target attribute (empty, SHADELAB_AVX2 or SHADELAB_AVX512).
+// Why a body included three times and not one template: GCC lowers a function's vector
+// operations for the instruction set of the function they are written in, before inlining, so a
+// sixteen-lane compare written in a default-target template became sixteen scalar compares even
+// when inlined into an AVX-512 function (three times slower than eight AVX2 lanes). Written in a
+// function of the right target, the compares stay in mask registers.
+//
+// The arithmetic is Illuminate()'s (shade/illumination.cpp), lane by lane: see PixelShader.
+    template <class F4>  // the lane type: F4, F8 or F16
+    SHADELAB_LANES_TARGET void SHADELAB_LANES_NAME(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz,
+                                                   float* r, float* g, float* b) const {
+        using L = LaneOps<F4>;
+        using I4 = typename L::I;
+        constexpr int W = int(sizeof(F4) / sizeof(float));
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        float Vx[kChunk], Vy[kChunk], Vz[kChunk];
+        // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
+        for (int j = 0; j < lanes; j += W) {
+            const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
+            const F4 len2 = nx * nx + ny * ny + nz * nz;
+            const F4 inv = one / L::Sqrt(L::Select(len2 > zero, len2, one));
+            L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
+            F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z);
+            if (!ortho) {
+                const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
+                         dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
+                const F4 d2 = dx * dx + dy * dy + dz * dz;
+                const I4 ok = d2 > zero;
+                const F4 vinv = one / L::Sqrt(L::Select(ok, d2, one));  // one division, three products
+                vx = L::Select(ok, dx * vinv, vx); vy = L::Select(ok, dy * vinv, vy); vz = L::Select(ok, dz * vinv, vz);
+            }
+            L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
+            L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
+        }
+        for (const PointLight& l : lights) {
+            float Fa[kChunk], Base[kChunk], Lit[kChunk];
+            I4 highlight = I4{} != I4{};  // some lit lane has a positive specular base
+            // 2. L and the attenuation f; N.L and the diffuse term; the specular base.
+            for (int j = 0; j < lanes; j += W) {
+                const F4 nx = L::Load(Nux + j), ny = L::Load(Nuy + j), nz = L::Load(Nuz + j);
+                F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), f = one;
+                if (!l.directional) {
+                    const F4 dx = L::Splat(l.position.x) - L::Load(in.attr[3] + j), dy = L::Splat(l.position.y) - L::Load(in.attr[4] + j),
+                             dz = L::Splat(l.position.z) - L::Load(in.attr[5] + j);
+                    const F4 d2 = dx * dx + dy * dy + dz * dz;
+                    const I4 ok = d2 > zero;
+                    const F4 d = L::Sqrt(L::Select(ok, d2, one));
+                    const F4 inv = one / d;
+                    lx = L::Select(ok, dx * inv, zero);  // a light exactly on the surface lights nothing
+                    ly = L::Select(ok, dy * inv, zero);
+                    lz = L::Select(ok, dz * inv, zero);
+                    if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
+                        const F4 dd = L::Select(ok, d, zero);
+                        const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
+                        f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
+                    }
+                }
+                const F4 NdotL = nx * lx + ny * ly + nz * lz;
+                const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
+                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
+                const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
+                L::Store(r + j, L::Load(r + j) + Ir * diff * L::Splat(kd_Od.r));
+                L::Store(g + j, L::Load(g + j) + Ig * diff * L::Splat(kd_Od.g));
+                L::Store(b + j, L::Load(b + j) + Ib * diff * L::Splat(kd_Od.b));
+                if (k_s == 0.0f) continue;
+                const F4 vx = L::Load(Vx + j), vy = L::Load(Vy + j), vz = L::Load(Vz + j);
+                F4 base;
+                if (!blinn) {  // V.R, R = 2 (N.L) N - L
+                    const F4 two = L::Splat(2.0f);
+                    const F4 rx = two * NdotL * nx - lx, ry = two * NdotL * ny - ly, rz = two * NdotL * nz - lz;
+                    base = vx * rx + vy * ry + vz * rz;
+                } else {  // N.H, H = (L + V)/|L + V|
+                    const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
+                    const F4 len2 = hx * hx + hy * hy + hz * hz;
+                    const I4 ok = len2 > zero;
+                    base = L::Select(ok, (nx * hx + ny * hy + nz * hz) / L::Sqrt(L::Select(ok, len2, one)), zero);
+                }
+                const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
+                L::Store(Base + j, L::Select(visible, base, zero));
+                L::Store(Fa + j, f);
+                L::Store(Lit + j, L::Select(lit, one, zero));
+                highlight |= visible & lit;
+            }
+            if (k_s == 0.0f) continue;
+            // No highlight in the chunk: every specular term is 0 (for n >= 1; 0^0 = 1), so
+            // adding them would change nothing.
+            if (int_n > 0 && !L::Any(highlight)) continue;
+            // 3. base^n by repeated squaring, every group of the chunk at each step (in
+            // registers: G independent chains).
+            constexpr int G = kChunk / W;
+            F4 power[G], square[G];
+            for (int k = 0; k < G; ++k) {
+                square[k] = k * W < lanes ? L::Load(Base + k * W) : zero;
+                power[k] = one;
+            }
+            for (unsigned e = unsigned(int_n); e;) {  // (no square beyond base^n: it could be subnormal)
+                if (e & 1u)
+                    for (int k = 0; k < G; ++k) power[k] *= square[k];
+                e >>= 1u;
+                if (e)
+                    for (int k = 0; k < G; ++k) square[k] *= square[k];
+            }
+            float Spec[kChunk];
+            for (int k = 0; k < G; ++k)
+                if (k * W < lanes) L::Store(Spec + k * W, power[k]);
+            // 4. The specular term.
+            for (int j = 0; j < lanes; j += W) {
+                const F4 f = L::Load(Fa + j);
+                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
+                const F4 ks = L::Select(L::Load(Lit + j) > zero, L::Splat(k_s) * L::Load(Spec + j), zero);
+                L::Store(r + j, L::Load(r + j) + Ir * ks * L::Splat(ks_Os.r));
+                L::Store(g + j, L::Load(g + j) + Ig * ks * L::Splat(ks_Os.g));
+                L::Store(b + j, L::Load(b + j) + Ib * ks * L::Splat(ks_Os.b));
+            }
+        }
+    }
