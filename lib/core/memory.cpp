@@ -4,7 +4,18 @@
 #include <malloc.h>
 #endif
 
+#include <cstring>
+
 namespace shadelab {
+
+void Fill32(void* dst, uint32_t pattern, size_t count) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(pattern) : "memory");
+#else
+    auto* p = static_cast<unsigned char*>(dst);
+    for (size_t i = 0; i < count; ++i) std::memcpy(p + 4 * i, &pattern, 4);
+#endif
+}
 
 void KeepFreedMemoryForReuse() {
 #if defined(__GLIBC__)

@@ -1,7 +1,16 @@
 // Process-wide allocator policy for the shadelab command.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+
 namespace shadelab {
+
+// Fills `count` 4-byte words from `dst` with `pattern`. On x86-64 this is the processor's string
+// fill (rep stos), which writes whole cache lines without first reading them from memory; a
+// vector loop of stores reads every line it is about to overwrite. Clearing a frame's depth and
+// colour this way made a Gouraud frame 15% faster than a store loop (docs/bench.md).
+void Fill32(void* dst, uint32_t pattern, size_t count);
 
 // Keeps memory the program frees for its next allocations instead of returning it to the
 // system. A frame allocates its framebuffer (20 MB at 1024x1024), its set-up tables and, when

@@ -14,7 +14,7 @@
 //                 stepped by [Eq 14-41]); spans between pairs of intersections (even-odd); in
 //                 each span the values by [Eq 14-39]; z-buffer test in the same walk.
 //                 (raster/scan.h; the Phong pixel in raster/pixel_shader.h)
-//  6. The frame   this file: the bands, the threads, the clear and the background.
+//  6. The frame   this file: the bands, the threads and the clear.
 //
 // Fill rule: a pixel centre is inside when x4 <= xc < x5 on a scanline whose centre yc has
 // y_top <= yc < y_bot for both edges (top-left rule: samples on left and top edges belong to the
@@ -30,6 +30,7 @@
 #include "raster/rasterizer.h"
 
 #include <algorithm>
+#include <cstring>
 #include <atomic>
 #include <barrier>
 #include <chrono>
@@ -39,6 +40,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/memory.h"
 #include "core/worker_pool.h"
 #include "raster/raster_internal.h"
 #include "raster/scan.h"
@@ -56,33 +58,27 @@ using namespace raster;
 // The frame
 // ---------------------------------------------------------------------------------------------
 
-// A band's rows before its polygons: depth 1 (far), no polygon; the colour only for the coverage
-// count (which adds to it). Every other pixel's colour is written by a span or by ResolveBand.
-void ClearBand(Framebuffer& fb, int y0, int y1, bool colour, Color background) {
-    const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
-    std::fill(fb.depth.data() + b, fb.depth.data() + e, 1.0f);
-    std::fill(fb.polygon.data() + b, fb.polygon.data() + e, -1);
-    if (colour) std::fill(fb.color.pixels.data() + b, fb.color.pixels.data() + e, background);
-}
-
-// A band's rows after its polygons: the background where no polygon is visible (spans write
-// the colour of every pixel they cover, so each pixel's colour is written once, not cleared
-// first and then overwritten). Groups of four with no uncovered pixel are skipped.
-void ResolveBand(Framebuffer& fb, int y0, int y1, Color background) {
-    const size_t b = size_t(y0) * size_t(fb.width()), e = size_t(y1) * size_t(fb.width());
+// A band's rows before its polygons: depth 1 (far), no polygon, the background colour (which
+// the coverage count adds to). Spans then overwrite the pixels they cover. Clearing with the
+// processor's string fill (Fill32, memcpy) puts the band's rows in the cache without reading them
+// from memory first, so the spans' writes hit the cache: 15% of a Gouraud frame faster than
+// writing each colour once, spans first and the background after them, which made every colour
+// write wait for its line to come from memory (docs/bench.md).
+void ClearBand(Framebuffer& fb, int y0, int y1, Color background) {
+    const size_t w = size_t(fb.width());
+    const size_t b = size_t(y0) * w, e = size_t(y1) * w;
+    uint32_t far_depth, no_polygon;
+    const float one = 1.0f;
+    const int32_t minus_one = -1;
+    std::memcpy(&far_depth, &one, 4);
+    std::memcpy(&no_polygon, &minus_one, 4);
+    Fill32(fb.depth.data() + b, far_depth, e - b);
+    Fill32(fb.polygon.data() + b, no_polygon, e - b);
+    // Colour: the first row, then copies of it (a Color is 12 bytes, not one repeated word).
     Color* colour = fb.color.pixels.data();
-    const int32_t* polygon = fb.polygon.data();
-    const F4 r = Splat(background.r), g = Splat(background.g), bl = Splat(background.b);
-    const I4 zero = I4{0, 0, 0, 0};
-    size_t i = b;
-    for (; i + 4 <= e; i += 4) {
-        const I4 uncovered = LoadI(polygon + i) < zero;
-        if (AnyLane(uncovered)) StoreColors4(colour + i, r, g, bl, uncovered);
-    }
-    for (; i < e; ++i)
-        if (polygon[i] < 0) colour[i] = background;
+    std::fill(colour + b, colour + b + w, background);
+    for (size_t row = b + w; row < e; row += w) std::memcpy(colour + row, colour + b, w * sizeof(Color));
 }
-
 
 // Reorders items so that owner[] (one per item) ascends; items with the same owner keep their
 // order.
@@ -198,10 +194,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             base += nf;
         }
     };
-    // Per band: clear its rows, scan its polygons in polygon order, then the background where
-    // no span wrote (ResolveBand). Trace mode (one thread) also notes, per polygon, whether its
-    // header was recorded, how many pixels it wrote, and which events it made, so that the trace
-    // can list each polygon's events together afterwards.
+    // Per band: clear its rows, then scan its polygons in polygon order. Trace mode (one thread)
+    // also notes, per polygon, whether its header was recorded, how many pixels it wrote, and
+    // which events it made, so that the trace can list each polygon's events together afterwards.
     std::vector<uint8_t> header_done;
     std::vector<size_t> polygon_pixels;
     std::vector<int64_t> event_owner;  // trace mode: per event, the polygon index (-1: none)
@@ -215,7 +210,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         Scanner<NullRecorder> plain{f, target, counters_t, no_recorder};
         for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
-            ClearBand(fb, y0, y1, options.coverage_count, scene.background);
+            ClearBand(fb, y0, y1, scene.background);
             // Trace mode: a band with no selected row has nothing to record; it runs the plain
             // scanner, the very code of a frame without a recorder.
             const bool recorded_band = rec.WantsRows(y0, y1);
@@ -266,7 +261,6 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             // one of them for every polygon.)
             scanner.FlushPhong();
             if constexpr (Rec::kEnabled) plain.FlushPhong();
-            if (!options.coverage_count) ResolveBand(fb, y0, y1, scene.background);
         }
     };
 
