@@ -126,6 +126,38 @@ inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
     StoreColorWords4(dst, InterleaveColors4(r, g, b), write);
 }
 
+// Four pixels' r, g, b lanes as twelve floats r0 g0 b0 r1 ... b3 (a row of Colors).
+inline void InterleaveRGB(F4 r, F4 g, F4 b, float* out) {
+    const ColorWords4 w = InterleaveColors4(r, g, b);
+    for (int k = 0; k < 3; ++k) Store(out + 4 * k, w.w[k]);
+}
+#if SHADELAB_HAS_AVX2_PATH
+// The same for eight and sixteen pixels. Output word k (W floats) holds floats kW .. kW + W - 1 of
+// the interleaved row, float i being channel i % 3 of pixel i / 3: two two-input shuffles a word,
+// r and g first (indices W.. pick from g; b's places take anything), then b into b's places
+// (indices W.. pick from b, the others keep the first shuffle's float). Generated from that rule.
+SHADELAB_AVX2 inline void InterleaveRGB(F8 r, F8 g, F8 b, float* out) {
+    const I8 rg[3] = {{0, 8, 0, 1, 9, 0, 2, 10}, {0, 3, 11, 0, 4, 12, 0, 5}, {13, 0, 6, 14, 0, 7, 15, 0}};
+    const I8 rgb[3] = {{0, 1, 8, 3, 4, 9, 6, 7}, {10, 1, 2, 11, 4, 5, 12, 7}, {0, 13, 2, 3, 14, 5, 6, 15}};
+    for (int k = 0; k < 3; ++k) {
+        const F8 w = __builtin_shuffle(__builtin_shuffle(r, g, rg[k]), b, rgb[k]);
+        std::memcpy(out + 8 * k, &w, sizeof w);
+    }
+}
+SHADELAB_AVX512 inline void InterleaveRGB(F16 r, F16 g, F16 b, float* out) {
+    const I16 rg[3] = {{0, 16, 0, 1, 17, 0, 2, 18, 0, 3, 19, 0, 4, 20, 0, 5},
+                       {21, 0, 6, 22, 0, 7, 23, 0, 8, 24, 0, 9, 25, 0, 10, 26},
+                       {0, 11, 27, 0, 12, 28, 0, 13, 29, 0, 14, 30, 0, 15, 31, 0}};
+    const I16 rgb[3] = {{0, 1, 16, 3, 4, 17, 6, 7, 18, 9, 10, 19, 12, 13, 20, 15},
+                        {0, 21, 2, 3, 22, 5, 6, 23, 8, 9, 24, 11, 12, 25, 14, 15},
+                        {26, 1, 2, 27, 4, 5, 28, 7, 8, 29, 10, 11, 30, 13, 14, 31}};
+    for (int k = 0; k < 3; ++k) {
+        const F16 w = __builtin_shuffle(__builtin_shuffle(r, g, rg[k]), b, rgb[k]);
+        std::memcpy(out + 16 * k, &w, sizeof w);
+    }
+}
+#endif
+
 // The same operations on any lane type, for code written once for F4 and F8.
 template <class F>
 struct LaneOps;

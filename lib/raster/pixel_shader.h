@@ -104,19 +104,21 @@ struct PixelShader {
     struct Input {
         const float* attr[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
     };
+    // `rgb`, when not null, also receives the colours interleaved (3 * kChunk floats, the layout
+    // of a row of Colors), so that contiguous pixels are copied into the frame in one piece.
     void ShadeChunk(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz, float* r, float* g,
-                    float* b) const {
+                    float* b, float* rgb = nullptr) const {
 #if SHADELAB_HAS_AVX2_PATH
         if (avx512) {
-            ShadeChunkLanesAvx512<F16>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+            ShadeChunkLanesAvx512<F16>(lanes, in, Nux, Nuy, Nuz, r, g, b, rgb);
             return;
         }
         if (avx2) {
-            ShadeChunkLanesAvx2<F8>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+            ShadeChunkLanesAvx2<F8>(lanes, in, Nux, Nuy, Nuz, r, g, b, rgb);
             return;
         }
 #endif
-        ShadeChunkLanes<F4>(lanes, in, Nux, Nuy, Nuz, r, g, b);
+        ShadeChunkLanes<F4>(lanes, in, Nux, Nuy, Nuz, r, g, b, rgb);
     }
     // ShadeChunkLanes<F4>, ShadeChunkLanesAvx2<F8>, ShadeChunkLanesAvx512<F16>: the same passes.
 #define SHADELAB_LANES_NAME ShadeChunkLanes

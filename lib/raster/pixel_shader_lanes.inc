@@ -11,7 +11,7 @@
 // The arithmetic is Illuminate()'s (shade/illumination.cpp), lane by lane: see PixelShader.
     template <class F4>  // the lane type: F4, F8 or F16
     SHADELAB_LANES_TARGET void SHADELAB_LANES_NAME(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz,
-                                                   float* r, float* g, float* b) const {
+                                                   float* r, float* g, float* b, float* rgb) const {
         using L = LaneOps<F4>;
         using I4 = typename L::I;
         constexpr int W = int(sizeof(F4) / sizeof(float));
@@ -116,4 +116,7 @@
                 L::Store(b + j, L::Load(b + j) + Ib * ks * L::Splat(ks_Os.b));
             }
         }
+        // 5. The colours interleaved as a row of Colors (r g b r g b ...), when asked for.
+        if (rgb)
+            for (int j = 0; j < lanes; j += W) InterleaveRGB(L::Load(r + j), L::Load(g + j), L::Load(b + j), rgb + 3 * j);
     }

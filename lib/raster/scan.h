@@ -164,18 +164,15 @@ struct Scanner {
         PixelShader::Input in;
         for (int k = 0; k < 6; ++k) in.attr[k] = q.attr[k];
         float Nu[3][C], col[3][C];
-        q.shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2]);
-        int j = 0;
-        for (; j + 4 <= q.n; j += 4) {
-            const uint32_t p0 = q.pixel[j];
-            if (q.pixel[j + 1] == p0 + 1 && q.pixel[j + 2] == p0 + 2 && q.pixel[j + 3] == p0 + 3) {  // neighbours
-                StoreColors4(t.color + p0, Load(col[0] + j), Load(col[1] + j), Load(col[2] + j),
-                             SplatI(-1));
-                continue;
-            }
-            for (int l = j; l < j + 4; ++l) t.color[q.pixel[l]] = Color(col[0][l], col[1][l], col[2][l]);
+        alignas(64) float rgb[3 * C];  // the colours as a row of Colors
+        q.shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2], rgb);
+        // Each run of neighbouring pixels is one copy.
+        for (int j = 0; j < q.n;) {
+            int e = j + 1;
+            while (e < q.n && q.pixel[e] == q.pixel[j] + uint32_t(e - j)) ++e;
+            std::memcpy(t.color + q.pixel[j], rgb + 3 * j, size_t(e - j) * sizeof(Color));
+            j = e;
         }
-        for (; j < q.n; ++j) t.color[q.pixel[j]] = Color(col[0][j], col[1][j], col[2][j]);
         q.n = 0;
     }
 
