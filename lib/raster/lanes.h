@@ -158,7 +158,7 @@ SHADELAB_AVX512 inline void InterleaveRGB(F16 r, F16 g, F16 b, float* out) {
 }
 #endif
 
-// The same operations on any lane type, for code written once for F4 and F8.
+// The same operations on any lane type, for code written once for F4, F8 and F16.
 template <class F>
 struct LaneOps;
 template <>

@@ -84,16 +84,16 @@ struct PixelShader {
     // The same model for up to kChunk pixels at once, in passes over the chunk, sixteen lanes at
     // a time with AVX-512 where the processor has it, eight with AVX2, else four (raster/lanes.h;
     // GCC vector extensions: the compiler would not vectorize float compares under
-    // -ftrapping-math). One
-    // pixel's model is a long chain of dependent divisions and square roots; in passes, the
-    // groups of a chunk are independent work the processor overlaps, so the chunk should be
-    // full: 16 or 32 pixels cost 2.9 ns each, 8 pixels 3.3 ns (BM_PhongShaderBatch; the rasterizer queues pixels from
-    // many spans into one chunk: PhongQueue in raster/scan.h). Every division and square root
-    // is unconditional on a safe operand, selects come after; the arithmetic is Illuminate()'s, lane by lane,
-    // except that unit vectors are formed with one reciprocal and three products (within an ulp
-    // of Illuminate's three divisions). N is renormalized here (a zero normal stays zero) and the
-    // unit normals are returned in Nu. `lanes` is a multiple of LaneGroup(), at most kChunk; every
-    // array holds kChunk floats.
+    // -ftrapping-math; the passes are in raster/pixel_shader_lanes.inc). One pixel's model is a
+    // long chain of dependent divisions and square roots; in passes, the groups of a chunk are
+    // independent work the processor overlaps, so the chunk should be full (the rasterizer
+    // queues pixels from many spans into one chunk: PhongQueue in raster/scan.h). 32 pixels cost
+    // 88 ns on eight AVX2 lanes and 64 ns on sixteen AVX-512 lanes (BM_PhongShaderBatch/32).
+    // Every division and square root is unconditional on a safe operand, selects come after;
+    // the arithmetic is Illuminate()'s, lane by lane, except that unit vectors are formed with
+    // one reciprocal and three products (within an ulp of Illuminate's three divisions). N is
+    // renormalized here (a zero normal stays zero) and the unit normals are returned in Nu.
+    // `lanes` is a multiple of LaneGroup(), at most kChunk; every array holds kChunk floats.
     static constexpr int kChunk = 32;
     int LaneGroup() const { return avx512 ? 16 : 8; }
     // `pixels` rounded up to whole lane groups.

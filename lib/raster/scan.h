@@ -130,9 +130,10 @@ inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of wri
 // Phong pixels that passed the depth test, waiting for the illumination model: their N and P
 // (interpolated, [Eq 14-39]) and where their colour goes. The model runs on a full batch of
 // kChunk pixels at a time, whichever spans and polygons they came from: a span of 20 pixels shaded
-// on its own leaves lanes idle and gives the processor too little independent work (8 lanes at a
-// time cost 3.3 ns a pixel, 16 or 32 lanes 2.9 ns: BM_PhongShaderBatch). Each pixel's arithmetic is the same
-// whatever batch it is in, so the image is the same bits as shading span by span.
+// on its own leaves lanes idle and gives the processor too little independent work (on eight AVX2
+// lanes, a batch of 8 cost 3.3 ns a pixel, of 16 or 32 2.9 ns: BM_PhongShaderBatch). Each pixel's
+// arithmetic is the same whatever batch it is in, so the image is the same bits as shading span
+// by span.
 struct PhongQueue {
     static constexpr int kCapacity = PixelShader::kChunk;
     alignas(32) float attr[6][kCapacity];

@@ -1,5 +1,6 @@
 #include "llvmpipe/side_by_side.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -7,6 +8,10 @@
 #include "scene/scene_loader.h"
 
 namespace shadelab::llvmpipe {
+
+namespace {
+constexpr int kBlock = 7;  // timed frames of one renderer in a row
+}  // namespace
 
 SideBySide RunSideBySide(const SideBySideConfig& config, const Progress& progress) {
     SideBySide out;
@@ -52,22 +57,29 @@ SideBySide RunSideBySide(const SideBySideConfig& config, const Progress& progres
             row.triangles = gl.triangles();
             std::vector<double> ours_ms, gl_ms, gl8_ms;
             RenderResult last;
-            // Rounds of two frames of each, the second timed: each renderer's caches are warm
-            // with its own frame, as when it runs alone, and slow drifts of the machine's speed
-            // fall on all three alike. The first round warms up (llvmpipe compiles its shaders
-            // on the first draw).
-            for (int round = 0; round <= config.repeats; ++round) {
-                RenderResult r = Render(scene, o);
-                r = Render(scene, o);
-                gl.DrawFrame(/*rgba8=*/true);
-                const double g8 = gl.DrawFrame(/*rgba8=*/true);
-                gl.DrawFrame();
-                const double g = gl.DrawFrame();
-                if (round == 0) continue;
-                ours_ms.push_back(r.stats.ms);
-                gl_ms.push_back(g);
-                gl8_ms.push_back(g8);
-                if (round == config.repeats) last = std::move(r);
+            // Blocks of frames of each renderer in turn, the first two of a block untimed: within
+            // a block each renderer runs as it does alone, its caches warm with its own frame
+            // (frame by frame alternation measured both a third slower: each evicts the other's
+            // framebuffers), and the blocks' turns spread slow drifts of the machine's speed over
+            // all three. shadelab's frames reuse one framebuffer's memory, as llvmpipe reuses its
+            // framebuffer.
+            const int blocks = std::max(1, (config.repeats + kBlock - 1) / kBlock);
+            for (int block = 0; block < blocks; ++block) {
+                const int timed = std::min(kBlock, config.repeats - block * kBlock);
+                for (int i = 0; i < 2 + timed; ++i) {
+                    RenderResult r = Render(scene, o);
+                    if (i < 2) continue;
+                    ours_ms.push_back(r.stats.ms);
+                    if (block == blocks - 1 && i == 1 + timed) last = std::move(r);
+                }
+                for (int i = 0; i < 2 + timed; ++i) {
+                    const double g8 = gl.DrawFrame(/*rgba8=*/true);
+                    if (i >= 2) gl8_ms.push_back(g8);
+                }
+                for (int i = 0; i < 2 + timed; ++i) {
+                    const double g = gl.DrawFrame();
+                    if (i >= 2) gl_ms.push_back(g);
+                }
             }
             row.ours = SummarizeTimes(ours_ms);
             row.gl = SummarizeTimes(gl_ms);
@@ -93,8 +105,8 @@ std::string FormatSideBySide(const SideBySide& r, const SideBySideConfig& config
     char line[1024];
     s += "Side by side with Mesa llvmpipe: " + r.renderer + ", " + r.threads + "\n";
     std::snprintf(line, sizeof line,
-                  "bench-sphere %dx%d, one thread each; %d rounds of two frames of each renderer (the second timed) "
-                  "after a\nwarm-up round; ms = min (median) per frame.\n", config.width, config.height, config.repeats);
+                  "bench-sphere %dx%d, one thread each; %d timed frames of each renderer, in blocks of %d after 2 untimed "
+                  "frames,\nthe renderers' blocks in turn; ms = min (median) per frame.\n", config.width, config.height, config.repeats, kBlock);
     s += line;
     s += "shadelab: RenderStats::ms. llvmpipe: glClear + draw + glFinish into an RGBA32F framebuffer (the image\n"
          "compared) and into an RGBA8 one (timed only). RMS against --shading reference over the pixels both\n"

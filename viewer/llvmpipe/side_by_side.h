@@ -15,7 +15,7 @@ struct SideBySideConfig {
     std::vector<int> slices{16, 64, 256};
     std::vector<Shading> methods{Shading::Flat, Shading::Gouraud, Shading::Phong};
     int width = 1024, height = 1024;
-    int repeats = 21;  // rounds of two frames of each renderer, after a warm-up round
+    int repeats = 21;  // timed frames of each renderer (in blocks: side_by_side.cpp)
 };
 
 struct SideBySideRow {
