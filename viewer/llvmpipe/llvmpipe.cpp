@@ -7,6 +7,7 @@
 #include <GL/glext.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -19,78 +20,76 @@ namespace shadelab::llvmpipe {
 
 namespace {
 
-constexpr int kMaxLights = 8;
+constexpr int kMaxLights = 8;  // a shader of reasonable length
 
 [[noreturn]] void Fail(const std::string& what) { throw std::runtime_error("llvmpipe: " + what); }
 
-// The illumination model of shade/illumination.cpp (Illuminate, SampleLight, DirectTerms,
-// AttenuationFactor), line for line in GLSL.
-constexpr const char* kModel = R"(
-uniform vec3 u_eye;
-uniform vec3 u_ambient;            // k_a I_a O_d
-uniform vec3 u_kd_Od, u_ks_Os;
-uniform float u_kd, u_ks, u_n;
-uniform int u_blinn;
-uniform int u_lights;
-uniform int u_directional[8];
-uniform vec3 u_light_pos[8];       // point lights (area lights: their centre)
-uniform vec3 u_light_dir[8];       // directional lights: the constant L
-uniform vec3 u_light_I[8];
-uniform int u_att_on[8];
-uniform vec3 u_att[8];             // a0, a1, a2
-
-vec3 Illuminate(vec3 P, vec3 N) {
-    vec3 d = u_eye - P;
-    float dl = length(d);
-    vec3 V = dl > 0.0 ? d / dl : vec3(0.0, 0.0, 1.0);
-    vec3 I = u_ambient;
-    for (int k = 0; k < u_lights; ++k) {
-        vec3 L;
-        vec3 Il = u_light_I[k];
-        if (u_directional[k] != 0) {
-            L = u_light_dir[k];
-        } else {
-            vec3 toLight = u_light_pos[k] - P;
-            float dist = length(toLight);
-            L = dist > 0.0 ? toLight / dist : vec3(0.0);
-            if (u_att_on[k] != 0) {
-                float denom = u_att[k].x + dist * (u_att[k].y + dist * u_att[k].z);
-                Il *= denom <= 1.0 ? 1.0 : 1.0 / denom;
-            }
-        }
-        float NdotL = dot(N, L);
-        if (!(NdotL > 0.0)) continue;
-        I += Il * (u_kd * NdotL) * u_kd_Od;
-        if (u_ks == 0.0) continue;
-        float base;
-        if (u_blinn == 0) {
-            base = dot(V, 2.0 * NdotL * N - L);
-        } else {
-            vec3 H = L + V;
-            float hl = length(H);
-            base = hl > 0.0 ? dot(N, H) / hl : 0.0;
-        }
-        base = max(base, 0.0);
-        float spec = u_n == 0.0 ? 1.0 : pow(base, u_n);
-        I += Il * (u_ks * spec) * u_ks_Os;
-    }
-    return I;
+// A float as a GLSL literal that reads back as the same float.
+std::string Lit(float v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9e", double(v));
+    return buf;
 }
-vec3 Unit(vec3 v) { float l = length(v); return l > 0.0 ? v / l : v; }
-)";
+std::string Lit(const Vec3& v) { return "vec3(" + Lit(v.x) + ", " + Lit(v.y) + ", " + Lit(v.z) + ")"; }
 
-std::string VertexShader(Shading shading, bool screen_space) {
+// The illumination model of shade/illumination.cpp (Illuminate, SampleLight, DirectTerms,
+// AttenuationFactor) in GLSL, written out for this scene: its constants are literals and each
+// light is its own block, as a GL application would specialize its shader (no uniform loop, no
+// branch on the kind of light or on k_s = 0 for the shader compiler to keep).
+std::string Model(const Scene& scene, const Material& m) {
+    const Color ambient = AmbientTerm(m, scene.ambient);
+    std::string s = "vec3 Unit(vec3 v) { float l = length(v); return l > 0.0 ? v / l : v; }\n"
+                    "vec3 Illuminate(vec3 P, vec3 N) {\n";
+    s += "    vec3 d = " + Lit(scene.camera.eye) + " - P;\n"
+         "    float dl = length(d);\n"
+         "    vec3 V = dl > 0.0 ? d / dl : " + Lit(glm::normalize(scene.camera.eye - scene.camera.target)) + ";\n"
+         "    vec3 I = " + Lit(Vec3(ambient)) + ";\n";
+    for (const Light& l : scene.lights) {
+        s += "    {\n";
+        if (l.kind == LightKind::Directional) {
+            s += "        vec3 L = " + Lit(-l.direction) + ";\n        vec3 Il = " + Lit(Vec3(l.intensity)) + ";\n";
+        } else {
+            Vec3 pos = l.position;
+            if (l.kind == LightKind::Area) pos += 0.5f * (l.edge_u + l.edge_v);  // as the rasterizer: its centre
+            s += "        vec3 toLight = " + Lit(pos) + " - P;\n"
+                 "        float dist = length(toLight);\n"
+                 "        vec3 L = dist > 0.0 ? toLight / dist : vec3(0.0);\n"
+                 "        vec3 Il = " + Lit(Vec3(l.intensity)) + ";\n";
+            if (l.attenuation.enabled)
+                s += "        float denom = " + Lit(l.attenuation.a0) + " + dist * (" + Lit(l.attenuation.a1) +
+                     " + dist * " + Lit(l.attenuation.a2) + ");\n"
+                     "        Il *= denom <= 1.0 ? 1.0 : 1.0 / denom;\n";
+        }
+        s += "        float NdotL = dot(N, L);\n"
+             "        if (NdotL > 0.0) {\n"
+             "            I += Il * (" + Lit(m.k_d) + " * NdotL) * " + Lit(Vec3(m.color)) + ";\n";
+        if (m.k_s != 0.0f) {
+            if (scene.specular == SpecularModel::Phong) {
+                s += "            float base = max(dot(V, 2.0 * NdotL * N - L), 0.0);\n";
+            } else {
+                s += "            vec3 H = L + V;\n            float hl = length(H);\n"
+                     "            float base = max(hl > 0.0 ? dot(N, H) / hl : 0.0, 0.0);\n";
+            }
+            s += "            float spec = " + (m.n == 0.0f ? std::string("1.0") : "pow(base, " + Lit(m.n) + ")") + ";\n"
+                 "            I += Il * (" + Lit(m.k_s) + " * spec) * " + Lit(Vec3(m.specular_color)) + ";\n";
+        }
+        s += "        }\n    }\n";
+    }
+    s += "    return I;\n}\n";
+    return s;
+}
+
+std::string VertexShader(Shading shading, bool screen_space, const std::string& model) {
     const std::string interp = screen_space ? "noperspective " : "";
     std::string s = "#version 330 core\nlayout(location = 0) in vec3 a_position;\n"
                     "layout(location = 1) in vec3 a_normal;\nuniform mat4 u_vp;\n";
-    s += kModel;
     if (shading == Shading::Flat) {
         // a_position: the vertex; a_normal: the face normal; a_centroid: the face's centroid.
-        s += "layout(location = 2) in vec3 a_centroid;\nflat out vec3 v_colour;\n"
+        s += model + "layout(location = 2) in vec3 a_centroid;\nflat out vec3 v_colour;\n"
              "void main() { v_colour = Illuminate(a_centroid, a_normal);"
              " gl_Position = u_vp * vec4(a_position, 1.0); }\n";
     } else if (shading == Shading::Gouraud) {
-        s += interp + "out vec3 v_colour;\n"
+        s += model + interp + "out vec3 v_colour;\n"
              "void main() { v_colour = Illuminate(a_position, Unit(a_normal));"
              " gl_Position = u_vp * vec4(a_position, 1.0); }\n";
     } else {
@@ -100,7 +99,7 @@ std::string VertexShader(Shading shading, bool screen_space) {
     return s;
 }
 
-std::string FragmentShader(Shading shading, bool screen_space) {
+std::string FragmentShader(Shading shading, bool screen_space, const std::string& model) {
     const std::string interp = screen_space ? "noperspective " : "";
     std::string s = "#version 330 core\nout vec4 o_colour;\n";
     if (shading == Shading::Flat) {
@@ -108,8 +107,7 @@ std::string FragmentShader(Shading shading, bool screen_space) {
     } else if (shading == Shading::Gouraud) {
         s += interp + "in vec3 v_colour;\nvoid main() { o_colour = vec4(v_colour, 1.0); }\n";
     } else {
-        s += kModel;
-        s += interp + "in vec3 v_P;\n" + interp + "in vec3 v_N;\n"
+        s += model + interp + "in vec3 v_P;\n" + interp + "in vec3 v_N;\n"
              "void main() { o_colour = vec4(Illuminate(v_P, Unit(v_N)), 1.0); }\n";
     }
     return s;
@@ -321,8 +319,9 @@ void Renderer::Load(const Scene& scene, Shading shading, bool screen_space) {
         m.vertex_count = GLsizei(position.size() / 3);
     }
 
-    const GLuint vs = Compile(GL_VERTEX_SHADER, VertexShader(shading, screen_space));
-    const GLuint fs = Compile(GL_FRAGMENT_SHADER, FragmentShader(shading, screen_space));
+    const std::string model = Model(scene, obj.material);
+    const GLuint vs = Compile(GL_VERTEX_SHADER, VertexShader(shading, screen_space, model));
+    const GLuint fs = Compile(GL_FRAGMENT_SHADER, FragmentShader(shading, screen_space, model));
     m.program = glCreateProgram();
     glAttachShader(m.program, vs);
     glAttachShader(m.program, fs);
@@ -334,34 +333,10 @@ void Renderer::Load(const Scene& scene, Shading shading, bool screen_space) {
     if (!ok) Fail("shader program does not link");
     glUseProgram(m.program);
 
-    // Uniforms: the camera, and the model's constants (PixelShader's hoisting, shade/illumination.h).
-    auto loc = [&](const std::string& name) { return glGetUniformLocation(m.program, name.c_str()); };
+    // The camera (the model's constants are in the shader's text).
     const float aspect = float(m.width) / float(m.height);
     const Mat4 vp = scene.camera.ProjectionMatrix(aspect) * scene.camera.ViewMatrix();
-    glUniformMatrix4fv(loc("u_vp"), 1, GL_FALSE, &vp[0][0]);
-    const Material& mat = obj.material;
-    const Color ambient = AmbientTerm(mat, scene.ambient);
-    glUniform3f(loc("u_eye"), scene.camera.eye.x, scene.camera.eye.y, scene.camera.eye.z);
-    glUniform3f(loc("u_ambient"), ambient.r, ambient.g, ambient.b);
-    glUniform3f(loc("u_kd_Od"), mat.color.r, mat.color.g, mat.color.b);
-    glUniform3f(loc("u_ks_Os"), mat.specular_color.r, mat.specular_color.g, mat.specular_color.b);
-    glUniform1f(loc("u_kd"), mat.k_d);
-    glUniform1f(loc("u_ks"), mat.k_s);
-    glUniform1f(loc("u_n"), mat.n);
-    glUniform1i(loc("u_blinn"), scene.specular == SpecularModel::Blinn ? 1 : 0);
-    glUniform1i(loc("u_lights"), GLint(scene.lights.size()));
-    for (size_t k = 0; k < scene.lights.size(); ++k) {
-        const Light& l = scene.lights[k];
-        const std::string i = "[" + std::to_string(k) + "]";
-        Vec3 pos = l.position;
-        if (l.kind == LightKind::Area) pos += 0.5f * (l.edge_u + l.edge_v);
-        glUniform1i(loc("u_directional" + i), l.kind == LightKind::Directional ? 1 : 0);
-        glUniform3f(loc("u_light_pos" + i), pos.x, pos.y, pos.z);
-        glUniform3f(loc("u_light_dir" + i), -l.direction.x, -l.direction.y, -l.direction.z);
-        glUniform3f(loc("u_light_I" + i), l.intensity.r, l.intensity.g, l.intensity.b);
-        glUniform1i(loc("u_att_on" + i), l.attenuation.enabled ? 1 : 0);
-        glUniform3f(loc("u_att" + i), l.attenuation.a0, l.attenuation.a1, l.attenuation.a2);
-    }
+    glUniformMatrix4fv(glGetUniformLocation(m.program, "u_vp"), 1, GL_FALSE, &vp[0][0]);
     m.cull = obj.closed;
     if (m.cull) glEnable(GL_CULL_FACE);
     else glDisable(GL_CULL_FACE);

@@ -5,7 +5,10 @@
 //
 // The context is EGL's surfaceless platform (no X server, no window): a 3.3 core context on
 // llvmpipe, drawing into a float framebuffer (RGBA32F colour, 32-bit float depth) of the scene's
-// size. The shaders evaluate shadelab's illumination model (shade/illumination.cpp) in GLSL:
+// size. The shaders evaluate shadelab's illumination model (shade/illumination.cpp) in GLSL,
+// written out for the scene (its constants as literals, one block per light: the specialized
+// shader a GL application would compile; a loop over uniform arrays made llvmpipe's Phong 3.7x
+// slower):
 //   flat     the model at each polygon's centroid with its face normal (the same as ours),
 //            passed as `flat` attributes and evaluated in the vertex shader;
 //   gouraud  the model at each vertex in the vertex shader, the colour interpolated (GL's
@@ -33,8 +36,8 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // Uploads the scene's geometry for `shading` (flat, gouraud or phong) and compiles its
-    // shaders. Throws InputError for what the GLSL model does not cover (checkerboard materials,
+    // Uploads the scene's geometry for `shading` (flat, gouraud or phong) and compiles the
+    // scene's shaders. Throws InputError for what the GLSL model does not cover (checkerboard materials,
     // orthographic cameras, more than 8 lights).
     void Load(const Scene& scene, Shading shading, bool screen_space = false);
     // One frame: clear, draw, glFinish. Returns its wall-clock milliseconds. The frame goes to
