@@ -146,6 +146,52 @@ struct PhongQueue {
     }
 };
 
+#if SHADELAB_HAS_AVX2_PATH
+// A plain Phong span with direct span values ([Eq 14-39]), sixteen pixels at a time on AVX-512:
+// the depth test and the depth and id writes where it passes, then N and P of the pixels that
+// passed (divided by q when perspective-correct) compressed into the queue in pixel order
+// (vcompressps), the same floats the four-lane loop in Scanner::ShadeSpan queues. `flush` shades
+// and empties the queue; it is called whenever the queue could not take sixteen more. Returns the
+// number of pixels written.
+template <bool Persp, class Flush>
+SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32_t row, int32_t id, float* drow,
+                                             int32_t* prow, PhongQueue& q, Flush&& flush) {
+    constexpr int NA = 6 + (Persp ? 1 : 0);
+    const __m512 lane = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i lane_i = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m512 a0[NA], dadx[NA];
+    for (int k = 0; k < NA; ++k) { a0[k] = _mm512_set1_ps(s.a0[k]); dadx[k] = _mm512_set1_ps(s.dadx[k]); }
+    const __m512 z0 = _mm512_set1_ps(s.z0), dzdx = _mm512_set1_ps(s.dzdx);
+    const __m512i ids = _mm512_set1_epi32(id);
+    size_t written = 0;
+    for (int i = 0; i < n; i += 16) {
+        const int m = n - i < 16 ? n - i : 16;
+        const __mmask16 inside = __mmask16(m == 16 ? 0xFFFFu : (1u << m) - 1u);
+        const __m512 idx = _mm512_add_ps(_mm512_set1_ps(float(i)), lane);  // i .. i + 15 (exact)
+        const __m512 z = _mm512_add_ps(z0, _mm512_mul_ps(idx, dzdx));    // depth: linear in screen space
+        float* d = drow + x0 + i;
+        const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d), _CMP_LT_OS);
+        if (!pass) continue;
+        _mm512_mask_storeu_ps(d, pass, z);
+        _mm512_mask_storeu_epi32(prow + x0 + i, pass, ids);
+        __m512 a[NA];
+        for (int k = 0; k < NA; ++k) a[k] = _mm512_add_ps(a0[k], _mm512_mul_ps(idx, dadx[k]));  // I0 + i dI/dx
+        if constexpr (Persp) {
+            const __m512 w = _mm512_div_ps(_mm512_set1_ps(1.0f), a[NA - 1]);  // (a/w) / (1/w)
+            for (int k = 0; k < 6; ++k) a[k] = _mm512_mul_ps(a[k], w);
+        }
+        for (int k = 0; k < 6; ++k) _mm512_mask_compressstoreu_ps(q.attr[k] + q.n, pass, a[k]);
+        const __m512i at = _mm512_add_epi32(_mm512_set1_epi32(int32_t(row + uint32_t(x0 + i))), lane_i);
+        _mm512_mask_compressstoreu_epi32(q.pixel + q.n, pass, at);
+        const int passed = __builtin_popcount(unsigned(pass));
+        q.n += passed;
+        written += size_t(passed);
+        if (q.n > PhongQueue::kCapacity - 16) flush();
+    }
+    return written;
+}
+#endif
+
 template <class Rec>
 struct Scanner {
     const FrameData& f;
@@ -339,6 +385,16 @@ struct Scanner {
                 if (q.shader != shader) FlushPhong();
                 q.shader = shader;
                 const uint32_t row = uint32_t(size_t(y) * size_t(t.width));
+#if SHADELAB_HAS_AVX2_PATH
+                if constexpr (!Incr) {
+                    if (shader->avx512) {  // the same loop sixteen pixels at a time
+                        shaded += QueuePhongSpanAvx512<Persp>(s, n, x0, row, id, drow, prow, q, [this] { FlushPhong(); });
+                        counters.pixels_tested += size_t(n);
+                        counters.pixels_shaded += shaded;
+                        return;
+                    }
+                }
+#endif
                 const I4 ids = I4{id, id, id, id};
                 I4 passed = I4{0, 0, 0, 0};
                 // The span's constants in registers, and the queue's fill in a local (stores to
