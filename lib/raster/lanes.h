@@ -121,10 +121,6 @@ inline void StoreColorWords4(Color* dst, const ColorWords4& c, I4 write) {
                         SHADELAB_SHUFFLE1(write, 2, 3, 3, 3)};
     for (int k = 0; k < 3; ++k) Store(p + 4 * k, Select(mask[k], c.w[k], Load(p + 4 * k)));
 }
-// Colours given as lanes r, g, b (pixels x .. x + 3), where `write` is set.
-inline void StoreColors4(Color* dst, F4 r, F4 g, F4 b, I4 write) {
-    StoreColorWords4(dst, InterleaveColors4(r, g, b), write);
-}
 
 // Four pixels' r, g, b lanes as twelve floats r0 g0 b0 r1 ... b3 (a row of Colors).
 inline void InterleaveRGB(F4 r, F4 g, F4 b, float* out) {

@@ -30,11 +30,12 @@
 #include "raster/rasterizer.h"
 
 #include <algorithm>
-#include <cstring>
 #include <atomic>
 #include <barrier>
+#include <bit>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,13 +68,8 @@ using namespace raster;
 void ClearBand(Framebuffer& fb, int y0, int y1, Color background) {
     const size_t w = size_t(fb.width());
     const size_t b = size_t(y0) * w, e = size_t(y1) * w;
-    uint32_t far_depth, no_polygon;
-    const float one = 1.0f;
-    const int32_t minus_one = -1;
-    std::memcpy(&far_depth, &one, 4);
-    std::memcpy(&no_polygon, &minus_one, 4);
-    Fill32(fb.depth.data() + b, far_depth, e - b);
-    Fill32(fb.polygon.data() + b, no_polygon, e - b);
+    Fill32(fb.depth.data() + b, std::bit_cast<uint32_t>(1.0f), e - b);
+    Fill32(fb.polygon.data() + b, std::bit_cast<uint32_t>(int32_t(-1)), e - b);
     // Colour: the first row, then copies of it (a Color is 12 bytes, not one repeated word).
     Color* colour = fb.color.pixels.data();
     std::fill(colour + b, colour + b + w, background);

@@ -113,13 +113,6 @@ uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edg
     return uint32_t(edges.size() - first);
 }
 
-Vec3 FaceNormal(const Mesh& mesh, size_t face) {
-    if (face < mesh.face_normals.size()) return mesh.face_normals[face];
-    const Vec3 n = NewellNormal(mesh, face);
-    const float len = glm::length(n);
-    return len > 0.0f ? n / len : Vec3(0.0f);
-}
-
 double SignedArea2(const ScreenVertex* v, int n) {  // shoelace, y down
     double s = 0.0;
     for (int i = 0; i < n; ++i) {

@@ -67,6 +67,13 @@ DVec3 UnitNewell(const Mesh& mesh, size_t face, double* twice_area) {
 
 Vec3 NewellNormal(const Mesh& mesh, size_t face) { return Vec3(NewellD(mesh, face)); }
 
+Vec3 FaceNormal(const Mesh& mesh, size_t face) {
+    if (face < mesh.face_normals.size()) return mesh.face_normals[face];
+    const Vec3 n = NewellNormal(mesh, face);
+    const float len = glm::length(n);
+    return len > 0.0f ? n / len : Vec3(0.0f);
+}
+
 void ComputeFaceNormals(Mesh& mesh) {
     mesh.face_normals.assign(mesh.FaceCount(), Vec3(0.0f));
     for (size_t f = 0; f < mesh.FaceCount(); ++f)

@@ -38,6 +38,9 @@ struct Mesh {
 // Face normal by Newell's method: robust for non-planar and non-convex polygons. Returns the
 // unnormalized vector (its length is twice the projected area); zero for degenerate polygons.
 Vec3 NewellNormal(const Mesh& mesh, size_t face);
+// The unit face normal flat shading takes: face_normals[face] when the mesh has them, else
+// Newell's normal normalized (zero for a degenerate polygon).
+Vec3 FaceNormal(const Mesh& mesh, size_t face);
 
 // Recomputes face_normals (unit; zero for degenerate faces).
 void ComputeFaceNormals(Mesh& mesh);

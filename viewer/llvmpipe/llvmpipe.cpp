@@ -129,14 +129,6 @@ GLuint Compile(GLenum type, const std::string& source) {
     return sh;
 }
 
-// The unit face normal the rasterizer's flat shading takes (raster/setup.cpp FaceNormal).
-Vec3 UnitFaceNormal(const Mesh& mesh, size_t face) {
-    if (face < mesh.face_normals.size()) return mesh.face_normals[face];
-    const Vec3 n = NewellNormal(mesh, face);
-    const float len = glm::length(n);
-    return len > 0.0f ? n / len : Vec3(0.0f);
-}
-
 }  // namespace
 
 struct Renderer::Impl {
@@ -148,7 +140,7 @@ struct Renderer::Impl {
     GLuint program = 0, vao = 0;
     std::vector<GLuint> buffers;
     GLsizei vertex_count = 0;
-    bool indexed = false, cull = false;
+    bool indexed = false;
     std::string threads;
 
     void ReleaseScene() {
@@ -272,7 +264,7 @@ void Renderer::Load(const Scene& scene, Shading shading, bool screen_space) {
             Vec3 mid(0.0f);
             for (uint32_t i = 0; i < n; ++i) mid += mesh.positions[c[i]];
             mid /= float(n);
-            const Vec3 N = UnitFaceNormal(mesh, f);
+            const Vec3 N = FaceNormal(mesh, f);  // the rasterizer's flat normal
             for (uint32_t i = 1; i + 1 < n; ++i)
                 for (uint32_t k : {c[0], c[i], c[i + 1]}) {
                     const Vec3& p = mesh.positions[k];
@@ -337,8 +329,7 @@ void Renderer::Load(const Scene& scene, Shading shading, bool screen_space) {
     const float aspect = float(m.width) / float(m.height);
     const Mat4 vp = scene.camera.ProjectionMatrix(aspect) * scene.camera.ViewMatrix();
     glUniformMatrix4fv(glGetUniformLocation(m.program, "u_vp"), 1, GL_FALSE, &vp[0][0]);
-    m.cull = obj.closed;
-    if (m.cull) glEnable(GL_CULL_FACE);
+    if (obj.closed) glEnable(GL_CULL_FACE);  // where the rasterizer culls by default
     else glDisable(GL_CULL_FACE);
     glClearColor(scene.background.r, scene.background.g, scene.background.b, 0.0f);  // alpha 0: not covered
     if (glGetError() != GL_NO_ERROR) Fail("OpenGL reported an error while loading the scene");
