@@ -399,7 +399,12 @@ TEST(TraceJson, RoundTrip) {
         EXPECT_EQ(a.kind, b.kind);
         EXPECT_EQ(a.eq, b.eq);
         EXPECT_EQ(a.label, b.label);
-        EXPECT_EQ(a.operands.size(), b.operands.size());
+        EXPECT_EQ(a.OperandCount(), b.OperandCount());
+        for (const Operand& o : a.AllOperands()) {
+            const Operand* ob = b.Find(o.name);
+            ASSERT_NE(ob, nullptr) << o.name.view();
+            EXPECT_EQ(o.value.v, ob->value.v) << o.name.view();
+        }
         EXPECT_EQ(a.result.v, b.result.v);  // round-trip precision: exact
         EXPECT_EQ(a.has_direct, b.has_direct);
     }

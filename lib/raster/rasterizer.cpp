@@ -388,6 +388,7 @@ Trace RasterTrace(const Scene& scene, const RenderOptions& options, const Select
     CheckOptions(scene, options);
     TraceRecorder rec(selection);
     rec.trace().events.reserve(4096);  // no reallocation (and moving) of events for a scanline
+    rec.trace().polygons.reserve(64);  // nor of the polygons it crosses
     RenderResult r = RasterFrame(scene, options, rec, &selection);
     Trace trace = rec.Take();
     trace.scene = scene.source.empty() ? scene.name : scene.source;

@@ -76,12 +76,11 @@ inline Symbol Indexed(std::string_view stem, size_t k) {
     return Symbol(std::string_view(buf, size_t(end - buf)));
 }
 
-// An operand list with room for the `more` operands pushed after it (one allocation per event).
-inline std::vector<Operand> Ops(std::initializer_list<Operand> list, size_t more = 0) {
-    std::vector<Operand> v;
-    v.reserve(list.size() + more);
-    v.insert(v.end(), list);
-    return v;
+// Sets an event's operands, with room for the `more` operands pushed after them (one allocation
+// from the trace's arena per event).
+inline void SetOps(OperandList& out, std::initializer_list<Operand> list, size_t more = 0) {
+    out.reserve(list.size() + more);
+    out.assign(list);
 }
 
 // The z-buffer test for the four pixels x .. x + 3 of a row, and the depth and polygon id
@@ -325,12 +324,12 @@ struct Scanner {
                                 const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
                                                  Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
                                 RecordFastPhongStep(p, x, y, c, pass,
-                                                    Ops({{"i", double(i)}, {"f", c}, {"delta", delta},
+                                                    {{"i", double(i)}, {"f", c}, {"delta", delta},
                                                          {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
                                                          {"a", Vec3(A[0], A[1], A[2])},
                                                          {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
                                                          {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
-                                                         {"zbuffer", double(zbuf)}, {"colour", c}}));
+                                                         {"zbuffer", double(zbuf)}, {"colour", c}});
                             }
                         }
                     }
@@ -350,16 +349,17 @@ struct Scanner {
                 shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
                 if constexpr (Record) {
                     if (rec.WantsPixel(x0 + i, y)) {
-                        std::vector<Operand> ops = Ops({{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
-                                                        {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
-                        if (ft.has_spec) ops.push_back({"spec_base", double(fs)});
-                        RecordFastPhongStep(p, x0 + i, y, c, pass, std::move(ops));
+                        Event& step = RecordFastPhongStep(
+                            p, x0 + i, y, c, pass,
+                            {{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
+                             {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
+                        if (ft.has_spec) step.operands.push_back({"spec_base", double(fs)});
                         Event& px = rec.NewEvent();
                         px.kind = EventKind::Pixel;
                         px.eq = Eq::DepthTest;
                         px.polygon = id; px.x = x0 + i; px.y = y;
                         px.label = "pixel";
-                        px.operands = Ops({{"z", double(z)}, {"zbuffer", double(zbuf)},
+                        SetOps(px.operands, {{"z", double(z)}, {"zbuffer", double(zbuf)},
                                        {"colour", c}});
                         px.result = c;
                         px.note = pass ? "z test passed" : "z test failed";
@@ -610,8 +610,9 @@ struct Scanner {
 
     // [Eq 14-48] at pixel (x, y) of fast-Phong polygon p: its operands, the result c, and the
     // triangle's quadratic evaluated directly beside it.
-    void RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
-                             std::vector<Operand> operands) {
+    // Returns the event (valid until the next one), with room for `more` operands after these.
+    Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
+                               std::initializer_list<Operand> operands, size_t more = 0) {
         Event& e = rec.NewEvent();
         e.kind = EventKind::FastPhongStep;
         e.eq = Eq::Eq14_48;
@@ -619,73 +620,52 @@ struct Scanner {
         e.x = x;
         e.y = y;
         e.label = "I";
-        e.operands = std::move(operands);
+        SetOps(e.operands, operands, more);
         e.result = c;
         e.has_direct = true;
         e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, y + 0.5);
         e.note = pass ? "z test passed" : "z test failed";
+        return e;
     }
 
     // A recorded span's pixel events share most of their operands (x4, x5, I4, I5, dI/dx, I0 ...):
-    // they are laid out once per span, and each pixel's event copies them and sets its own
-    // (xp, i, z, zbuffer, colour ...). Operands are trivially copyable, so the copy is one block.
-    struct PixelOperands {
+    // they are laid out once per span in the trace's arena (Event::shared), and each pixel's event
+    // has only its own (xp, i, z, zbuffer, colour ...). That halves what a recorded pixel writes.
+    struct SpanOperands {
         int32_t polygon = -1;
         int y = -1, x_begin = -1;
-        std::vector<Operand> ops;
-        int xp = -1, i = -1, P = -1, N = -1, q = -1, value = -1, z = -1, zbuffer = -1, colour = -1;
+        std::span<const Operand> ops;
     };
-    PixelOperands pixel_ops{};
+    SpanOperands span_ops{};
 
-    template <Kind K, bool Persp>
-    void LayOutPixelOperands(const RasterPolygon& p, const Span& s) {
-        constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
-        PixelOperands& c = pixel_ops;
-        c.polygon = p.id;
-        c.y = s.y;
-        c.x_begin = s.x_begin;
-        c.ops.clear();
-        auto add = [&](const char* name, Value v) {
-            c.ops.push_back({name, v});
-            return int(c.ops.size()) - 1;
-        };
+    template <Kind K>
+    void ShareSpanOperands(const RasterPolygon& p, const Span& s) {
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
-        c.xp = add("xp", 0.0);
-        add("x4", s.x4);
-        add("x5", s.x5);
-        c.i = add("i", 0.0);
-        add("t0", double((s.x_begin + 0.5) - s.x4));
+        const double t0 = (s.x_begin + 0.5) - s.x4;
+        span_ops.polygon = p.id;
+        span_ops.y = s.y;
+        span_ops.x_begin = s.x_begin;
         if constexpr (K == Kind::Gouraud) {
-            add("I4", vec(s.a4, 0));
-            add("I5", vec(s.a5, 0));
-            add("dIdx", vec(s.dadx, 0));
-            add("I0", vec(s.a0, 0));
+            const Operand ops[] = {{"x4", s.x4}, {"x5", s.x5}, {"t0", t0}, {"I4", vec(s.a4, 0)},
+                                   {"I5", vec(s.a5, 0)}, {"dIdx", vec(s.dadx, 0)}, {"I0", vec(s.a0, 0)}};
+            span_ops.ops = rec.Share(ops);
         } else if constexpr (K == Kind::Phong) {
-            add("N4", vec(s.a4, 0));
-            add("N5", vec(s.a5, 0));
-            add("dNdx", vec(s.dadx, 0));
-            add("N0", vec(s.a0, 0));
-            add("P4", vec(s.a4, 3));
-            add("P5", vec(s.a5, 3));
-            c.P = add("P", Vec3(0.0f));
-            c.N = add("N_unit", Vec3(0.0f));
+            const Operand ops[] = {{"x4", s.x4},          {"x5", s.x5},          {"t0", t0},
+                                   {"N4", vec(s.a4, 0)},  {"N5", vec(s.a5, 0)},  {"dNdx", vec(s.dadx, 0)},
+                                   {"N0", vec(s.a0, 0)},  {"P4", vec(s.a4, 3)},  {"P5", vec(s.a5, 3)}};
+            span_ops.ops = rec.Share(ops);
+        } else {
+            const Operand ops[] = {{"x4", s.x4}, {"x5", s.x5}, {"t0", t0}};
+            span_ops.ops = rec.Share(ops);
         }
-        if constexpr (Persp && NA > 0) {
-            c.q = add("q", 0.0);
-            c.value = add("value", Vec3(0.0f));
-        }
-        c.z = add("z", 0.0);
-        c.zbuffer = add("zbuffer", 0.0);
-        c.colour = add("colour", Vec3(0.0f));
     }
 
     template <Kind K, bool Persp>
     void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw, const float* a, const Vec3& N,
                      const Color& c, float z, float zbuf, bool pass) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
-        if (pixel_ops.polygon != p.id || pixel_ops.y != s.y || pixel_ops.x_begin != s.x_begin)
-            LayOutPixelOperands<K, Persp>(p, s);
-        const PixelOperands& po = pixel_ops;
+        if (span_ops.polygon != p.id || span_ops.y != s.y || span_ops.x_begin != s.x_begin)
+            ShareSpanOperands<K>(p, s);
         const int x = s.x_begin + i;
         const double xp = x + 0.5;
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
@@ -696,10 +676,20 @@ struct Scanner {
         e.x = x;
         e.y = s.y;
         e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
-        e.operands = po.ops;
-        Operand* ops = e.operands.data();
-        ops[po.xp].value = xp;
-        ops[po.i].value = double(i);
+        e.shared = span_ops.ops;
+        if constexpr (K == Kind::Phong && Persp && NA > 0)
+            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"P", vec(a, 3)}, {"N_unit", N},
+                                {"q", double(raw[NA - 1])}, {"value", vec(a, 0)}, {"z", double(z)},
+                                {"zbuffer", double(zbuf)}, {"colour", c}});
+        else if constexpr (K == Kind::Phong)
+            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"P", vec(a, 3)}, {"N_unit", N}, {"z", double(z)},
+                                {"zbuffer", double(zbuf)}, {"colour", c}});
+        else if constexpr (Persp && NA > 0)
+            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"q", double(raw[NA - 1])}, {"value", vec(a, 0)},
+                                {"z", double(z)}, {"zbuffer", double(zbuf)}, {"colour", c}});
+        else
+            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"z", double(z)}, {"zbuffer", double(zbuf)},
+                                {"colour", c}});
         if constexpr (K == Kind::Gouraud || K == Kind::Phong) {
             // The interpolated value (before any perspective division), and Eq 14-39 as written.
             e.result = vec(raw, 0);
@@ -711,17 +701,6 @@ struct Scanner {
         } else {
             e.result = c;
         }
-        if constexpr (K == Kind::Phong) {
-            ops[po.P].value = vec(a, 3);
-            ops[po.N].value = N;
-        }
-        if constexpr (Persp && NA > 0) {
-            ops[po.q].value = double(raw[NA - 1]);
-            ops[po.value].value = vec(a, 0);
-        }
-        ops[po.z].value = double(z);
-        ops[po.zbuffer].value = double(zbuf);
-        ops[po.colour].value = c;
         e.note = pass ? "z test passed" : "z test failed";
     }
 
@@ -769,7 +748,7 @@ struct Scanner {
         e.polygon = p.id;
         e.y = s.y;
         e.x = s.x_begin;
-        e.operands = Ops({{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
+        SetOps(e.operands, {{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
                       {"x_begin", double(s.x_begin)}, {"x_end", double(s.x_end)},
                       {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}}, 9);
         auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
@@ -813,7 +792,7 @@ struct Scanner {
         ex.eq = Eq::None;
         ex.polygon = p.id; ex.edge = ae.index; ex.y = y;
         ex.label = left ? "x4" : "x5";
-        ex.operands = Ops({{"y4", y4}, {"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}});
+        SetOps(ex.operands, {{"y4", y4}, {"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}});
         ex.result = ae.x;
         ex.has_direct = true;
         ex.direct = v1.x + (y4 - v1.y) * (v2.x - v1.x) / (v2.y - v1.y);
@@ -832,7 +811,7 @@ struct Scanner {
             ev.eq = p.kind == Kind::Gouraud ? Eq::Eq14_38 : Eq::Eq14_42;
             ev.polygon = p.id; ev.edge = ae.index; ev.y = y;
             ev.label = std::string(sym) + (left ? "4" : "5");
-            ev.operands = Ops({{"y4", y4}, {"y1", v1.y}, {"y2", v2.y},
+            SetOps(ev.operands, {{"y4", y4}, {"y1", v1.y}, {"y2", v2.y},
                            {std::string(sym) + "1", vec(v1.a, 3 * g)},
                            {std::string(sym) + "2", vec(v2.a, 3 * g)},
                            {std::string("d") + sym + "dy", vec(e.dady, 3 * g)}});
@@ -937,6 +916,8 @@ struct Scanner {
         tp.object = p.object;
         tp.face = p.face;
         const ScreenVertex* v = &f.vertices[p.first_vertex];
+        tp.screen.reserve(p.vertex_count);
+        if (p.kind == Kind::Gouraud || p.kind == Kind::Phong) tp.values.reserve(p.vertex_count);
         for (uint32_t i = 0; i < p.vertex_count; ++i) {
             tp.screen.push_back(Vec3(float(v[i].x), float(v[i].y), v[i].z));
             if (p.kind == Kind::Gouraud || p.kind == Kind::Phong)
@@ -948,7 +929,7 @@ struct Scanner {
         b.polygon = p.id;
         b.label = "polygon";
         b.result = double(p.vertex_count);
-        b.operands = Ops({{"object", double(p.object)}, {"face", double(p.face)},
+        SetOps(b.operands, {{"object", double(p.object)}, {"face", double(p.face)},
                       {"vertices", double(p.vertex_count)}, {"edges", double(p.edge_count)}});
         b.note = std::string(p.kind == Kind::Flat      ? "flat"
                              : p.kind == Kind::Gouraud ? "gouraud"
@@ -969,7 +950,7 @@ struct Scanner {
                 e.polygon = p.id;
                 e.edge = int32_t(i);
                 e.label = Indexed("Iv", i);  // the face's corner i (before clipping)
-                e.operands = Ops({{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}}, 3 * terms.lights.size());
+                SetOps(e.operands, {{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}}, 3 * terms.lights.size());
                 for (size_t l = 0; l < terms.lights.size(); ++l) {
                     e.operands.push_back({Indexed("NdotL", l), double(terms.lights[l].NdotL)});
                     e.operands.push_back({Indexed("diffuse", l), terms.lights[l].diffuse});
@@ -988,7 +969,7 @@ struct Scanner {
             e.eq = in.form == FastPhongForm::Quadratic ? Eq::Eq14_48 : Eq::Eq14_47;
             e.polygon = p.id;
             e.label = "T";
-            e.operands = Ops({{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
+            SetOps(e.operands, {{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
                           {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 29);
             for (size_t k = 0; k < 6; ++k) e.operands.push_back({Indexed("T", k), in.T[k]});
             for (int c = 0; c < 3; ++c)
@@ -1007,7 +988,7 @@ struct Scanner {
             g.kind = EventKind::GuardDecision;
             g.polygon = p.id;
             g.label = FastPhongDecisionName(ft.decision);
-            g.operands = Ops({{"est_error", in.est_error}, {"tolerance", double(in.tolerance)},
+            SetOps(g.operands, {{"est_error", in.est_error}, {"tolerance", double(in.tolerance)},
                           {"spread_deg", in.spread_deg}, {"depth", double(p.fast_depth)}});
             g.result = in.est_error;
             g.note = std::string(FastPhongDecisionName(ft.decision)) + ": estimated error " +
@@ -1025,7 +1006,7 @@ struct Scanner {
             e.polygon = p.id;
             e.edge = int32_t(i);
             e.label = "edge";
-            e.operands = Ops({{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
+            SetOps(e.operands, {{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
                           {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}}, 8);
             auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
             if (p.kind == Kind::Gouraud) {

@@ -7,6 +7,9 @@
 // take the recording path, so the rest of the frame runs the plain loop.
 #pragma once
 
+#include <memory>
+#include <memory_resource>
+#include <span>
 #include <utility>
 
 #include "trace/trace.h"
@@ -28,7 +31,11 @@ class TraceRecorder {
 public:
     static constexpr bool kEnabled = true;
 
-    explicit TraceRecorder(Selection selection) { trace_.selection = std::move(selection); }
+    explicit TraceRecorder(Selection selection)
+        : arena_(std::make_shared<std::pmr::monotonic_buffer_resource>(kArenaFirstBlock)) {
+        trace_.selection = std::move(selection);
+        trace_.arena = arena_;
+    }
 
     bool WantsPolygon(int32_t id) const { return trace_.selection.WantsPolygon(id); }
     bool WantsScanline(int y) const { return trace_.selection.WantsScanline(y); }
@@ -38,7 +45,14 @@ public:
     void Add(Event&& e) { trace_.events.push_back(std::move(e)); }
     // A new event at the end of the trace, to be filled in place (no copy, no move). The
     // reference holds until the next event is added.
-    Event& NewEvent() { return trace_.events.emplace_back(); }
+    // Its operands go to the trace's arena.
+    Event& NewEvent() { return trace_.events.emplace_back(arena_.get()); }
+    // Operands several events have in common (Event::shared), laid out once in the arena.
+    std::span<const Operand> Share(std::span<const Operand> ops) {
+        auto* p = static_cast<Operand*>(arena_->allocate(ops.size() * sizeof(Operand), alignof(Operand)));
+        std::uninitialized_copy(ops.begin(), ops.end(), p);
+        return {p, ops.size()};
+    }
     void AddPolygon(TracePolygon&& p) { trace_.polygons.push_back(std::move(p)); }
     void AddRayTree(RayTree&& t) { trace_.rays.push_back(std::move(t)); }
 
@@ -46,6 +60,10 @@ public:
     Trace Take() { return std::move(trace_); }
 
 private:
+    // A recorded Gouraud scanline of bench-sphere is about 600 KB of operands; the arena's
+    // blocks double from this one (memory not touched is not committed).
+    static constexpr size_t kArenaFirstBlock = size_t(1) << 20;
+    std::shared_ptr<std::pmr::monotonic_buffer_resource> arena_;
     Trace trace_;
 };
 

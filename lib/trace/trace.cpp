@@ -18,6 +18,29 @@ static_assert(std::size(kKindNames) == size_t(EventKind::Count));
 constexpr std::string_view kRayKindNames[] = {"primary", "shadow", "reflection", "refraction"};
 }  // namespace
 
+Event::Event(const Event& o)
+    : kind(o.kind), eq(o.eq), polygon(o.polygon), edge(o.edge), x(o.x), y(o.y), label(o.label),
+      result(o.result), has_direct(o.has_direct), direct(o.direct), note(o.note) {
+    operands.reserve(o.OperandCount());
+    operands.assign(o.shared.begin(), o.shared.end());
+    operands.insert(operands.end(), o.operands.begin(), o.operands.end());
+}
+
+Event& Event::operator=(const Event& o) {
+    if (this == &o) return *this;
+    kind = o.kind; eq = o.eq; polygon = o.polygon; edge = o.edge; x = o.x; y = o.y;
+    label = o.label;
+    OperandList all(operands.get_allocator());  // o's operands may be this one's (o.shared)
+    all.reserve(o.OperandCount());
+    all.assign(o.shared.begin(), o.shared.end());
+    all.insert(all.end(), o.operands.begin(), o.operands.end());
+    operands = std::move(all);
+    shared = {};
+    result = o.result; has_direct = o.has_direct; direct = o.direct;
+    note = o.note;
+    return *this;
+}
+
 std::string_view EqName(Eq eq) { return kEqNames[size_t(eq) < size_t(Eq::Count) ? size_t(eq) : 0]; }
 
 Eq EqFromName(std::string_view name) {

@@ -10,8 +10,12 @@
 // lib/ knows nothing of playback: the viewer owns the replay cursor over `events`.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <memory_resource>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -84,10 +88,11 @@ public:
     Symbol() = default;
     Symbol(const char* s) : Symbol(std::string_view(s)) {}        // NOLINT: implicit on purpose
     Symbol(const std::string& s) : Symbol(std::string_view(s)) {}  // NOLINT
+    // Inline and small, so that a literal's name is folded to two stores where it is recorded.
     Symbol(std::string_view s) {                                    // NOLINT
-        if (s.size() > kCapacity) throw std::length_error("a name longer than 15 characters: " + std::string(s));
+        if (s.size() > kCapacity) [[unlikely]] TooLong(s);
         size_ = uint8_t(s.size());
-        for (size_t i = 0; i < s.size(); ++i) chars_[i] = s[i];
+        std::copy_n(s.data(), s.size(), chars_);
     }
     operator std::string_view() const { return {chars_, size_}; }  // NOLINT
     std::string_view view() const { return {chars_, size_}; }
@@ -105,6 +110,9 @@ public:
     friend std::string operator+(const Symbol& a, const char* b) { return a.str() + b; }
 
 private:
+    [[noreturn, gnu::cold, gnu::noinline]] static void TooLong(std::string_view s) {
+        throw std::length_error("a name longer than 15 characters: " + std::string(s));
+    }
     char chars_[kCapacity] = {};
     uint8_t size_ = 0;
 };
@@ -114,25 +122,57 @@ struct Operand {
     Value value;
 };
 
+// An event's operands. A recorder puts them in its trace's arena (Trace::arena): a recorded
+// scanline is a thousand events, and with one allocation from the heap for each, recording
+// bench-sphere's row 512 took 150-170 us of a Gouraud frame; from the arena, 110 (docs/bench.md).
+// Events made elsewhere (read from JSON, built by a test) use the heap as a std::vector would; a
+// copy of an event always does.
+using OperandList = std::pmr::vector<Operand>;
+
 struct Event {
+    Event() = default;
+    // An event whose operands live in `arena` (which must outlive the event: see Trace::arena).
+    explicit Event(std::pmr::memory_resource* arena) : operands(arena), note(arena) {}
+    // A copy owns all its operands: the shared ones are copied in after its own (`shared` is
+    // empty in a copy, so it can outlive the trace it came from).
+    Event(const Event& o);
+    Event& operator=(const Event& o);
+    Event(Event&&) noexcept = default;
+    Event& operator=(Event&&) noexcept = default;
+    ~Event() = default;
+
     EventKind kind = EventKind::Pixel;
     Eq eq = Eq::None;
     int32_t polygon = -1;  // global polygon id (see Trace::polygons)
     int32_t edge = -1;     // edge id within the polygon, where it applies
     int32_t x = -1, y = -1;  // pixel column / scanline, where they apply
     std::string label;     // what the result is: "I4", "Ip", "x4", "N", "pixel" ...
-    std::vector<Operand> operands;
+    // The operands, in two parts: `shared` are those this event has in common with others, laid
+    // out once in the trace's arena (a recorded pixel's span: x4, x5, I4, I5, dI/dx, I0 ...), and
+    // `operands` its own (the pixel's xp, z, colour ...). Find() looks in both; AllOperands()
+    // lists them, shared first.
+    std::span<const Operand> shared;
+    OperandList operands;
     Value result;
     // Incremental steps also carry the direct formula's value, so their difference shows.
     bool has_direct = false;
     Value direct;
-    std::string note;      // short free text: "z test failed", "subdivided: spread 31 deg"
-                           // (up to 15 characters are kept inline: a pixel's note allocates nothing)
+    std::pmr::string note; // short free text: "z test failed", "subdivided: spread 31 deg"
+                           // (up to 15 characters inline; longer ones in the arena, as operands)
 
     const Operand* Find(std::string_view name) const {
         for (const Operand& o : operands)
             if (o.name == name) return &o;
+        for (const Operand& o : shared)
+            if (o.name == name) return &o;
         return nullptr;
+    }
+    size_t OperandCount() const { return shared.size() + operands.size(); }
+    // All operands, shared first (a copy, for printing and writing).
+    std::vector<Operand> AllOperands() const {
+        std::vector<Operand> all(shared.begin(), shared.end());
+        all.insert(all.end(), operands.begin(), operands.end());
+        return all;
     }
 };
 
@@ -199,6 +239,10 @@ struct Selection {
 };
 
 struct Trace {
+    // The memory recorded events keep their operands in (null for a trace read from a file).
+    // Declared first so that it outlives `events`; an event moved out of a trace must not outlive
+    // the trace (copy it instead).
+    std::shared_ptr<std::pmr::memory_resource> arena;
     // Header
     int format_version = 1;
     std::string scene;        // scene name or file

@@ -42,7 +42,7 @@ Json EventJson(const Event& e) {
     j["y"] = e.y;
     j["label"] = e.label;
     Json ops = Json::array();
-    for (const Operand& o : e.operands) ops.push_back(Json::array({o.name, ValueJson(o.value)}));
+    for (const Operand& o : e.AllOperands()) ops.push_back(Json::array({o.name, ValueJson(o.value)}));
     j["operands"] = std::move(ops);
     j["result"] = ValueJson(e.result);
     if (e.has_direct) j["direct"] = ValueJson(e.direct);

@@ -105,10 +105,11 @@ int CheckStep(const std::string& state_path, const std::string& trace_path) {
     if (step.at("label").get<std::string>() != e.label) Fail("label: viewer " + step.at("label").dump());
     if (step.at("x").get<int>() != e.x || step.at("y").get<int>() != e.y) Fail("pixel x, y differ");
     const json& ops = step.at("operands");
-    if (ops.size() != e.operands.size()) Fail("operand count differs");
-    for (size_t i = 0; i < ops.size() && i < e.operands.size(); ++i) {
-        if (ops[i].at("name").get<std::string>() != e.operands[i].name) Fail("operand " + std::to_string(i) + " name");
-        CompareValue("operand " + e.operands[i].name, ops[i].at("value"), e.operands[i].value);
+    const std::vector<Operand> all = e.AllOperands();
+    if (ops.size() != all.size()) Fail("operand count differs");
+    for (size_t i = 0; i < ops.size() && i < all.size(); ++i) {
+        if (ops[i].at("name").get<std::string>() != all[i].name) Fail("operand " + std::to_string(i) + " name");
+        CompareValue("operand " + all[i].name, ops[i].at("value"), all[i].value);
     }
     CompareValue("result", step.at("result"), e.result);
     if (step.at("has_direct").get<bool>() != e.has_direct) Fail("has_direct differs");

@@ -203,7 +203,7 @@ EquationText FormatEquation(const Event& e) {
         return t;
     }
     if (e.kind == EventKind::GuardDecision) {
-        t.symbolic = "guard: " + (e.note.empty() ? label : e.note);
+        t.symbolic = "guard: " + (e.note.empty() ? label : std::string(e.note));
         t.templated = true;
         return t;
     }
@@ -212,9 +212,10 @@ EquationText FormatEquation(const Event& e) {
     t.symbolic.append(" = ");
     t.symbolic.append(e.eq == Eq::None ? EventKindName(e.kind) : name);
     t.symbolic.push_back('(');
-    for (size_t i = 0; i < e.operands.size(); ++i) {
+    const std::vector<Operand> ops = e.AllOperands();
+    for (size_t i = 0; i < ops.size(); ++i) {
         if (i) t.symbolic.append(", ");
-        t.symbolic.append(e.operands[i].name);
+        t.symbolic.append(ops[i].name);
     }
     t.symbolic.push_back(')');
     return t;

@@ -15,11 +15,12 @@ namespace {
 // The operands of an event as "name value" pairs on one line.
 std::string Compact(const Event& e, size_t max_ops = 8) {
     std::string out;
-    for (size_t i = 0; i < e.operands.size() && i < max_ops; ++i) {
+    const std::vector<Operand> ops = e.AllOperands();
+    for (size_t i = 0; i < ops.size() && i < max_ops; ++i) {
         if (i) out += "  ";
-        out += e.operands[i].name + " " + FormatValue(e.operands[i].value, 4);
+        out += ops[i].name + " " + FormatValue(ops[i].value, 4);
     }
-    if (e.operands.size() > max_ops) out += "  ...";
+    if (ops.size() > max_ops) out += "  ...";
     return out;
 }
 std::string Num(const Event* e, std::initializer_list<const char*> names, int digits = 5) {

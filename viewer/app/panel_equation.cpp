@@ -25,7 +25,7 @@ void OperandTable(const Event& e, bool hide_result) {
     ImGui::TableSetupColumn("operand", ImGuiTableColumnFlags_WidthFixed, 90.0f);
     ImGui::TableSetupColumn("value");
     ImGui::PushFont(UiFonts().mono);
-    for (const Operand& o : e.operands) {
+    for (const Operand& o : e.AllOperands()) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(o.name.data(), o.name.data() + o.name.size());

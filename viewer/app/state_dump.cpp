@@ -42,7 +42,7 @@ std::string DumpState(const AppState& s) {
         st["x"] = e->x;
         st["y"] = e->y;
         json ops = json::array();
-        for (const Operand& o : e->operands) ops.push_back({{"name", o.name}, {"value", ToJson(o.value)}});
+        for (const Operand& o : e->AllOperands()) ops.push_back({{"name", o.name}, {"value", ToJson(o.value)}});
         st["operands"] = ops;
         st["result"] = ToJson(e->result);
         st["has_direct"] = e->has_direct;

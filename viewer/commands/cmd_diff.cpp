@@ -73,14 +73,14 @@ std::optional<std::string> CompareEvents(const Event& a, const Event& b, double 
     if (a.eq != b.eq)
         return What(a) + ": equation " + std::string(EqName(a.eq)) + " against " + std::string(EqName(b.eq));
     // Operands first (they explain the result), by name.
-    for (const Operand& oa : a.operands) {
+    for (const Operand& oa : a.AllOperands()) {
         const Operand* ob = b.Find(oa.name);
         if (!ob) return What(a) + ": operand " + oa.name + " missing in B";
         if (!Same(oa.value, ob->value, tol))
             return Where(a) + ", " + KindWords(a.kind) + " " + oa.name + ": " + ValueText(oa.value) + " against " +
                    ValueText(ob->value) + " (operand of " + a.label + ")";
     }
-    for (const Operand& ob : b.operands)
+    for (const Operand& ob : b.AllOperands())
         if (!a.Find(ob.name)) return What(a) + ": operand " + ob.name + " missing in A";
     if (!Same(a.result, b.result, tol)) return What(a) + ": " + ValueText(a.result) + " against " + ValueText(b.result);
     if (a.has_direct && b.has_direct && !Same(a.direct, b.direct, tol))
