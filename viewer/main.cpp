@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
     c_bench->add_flag("--no-progress", bench.no_progress, "No progress bar");
     c_bench->add_flag("--llvmpipe", bench.llvmpipe,
                       "Instead: shadelab against Mesa's llvmpipe (OpenGL), same mesh, size and shading, one thread each");
+    c_bench->add_option("--slices", bench.slices, "With --llvmpipe: bench-sphere slices (default 16 64 256; --quick 64)")
+        ->delimiter(',');
 
     // mesh
     MeshArgs mesh;

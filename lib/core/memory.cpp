@@ -20,6 +20,7 @@ void Fill32(void* dst, uint32_t pattern, size_t count) {
 void KeepFreedMemoryForReuse() {
 #if defined(__GLIBC__)
     mallopt(M_MMAP_THRESHOLD, 32 << 20);   // blocks up to 32 MB (glibc's maximum) from the heap...
+    mallopt(M_MMAP_MAX, 0);                // ... and larger ones too (no block is mmapped)...
     mallopt(M_TRIM_THRESHOLD, 512 << 20);  // ... and the heap keeps up to 512 MB free
 #endif
 }

@@ -16,8 +16,11 @@ void Fill32(void* dst, uint32_t pattern, size_t count);
 // system. A frame allocates its framebuffer (20 MB at 1024x1024), its set-up tables and, when
 // tracing, thousands of events; by default glibc gives large blocks back (munmap, heap trim)
 // and the next frame pays a page fault for every 4 KB it touches again, which on the project's
-// machines was up to a sixth of a traced frame. Memory use stays at the largest frame's. No-op
-// outside glibc.
+// machines was up to a sixth of a traced frame. Blocks over glibc's largest mmap threshold
+// (32 MB: a 1024-slice bench-sphere's clip coordinates, polygons and edge tables) would still be
+// mapped and unmapped each frame, so the heap serves every size: that made a 1024-slice Gouraud
+// frame 1.5x faster (171 to 101 ms median, docs/bench.md). Memory use stays at the largest
+// frame's. No-op outside glibc.
 void KeepFreedMemoryForReuse();
 
 }  // namespace shadelab

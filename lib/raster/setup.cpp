@@ -108,9 +108,17 @@ uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edg
         e.v_bot = i2;
         edges.push_back(e);
     }
-    std::stable_sort(edges.begin() + first, edges.end(),
-                     [](const Edge& p, const Edge& q) { return p.y_top < q.y_top; });
-    return uint32_t(edges.size() - first);
+    // By y_top, stable. A polygon has a handful of edges: an insertion sort in place (std::
+    // stable_sort allocates a buffer for every call, a tenth of a 1024-slice frame's set-up).
+    Edge* table = edges.data() + first;
+    const size_t count = edges.size() - first;
+    if (count <= 16) {
+        for (size_t i = 1; i < count; ++i)
+            for (size_t j = i; j > 0 && table[j].y_top < table[j - 1].y_top; --j) std::swap(table[j], table[j - 1]);
+    } else {
+        std::stable_sort(table, table + count, [](const Edge& p, const Edge& q) { return p.y_top < q.y_top; });
+    }
+    return uint32_t(count);
 }
 
 double SignedArea2(const ScreenVertex* v, int n) {  // shoelace, y down
@@ -274,6 +282,34 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     if (!finite) { ++out.counters.degenerate; note("degenerate: non-finite vertex"); return; }
     if (all_out) { ++out.counters.outside; note("outside the view volume"); return; }
 
+    // Zero-area and (when culling) back-facing polygons, by the signed area of the screen
+    // polygon: true when it rejected the polygon.
+    const bool cull = f.options.cull_backfaces.value_or(obj.closed);
+    auto rejected_by_area = [&](double area2) {
+        if (!std::isfinite(area2) || area2 == 0.0) { ++out.counters.degenerate; note("degenerate: zero area"); return true; }
+        if (cull && area2 > 0.0) { ++out.counters.culled; note("culled: back face"); return true; }  // CCW (front) is negative with y down
+        return false;
+    };
+    // When no corner needs near clipping, the screen corners are known from the clip
+    // coordinates alone: reject by area before copying any per-vertex value (half the polygons of
+    // a closed mesh). Step 3 computes the same positions the same way, so the decision is the one
+    // step 4 would make.
+    bool near_clip = false;
+    for (int i = 0; i < n; ++i) {
+        const DVec4& c = clip[idx[i]];
+        if (c.z + c.w < 0.0) { near_clip = true; break; }  // ClipNear's test
+    }
+    if (!near_clip) {
+        screen.resize(size_t(n));
+        for (int i = 0; i < n; ++i) {
+            const DVec4& c = clip[idx[i]];
+            const double q = 1.0 / c.w;
+            screen[size_t(i)].x = (c.x * q * 0.5 + 0.5) * f.width;
+            screen[size_t(i)].y = (0.5 - c.y * q * 0.5) * f.height;
+        }
+        if (rejected_by_area(SignedArea2(screen.data(), n))) return;
+    }
+
     // Per-vertex values: Gouraud intensity (computed once per mesh vertex), Phong N and P.
     poly.resize(size_t(n));
     for (int i = 0; i < n; ++i) {
@@ -316,9 +352,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
 
     // 4. Degenerate and back-facing polygons.
     const double area2 = SignedArea2(screen.data(), m);
-    if (!std::isfinite(area2) || area2 == 0.0) { ++out.counters.degenerate; note("degenerate: zero area"); return; }
-    const bool cull = f.options.cull_backfaces.value_or(obj.closed);
-    if (cull && area2 > 0.0) { ++out.counters.culled; note("culled: back face"); return; }  // CCW (front) is negative with y down
+    if (near_clip && rejected_by_area(area2)) return;  // (otherwise decided above)
 
     if (proto.kind == Kind::Flat) {
         // One intensity per polygon: the model at the centroid with the face normal.

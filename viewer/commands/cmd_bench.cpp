@@ -1,5 +1,4 @@
 // `shadelab bench`: run time against error for every shading method (lib/bench does the work).
-#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +11,7 @@
 #include "commands/commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/memory.h"
 #if SHADELAB_HAVE_LLVMPIPE
 #include "llvmpipe/side_by_side.h"
 #endif
@@ -59,6 +59,9 @@ int RunLlvmpipeSideBySide(const BenchArgs& args) {
     if (args.threads != 1) throw InputError("--threads", "the llvmpipe comparison runs one thread each");
     llvmpipe::SideBySideConfig config;
     if (args.quick) config.slices = {64};
+    if (!args.slices.empty()) config.slices = args.slices;
+    for (int s : config.slices)
+        if (s < 3 || s > 2048) throw InputError("--slices", std::to_string(s) + " is out of range (3..2048)");
     config.repeats = args.repeats > 0 ? args.repeats : args.quick ? 11 : 21;
     ProgressBar bar(!args.no_progress && isatty(fileno(stderr)));
     llvmpipe::SideBySide result;
@@ -87,6 +90,8 @@ int RunBench(const BenchArgs& args) {
         throw InputError("--threads", std::to_string(args.threads) + " is out of range (1..256)");
     if (args.repeats < 0 || args.repeats > 1000)
         throw InputError("--repeats", std::to_string(args.repeats) + " is out of range (1..1000)");
+    if (!args.slices.empty() && !args.llvmpipe)
+        throw InputError("--slices", "chooses the tessellations of --llvmpipe; the full run has its own");
     if (!args.plot.empty() && !EndsWith(args.plot, ".svg"))
         throw InputError("--plot", "'" + args.plot + "' must end in .svg");
 
@@ -103,10 +108,10 @@ int RunBench(const BenchArgs& args) {
         return 0;
     }
 
-    // Keep freed framebuffers in the heap (below glibc's 32 MB mmap ceiling) so each render reuses
-    // pages instead of faulting fresh ones in: the timings then measure rendering, not the kernel.
-    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+    // Freed framebuffers and set-up tables stay in the heap, so each render reuses pages instead
+    // of faulting fresh ones in: the timings then measure rendering, not the kernel. (main() has
+    // done it already; the bench must not depend on that.)
+    KeepFreedMemoryForReuse();
 
     if (args.llvmpipe) return RunLlvmpipeSideBySide(args);
 

@@ -64,6 +64,7 @@ struct BenchArgs {
     int repeats = 0;           // 0: default for the mode
     bool no_progress = false;
     bool llvmpipe = false;     // side by side with Mesa's llvmpipe instead of the full run
+    std::vector<int> slices;   // --llvmpipe: bench-sphere tessellations (empty: the default)
 };
 
 struct MeshArgs {
