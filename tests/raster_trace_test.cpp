@@ -452,6 +452,50 @@ TEST(TraceJson, RejectsMalformedFiles) {
     EXPECT_THROW(ReadTraceJson("/nonexistent/trace.json"), InputError);
 }
 
+// A recorded pixel keeps its span's operands once, in the trace (Event::shared); each of them
+// is still found by name, they equal the span set-up's, and a copy of the event owns them all,
+// so it outlives the trace (ASan would catch a copy that still pointed into it).
+TEST(TraceEvent, PixelsShareTheirSpansOperandsAndCopiesOwnThem) {
+    Scene scene = BenchSphere(16);
+    RenderOptions o;
+    o.shading = Shading::Gouraud;
+    o.width = o.height = 128;
+    std::vector<Event> copies;
+    size_t pixels = 0;
+    {
+        const Trace t = RenderTrace(scene, o, Selection::Scanline(64));
+        ASSERT_NE(t.arena, nullptr);
+        const Event* span = nullptr;
+        for (const Event& e : t.events) {
+            if (e.kind == EventKind::SpanSetup) span = &e;
+            if (e.kind != EventKind::Pixel) continue;
+            ASSERT_NE(span, nullptr);
+            ++pixels;
+            EXPECT_EQ(e.shared.size(), 7u);  // x4 x5 t0 I4 I5 dIdx I0
+            EXPECT_EQ(e.operands.size(), 5u);  // xp i z zbuffer colour
+            ASSERT_NE(e.Find("dIdx"), nullptr);
+            for (const char* name : {"x4", "x5", "I4", "I5", "I0"}) {
+                const Operand* mine = e.Find(name);
+                const Operand* its = span->Find(name);
+                ASSERT_NE(mine, nullptr) << name;
+                ASSERT_NE(its, nullptr) << name;
+                EXPECT_EQ(mine->value.v, its->value.v) << name;
+            }
+            copies.push_back(e);
+        }
+    }
+    ASSERT_GT(pixels, 10u);
+    for (const Event& c : copies) {
+        EXPECT_TRUE(c.shared.empty());
+        ASSERT_EQ(c.operands.size(), 12u);
+        EXPECT_EQ(c.operands[0].name, "x4");  // shared first, as AllOperands() lists them
+        const Operand* x4 = c.Find("x4");
+        const Operand* xp = c.Find("xp");
+        ASSERT_TRUE(x4 && xp);
+        EXPECT_GE(xp->value[0], x4->value[0]);  // the pixel centre is inside its span
+    }
+}
+
 TEST(TraceSymbol, ComparesAndConvertsLikeAString) {
     const Symbol s("dIdx");
     EXPECT_EQ(s, "dIdx");

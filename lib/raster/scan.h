@@ -255,14 +255,17 @@ struct Scanner {
         if constexpr (Incr) for (int k = 0; k < NA; ++k) inc[k] = s.a0[k];
 
         if constexpr (K == Kind::Quadratic) {
-            // Fast Phong: each channel's quadratic (Eq 14-48) by forward differences along the
-            // span, restarted exactly from the quadratic at the span's first pixel centre.
+            // Fast Phong: each channel's quadratic (Eq 14-48) along the span, from the quadratic at
+            // the span's first pixel centre: by forward differences in incremental mode, as a
+            // polynomial in the pixel index in direct mode.
             const FastQuads& ft = f.fast[size_t(p.fast)];
             const double yc = y + 0.5, xc = x0 + 0.5;
             float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
                         ddb = float(2.0 * ft.I[2].T[5]), dds = float(2.0 * ft.spec_base.T[5]);
-            if (Incr || ft.has_spec) {
+            const PowTable* pow_table = f.pow_tables[size_t(p.object)].get();
+            const Color sc = ft.spec_scale;
+            if constexpr (Incr) {
                 ForwardDiff r = SpanStart(ft.I[0], xc, yc), g = SpanStart(ft.I[1], xc, yc),
                             b = SpanStart(ft.I[2], xc, yc);
                 fr = float(r.f); dr = float(r.d); fg = float(g.f); dg = float(g.d);
@@ -273,73 +276,100 @@ struct Scanner {
                 }
             }
             if constexpr (!Incr) {
-                if (!ft.has_spec) {
-                    // Direct mode: the same quadratic as a polynomial in the pixel index i,
-                    // q(x0 + i, y) = a + i (b + i c) with a = q(x0, y), b = T2 + T4 dy + 2 T5 dx0,
-                    // c = T5: no loop-carried additions (Incremental mode below keeps the
-                    // lecture's two additions per pixel).
-                    float A[3], Bc[3], Cc[3];
-                    for (int c = 0; c < 3; ++c) {
-                        const SpanPoly sp = SpanPolynomial(ft.I[c], xc, yc);
-                        A[c] = float(sp.a);
-                        Bc[c] = float(sp.b);
-                        Cc[c] = float(sp.c);
-                    }
-                    int i = 0;
-                    if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
-                        const I4 ids = I4{id, id, id, id};
-                        I4 passed = I4{0, 0, 0, 0};
-                        F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
-                        // The coefficients laid out as the row's words (r g b r | g b r g | b r g b).
-                        const ColorWords4 Aw = InterleaveColors4(Splat(A[0]), Splat(A[1]), Splat(A[2])),
-                                          Bw = InterleaveColors4(Splat(Bc[0]), Splat(Bc[1]), Splat(Bc[2])),
-                                          Cw = InterleaveColors4(Splat(Cc[0]), Splat(Cc[1]), Splat(Cc[2]));
-                        for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
-                            const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
-                            ColorWords4 c;
-                            const F4 base = Splat(float(i));
-                            for (int k = 0; k < 3; ++k) {  // [Eq 14-48] along the span, pixel i + o of word k
-                                const F4 fo = base + kWordPixel[k];
-                                c.w[k] = Aw.w[k] + fo * (Bw.w[k] + fo * Cw.w[k]);
-                            }
-                            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z,
-                                                         ids, c);
-                        }
-                        shaded += CountLanes(passed);
-                    }
-                    for (; i < n; ++i) {
-                        const float fi = float(i);
-                        const float z = s.z0 + fi * s.dzdx;
-                        const float zbuf = drow[x0 + i];
-                        const bool pass = z < zbuf;
-                        // [Eq 14-48] along the span
-                        const Color c(A[0] + fi * (Bc[0] + fi * Cc[0]), A[1] + fi * (Bc[1] + fi * Cc[1]),
-                                      A[2] + fi * (Bc[2] + fi * Cc[2]));
-                        shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
-                        if constexpr (Record) {
-                            const int x = x0 + i;
-                            if (rec.WantsPixel(x, y)) {
-                                // The forward-difference state this pixel would have (f, delta, 2T5),
-                                // then the polynomial's coefficients actually used.
-                                const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
-                                                 Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
-                                RecordFastPhongStep(p, x, y, c, pass,
-                                                    {{"i", double(i)}, {"f", c}, {"delta", delta},
-                                                         {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
-                                                         {"a", Vec3(A[0], A[1], A[2])},
-                                                         {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
-                                                         {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
-                                                         {"zbuffer", double(zbuf)}, {"colour", c}});
-                            }
-                        }
-                    }
-                    counters.pixels_tested += size_t(n);
-                    counters.pixels_shaded += shaded;
-                    return;
+                // Direct mode: the same quadratic as a polynomial in the pixel index i,
+                // q(x0 + i, y) = a + i (b + i c) with a = q(x0, y), b = T2 + T4 dy + 2 T5 dx0,
+                // c = T5: no loop-carried additions (Incremental mode below keeps the lecture's
+                // two additions per pixel). Specular triangles add spec_scale (spec_base)^n, the
+                // base by its own polynomial and the power from the table.
+                float A[3], Bc[3], Cc[3];
+                for (int c = 0; c < 3; ++c) {
+                    const SpanPoly sp = SpanPolynomial(ft.I[c], xc, yc);
+                    A[c] = float(sp.a);
+                    Bc[c] = float(sp.b);
+                    Cc[c] = float(sp.c);
                 }
+                float As = 0.0f, Bs = 0.0f, Cs = 0.0f;
+                if (ft.has_spec) {
+                    const SpanPoly sp = SpanPolynomial(ft.spec_base, xc, yc);
+                    As = float(sp.a);
+                    Bs = float(sp.b);
+                    Cs = float(sp.c);
+                }
+                int i = 0;
+                if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
+                    const I4 ids = I4{id, id, id, id};
+                    I4 passed = I4{0, 0, 0, 0};
+                    F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+                    // The coefficients laid out as the row's words (r g b r | g b r g | b r g b).
+                    const ColorWords4 Aw = InterleaveColors4(Splat(A[0]), Splat(A[1]), Splat(A[2])),
+                                      Bw = InterleaveColors4(Splat(Bc[0]), Splat(Bc[1]), Splat(Bc[2])),
+                                      Cw = InterleaveColors4(Splat(Cc[0]), Splat(Cc[1]), Splat(Cc[2]));
+                    for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
+                        const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
+                        ColorWords4 c;
+                        const F4 base = Splat(float(i));
+                        for (int k = 0; k < 3; ++k) {  // [Eq 14-48] along the span, pixel i + o of word k
+                            const F4 fo = base + kWordPixel[k];
+                            c.w[k] = Aw.w[k] + fo * (Bw.w[k] + fo * Cw.w[k]);
+                        }
+                        if (ft.has_spec) {
+                            alignas(16) float sb[4], pw[4];
+                            Store(sb, Splat(As) + fi * (Splat(Bs) + fi * Splat(Cs)));
+                            for (int l = 0; l < 4; ++l) pw[l] = (*pow_table)(sb[l]);
+                            const F4 w = Load(pw);
+                            const ColorWords4 spec = InterleaveColors4(Splat(sc.r) * w, Splat(sc.g) * w, Splat(sc.b) * w);
+                            for (int k = 0; k < 3; ++k) c.w[k] = c.w[k] + spec.w[k];
+                        }
+                        passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z,
+                                                     ids, c);
+                    }
+                    shaded += CountLanes(passed);
+                }
+                for (; i < n; ++i) {
+                    const float fi = float(i);
+                    const float z = s.z0 + fi * s.dzdx;
+                    const float zbuf = drow[x0 + i];
+                    const bool pass = z < zbuf;
+                    // [Eq 14-48] along the span
+                    const Color f_i(A[0] + fi * (Bc[0] + fi * Cc[0]), A[1] + fi * (Bc[1] + fi * Cc[1]),
+                                    A[2] + fi * (Bc[2] + fi * Cc[2]));
+                    Color c = f_i;
+                    float sb = 0.0f, pw = 0.0f;
+                    if (ft.has_spec) {
+                        sb = As + fi * (Bs + fi * Cs);
+                        pw = (*pow_table)(sb);
+                        c = Color(c.r + sc.r * pw, c.g + sc.g * pw, c.b + sc.b * pw);
+                    }
+                    shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
+                    if constexpr (Record) {
+                        const int x = x0 + i;
+                        if (rec.WantsPixel(x, y)) {
+                            // The forward-difference state this pixel would have (f, delta, 2T5),
+                            // then the polynomial's coefficients actually used.
+                            const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
+                                             Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
+                            Event& step = RecordFastPhongStep(
+                                p, x, y, c, pass,
+                                {{"i", double(i)}, {"f", f_i}, {"delta", delta},
+                                 {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
+                                 {"a", Vec3(A[0], A[1], A[2])},
+                                 {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
+                                 {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
+                                 {"zbuffer", double(zbuf)}, {"colour", c}},
+                                4);
+                            if (ft.has_spec) {
+                                step.operands.push_back({"spec_a", double(As)});
+                                step.operands.push_back({"spec_b", double(Bs)});
+                                step.operands.push_back({"spec_base", double(sb)});
+                                step.operands.push_back({"spec", double(pw)});
+                            }
+                        }
+                    }
+                }
+                counters.pixels_tested += size_t(n);
+                counters.pixels_shaded += shaded;
+                return;
             }
-            const PowTable* pow_table = f.pow_tables[size_t(p.object)].get();
-            const Color sc = ft.spec_scale;
             for (int i = 0; i < n; ++i) {
                 const float z = s.z0 + float(i) * s.dzdx;
                 const float zbuf = drow[x0 + i];

@@ -26,6 +26,11 @@ check "bad size" 1 "$bin" render bench-sphere --shading reference --size -5x10 -
 one_line_naming "bad size" "size"
 check "huge size" 1 "$bin" render bench-sphere --shading reference --size 100000x100000 --out "$tmp/x.png"
 one_line_naming "huge size" "too large"
+# bench --slices: only with --llvmpipe, and in range (refused before anything is measured)
+check "bench --slices without --llvmpipe" 1 "$bin" bench --slices 64
+one_line_naming "bench --slices without --llvmpipe" "--slices" "--llvmpipe"
+check "bench --slices out of range" 1 "$bin" bench --llvmpipe --slices 64,1
+one_line_naming "bench --slices out of range" "--slices" "1 is out of range"
 echo '{"objects": [{"generator": {"type": "cube"}, "material": {"kd": "lots"}}]}' >"$tmp/bad.json"
 check "wrong type in scene" 1 "$bin" render "$tmp/bad.json" --shading flat --out "$tmp/x.png"
 one_line_naming "wrong type in scene" "$tmp/bad.json: objects[0].material.kd: expected a number"
