@@ -40,6 +40,11 @@ struct ActiveEdge {
 };
 
 constexpr int kMaxSorted = 64;  // active edges sorted through an index array
+
+// Two floats and two doubles, for a span's set-up two attributes at a time.
+typedef float F2 __attribute__((vector_size(8)));
+typedef double D2 __attribute__((vector_size(16)));
+
 // Left-to-right order of intersections; on a tie the edge leaning left below comes first.
 inline bool Less(const ActiveEdge& a, const ActiveEdge& b) {
     return a.x < b.x || (a.x == b.x && a.e->dxdy < b.e->dxdy);
@@ -735,17 +740,18 @@ struct Scanner {
     }
 
     // ----- span set-up -------------------------------------------------------------------------
-    template <Kind K, bool Persp, bool Incr>
-    void DoSpan(const RasterPolygon& p, int y, const ActiveEdge& L, const ActiveEdge& R, bool record) {
+    // The span between edges L and R on scanline y: its pixels and the values at the first pixel
+    // centre. False when it covers no pixel centre.
+    template <Kind K, bool Persp>
+    bool SetUpSpan(int y, const ActiveEdge& L, const ActiveEdge& R, Span& s) const {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
-        Span s;
         s.y = y;
         s.x4 = L.x;
         s.x5 = R.x;
         // Samples x + 0.5 in [x4, x5): the left edge's samples are in, the right edge's out.
         s.x_begin = CeilClamped(s.x4 - 0.5, t.width);
         s.x_end = CeilClamped(s.x5 - 0.5, t.width);
-        if (s.x_begin >= s.x_end) return;
+        if (s.x_begin >= s.x_end) return false;
         const double width = s.x5 - s.x4;
         const double inv = width >= kMinSpanWidth ? 1.0 / width : 0.0;
         const float t0 = float((s.x_begin + 0.5) - s.x4);  // first pixel centre, relative to x4
@@ -753,12 +759,33 @@ struct Scanner {
         s.z5 = R.z;
         s.dzdx = float((double(R.z) - L.z) * inv);
         s.z0 = s.z4 + t0 * s.dzdx;
-        for (int k = 0; k < NA; ++k) {
+        // Two attributes at a time (the same IEEE operations as one at a time, so the same bits):
+        // dI/dx = (I5 - I4) / (x5 - x4) in double, and [Eq 14-39] at the first pixel centre.
+        int k = 0;
+        for (; k + 2 <= NA; k += 2) {
+            F2 l, r;
+            std::memcpy(&l, L.a + k, sizeof l);
+            std::memcpy(&r, R.a + k, sizeof r);
+            const F2 d = __builtin_convertvector((__builtin_convertvector(r, D2) - __builtin_convertvector(l, D2)) * inv, F2);
+            const F2 a0 = l + t0 * d;
+            std::memcpy(s.a4 + k, &l, sizeof l);
+            std::memcpy(s.a5 + k, &r, sizeof r);
+            std::memcpy(s.dadx + k, &d, sizeof d);
+            std::memcpy(s.a0 + k, &a0, sizeof a0);
+        }
+        for (; k < NA; ++k) {
             s.a4[k] = L.a[k];
             s.a5[k] = R.a[k];
             s.dadx[k] = float((double(R.a[k]) - L.a[k]) * inv);  // (I5 - I4) / (x5 - x4)
             s.a0[k] = s.a4[k] + t0 * s.dadx[k];  // [Eq 14-39] at the first pixel centre
         }
+        return true;
+    }
+
+    template <Kind K, bool Persp, bool Incr>
+    void DoSpan(const RasterPolygon& p, int y, const ActiveEdge& L, const ActiveEdge& R, bool record) {
+        Span s;
+        if (!SetUpSpan<K, Persp>(y, L, R, s)) return;
         if constexpr (Rec::kEnabled) {
             if (record) {
                 RecordSpanSetup<K, Persp>(p, s);

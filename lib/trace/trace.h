@@ -85,11 +85,11 @@ class Symbol {
 public:
     static constexpr size_t kCapacity = 15;
 
-    Symbol() = default;
-    Symbol(const char* s) : Symbol(std::string_view(s)) {}        // NOLINT: implicit on purpose
+    constexpr Symbol() = default;
+    constexpr Symbol(const char* s) : Symbol(std::string_view(s)) {}  // NOLINT: implicit on purpose
     Symbol(const std::string& s) : Symbol(std::string_view(s)) {}  // NOLINT
     // Inline and small, so that a literal's name is folded to two stores where it is recorded.
-    Symbol(std::string_view s) {                                    // NOLINT
+    constexpr Symbol(std::string_view s) {                          // NOLINT
         if (s.size() > kCapacity) [[unlikely]] TooLong(s);
         size_ = uint8_t(s.size());
         std::copy_n(s.data(), s.size(), chars_);
