@@ -308,6 +308,63 @@ TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
     }
 }
 
+// The lane shader takes 1/|N| and 1/|eye - P| from one division of their product, and divides
+// each where that product is near float's limits: lanes with a normal of length 1e-20 or 1e18,
+// a point 1e18 or 1e-22 from the eye or on it, beside ordinary ones. Each lane's colour is finite, equal
+// on the four-, eight- and sixteen-lane paths, and near Illuminate's (its three divisions).
+TEST(RasterDeterminism, PhongLanesNearFloatLimitsAgreeAndStayFinite) {
+    Scene scene = BenchSphere(8);
+    scene.camera.eye = Vec3(0.0f);  // at the origin, so that a point can lie 1e-22 from it
+    const raster::PixelShader base(scene, scene.objects[0].material);
+    constexpr int n = raster::PixelShader::kChunk;
+    alignas(64) float attr[6][n];
+    std::vector<std::pair<Vec3, Vec3>> lane(n);  // (N, P)
+    for (int j = 0; j < n; ++j) {
+        const float t = float(j) / n;
+        Vec3 N = glm::normalize(Vec3(std::cos(6.0f * t), std::sin(6.0f * t), 0.5f + t));
+        Vec3 P = 0.9f * N;
+        if (j % 8 == 1) N *= 1e-20f;                  // product near the denormals
+        if (j % 8 == 2) N *= 1e18f;                   // product near overflow
+        if (j % 8 == 3) P = scene.camera.eye + Vec3(1e18f, 0.0f, 0.0f);
+        if (j % 8 == 4) P = scene.camera.eye;         // |eye - P| = 0: V falls back
+        if (j % 8 == 5) {  // |N| |eye - P| = 1e-42, a denormal: 1/(that) would overflow
+            P = scene.camera.eye + Vec3(1e-22f, 0.0f, 0.0f);
+            N = 1e-20f * glm::normalize(scene.lights[0].position - P);  // facing the light
+        }
+        lane[size_t(j)] = {N, P};
+        attr[0][j] = N.x; attr[1][j] = N.y; attr[2][j] = N.z;
+        attr[3][j] = P.x; attr[4][j] = P.y; attr[5][j] = P.z;
+    }
+    raster::PixelShader::Input in;
+    for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
+    auto shade = [&](bool avx2, bool avx512, std::vector<float>& out) {
+        raster::PixelShader s = base;
+        s.avx2 = avx2 && base.avx2;
+        s.avx512 = avx512 && base.avx512;
+        alignas(64) float nx[n], ny[n], nz[n], r[n], g[n], b[n];
+        s.ShadeChunk(n, in, nx, ny, nz, r, g, b);
+        out.assign(r, r + n);
+        out.insert(out.end(), g, g + n);
+        out.insert(out.end(), b, b + n);
+    };
+    std::vector<float> four, eight, sixteen;
+    shade(false, false, four);
+    shade(true, false, eight);
+    shade(true, true, sixteen);
+    EXPECT_EQ(four, eight);
+    EXPECT_EQ(eight, sixteen);
+    const Material& m = scene.objects[0].material;
+    for (int j = 0; j < n; ++j) {
+        const auto& [N, P] = lane[size_t(j)];
+        const Color got(four[size_t(j)], four[size_t(n + j)], four[size_t(2 * n + j)]);
+        ASSERT_TRUE(std::isfinite(got.r) && std::isfinite(got.g) && std::isfinite(got.b)) << "lane " << j;
+        const Color want = Illuminate(scene, m, P, glm::normalize(N), scene.camera.ToEye(P));
+        EXPECT_NEAR(got.r, want.r, 1e-5f) << "lane " << j;
+        EXPECT_NEAR(got.g, want.g, 1e-5f) << "lane " << j;
+        EXPECT_NEAR(got.b, want.b, 1e-5f) << "lane " << j;
+    }
+}
+
 // Plain Phong spans queue their pixels and shade them in batches of 32 from any spans and
 // polygons (raster/scan.h, PhongQueue); a recorded span shades and writes its pixels at once.
 // Three overlapping spheres of three materials (the third a checkerboard, which the batched

@@ -30,6 +30,9 @@ struct PixelShader {
     // (it could not change a colour of at least one ulp of 1e-38), and no power goes through
     // the processor's slow subnormal arithmetic (docs/hardening.md).
     float min_base = 0.0f;
+    // The lane shader takes two reciprocals from one division where their product lies in this
+    // range (far from float's denormals and overflow), and divides twice elsewhere.
+    static constexpr float kMinReciprocalProduct = 1e-30f, kMaxReciprocalProduct = 1e30f;
     bool blinn = false, ortho = false;
     bool avx2 = false;    // ShadeChunk takes the eight-lane AVX2 path
     bool avx512 = false;  // ... or the sixteen-lane AVX-512 path
@@ -91,7 +94,8 @@ struct PixelShader {
     // 88 ns on eight AVX2 lanes and 64 ns on sixteen AVX-512 lanes (BM_PhongShaderBatch/32).
     // Every division and square root is unconditional on a safe operand, selects come after;
     // the arithmetic is Illuminate()'s, lane by lane, except that unit vectors are formed with
-    // one reciprocal and three products (within an ulp of Illuminate's three divisions). N is
+    // one reciprocal and three products (within an ulp of Illuminate's three divisions), and N's
+    // and V's reciprocals come from one division (within two ulp; pixel_shader_lanes.inc). N is
     // renormalized here (a zero normal stays zero) and the unit normals are returned in Nu.
     // `lanes` is a multiple of LaneGroup(), at most kChunk; every array holds kChunk floats.
     static constexpr int kChunk = 32;

@@ -21,17 +21,34 @@
         for (int j = 0; j < lanes; j += W) {
             const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
             const F4 len2 = nx * nx + ny * ny + nz * nz;
-            const F4 inv = one / L::Sqrt(L::Select(len2 > zero, len2, one));
-            L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
+            const F4 na = L::Sqrt(L::Select(len2 > zero, len2, one));  // |N|
+            F4 inv;                                                      // 1 / |N|
             F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z);
             if (!ortho) {
                 const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
                          dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
                 const F4 d2 = dx * dx + dy * dy + dz * dz;
                 const I4 ok = d2 > zero;
-                const F4 vinv = one / L::Sqrt(L::Select(ok, d2, one));  // one division, three products
+                const F4 vb = L::Sqrt(L::Select(ok, d2, one));  // |eye - P|
+                // Both reciprocals from one division, 1/|N| = vb/(na vb) and 1/vb = na/(na vb): the
+                // divider is the shader's bottleneck (a division of sixteen lanes takes as long as
+                // ten multiplications; 8% of the shader). Lanes whose product is far from 1 (near
+                // float's denormals or overflow) divide twice; a lane's result depends on that
+                // lane alone, so the four-, eight- and sixteen-lane paths agree.
+                const F4 nv = na * vb;
+                const I4 safe = (nv > L::Splat(kMinReciprocalProduct)) & (nv < L::Splat(kMaxReciprocalProduct));
+                const F4 q = one / nv;
+                inv = vb * q;
+                F4 vinv = na * q;
+                if (L::Any(~safe)) {
+                    inv = L::Select(safe, inv, one / na);
+                    vinv = L::Select(safe, vinv, one / vb);
+                }
                 vx = L::Select(ok, dx * vinv, vx); vy = L::Select(ok, dy * vinv, vy); vz = L::Select(ok, dz * vinv, vz);
+            } else {
+                inv = one / na;
             }
+            L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
             L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
             L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
         }
