@@ -53,7 +53,7 @@ bool ClipNear(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch, i
     const size_t n = poly.size();
     for (size_t i = 0; i < n; ++i) {
         const ClipVertex& p = poly[i];
-        const ClipVertex& q = poly[(i + 1) % n];
+        const ClipVertex& q = poly[i + 1 == n ? 0 : i + 1];  // (no integer division per vertex)
         const bool p_in = p.c.z + p.c.w >= 0.0, q_in = q.c.z + q.c.w >= 0.0;
         if (p_in) scratch.push_back(p);
         if (p_in != q_in) scratch.push_back(Intersect(p, q, attrs));
@@ -84,7 +84,7 @@ unsigned Outcode(const DVec4& c) {
 uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edge>& edges) {
     const size_t first = edges.size();
     for (int i = 0; i < n; ++i) {
-        int i1 = i, i2 = (i + 1) % n;
+        int i1 = i, i2 = i + 1 == n ? 0 : i + 1;
         if (v[i1].y == v[i2].y) continue;  // horizontal edge: y1 = y2, no scanline crosses it
         if (v[i1].y > v[i2].y) std::swap(i1, i2);  // i1 = upper end point (smaller y)
         const ScreenVertex& a = v[i1];
@@ -125,7 +125,7 @@ double SignedArea2(const ScreenVertex* v, int n) {  // shoelace, y down
     double s = 0.0;
     for (int i = 0; i < n; ++i) {
         const ScreenVertex& a = v[i];
-        const ScreenVertex& b = v[(i + 1) % n];
+        const ScreenVertex& b = v[i + 1 == n ? 0 : i + 1];
         s += a.x * b.y - b.x * a.y;
     }
     return s;
