@@ -150,9 +150,39 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             const Mesh& mesh = obj.mesh;
             const size_t n = mesh.VertexCount();
             const size_t b = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads);
+            const PixelShader& shader = *f.shaders[o];
+            const bool gouraud_lanes = options.shading == Shading::Gouraud && shader.vectorizable();
+            if (gouraud_lanes) {
+                // Gouraud step 2: the illumination model at each vertex, with its [Eq 14-37] unit
+                // vertex normal, kChunk vertices at a time by the Phong pixels' lane shader (the
+                // same model; at 1024 slices a million vertices, 8% of the frame one at a time).
+                constexpr int C = PixelShader::kChunk;
+                alignas(64) float attr[6][C], nux[C], nuy[C], nuz[C], r[C], g[C], bl[C];
+                bool finite[C];
+                PixelShader::Input in;
+                for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
+                for (size_t v0 = b; v0 < e; v0 += C) {
+                    const int count = int(std::min<size_t>(C, e - v0));
+                    for (int j = 0; j < C; ++j) {
+                        Vec3 P(0.0f), N(0.0f);
+                        finite[j] = false;
+                        if (j < count) {
+                            P = mesh.positions[v0 + size_t(j)];
+                            if (!mesh.normals.empty()) N = mesh.normals[v0 + size_t(j)];
+                            finite[j] = IsFinite(P) && IsFinite(N);
+                            if (!finite[j]) P = N = Vec3(0.0f);
+                        }
+                        attr[0][j] = N.x; attr[1][j] = N.y; attr[2][j] = N.z;  // renormalized by the shader
+                        attr[3][j] = P.x; attr[4][j] = P.y; attr[5][j] = P.z;
+                    }
+                    shader.ShadeChunk(shader.RoundToLanes(count), in, nux, nuy, nuz, r, g, bl);
+                    for (int j = 0; j < count; ++j)
+                        f.vertex_I[o][v0 + size_t(j)] = finite[j] ? Color(r[j], g[j], bl[j]) : Color(0.0f);
+                }
+            }
             for (size_t v = b; v < e; ++v) {
                 f.clip[o][v] = Transform(f.vp, mesh.positions[v]);
-                if (options.shading == Shading::Gouraud) {
+                if (options.shading == Shading::Gouraud && !gouraud_lanes) {
                     // Gouraud step 2: the illumination model at each vertex, with its
                     // [Eq 14-37] unit vertex normal.
                     const Vec3& P = mesh.positions[v];
