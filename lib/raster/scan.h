@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -676,6 +677,9 @@ struct Scanner {
         std::span<const Operand> ops;
     };
     SpanOperands span_ops{};
+    // Trace mode: each recorded mesh vertex's shading terms, by (object, vertex), laid out once.
+    std::unordered_map<uint64_t, std::span<const Operand>> vertex_ops{};
+    std::vector<Operand> vertex_scratch{};
 
     template <Kind K>
     void ShareSpanOperands(const RasterPolygon& p, const Span& s) {
@@ -1001,22 +1005,32 @@ struct Scanner {
         if (p.kind == Kind::Gouraud) {
             const uint32_t* idx = mesh.FaceBegin(size_t(p.face));
             for (uint32_t i = 0; i < mesh.FaceSize(size_t(p.face)); ++i) {
-                const Vec3& P = mesh.positions[idx[i]];
-                const Vec3 N = mesh.normals[idx[i]];
-                const Vec3 V = scene.camera.ToEye(P);
-                IlluminationTerms terms = IlluminateTerms(scene, obj.material, P, N, V);
+                // A mesh vertex's terms are laid out once in the trace (Event::shared) for every
+                // recorded polygon around it: four quads share each vertex of a sphere.
+                const uint64_t key = (uint64_t(uint32_t(p.object)) << 32) | idx[i];
+                auto [it, fresh] = vertex_ops.try_emplace(key);
+                if (fresh) {
+                    const Vec3& P = mesh.positions[idx[i]];
+                    const Vec3 N = mesh.normals[idx[i]];
+                    const Vec3 V = scene.camera.ToEye(P);
+                    const IlluminationTerms terms = IlluminateTerms(scene, obj.material, P, N, V);
+                    std::vector<Operand>& ops = vertex_scratch;
+                    ops.clear();
+                    ops.insert(ops.end(), {{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}});
+                    for (size_t l = 0; l < terms.lights.size(); ++l) {
+                        ops.push_back({Indexed("NdotL", l), double(terms.lights[l].NdotL)});
+                        ops.push_back({Indexed("diffuse", l), terms.lights[l].diffuse});
+                        ops.push_back({Indexed("specular", l), terms.lights[l].specular});
+                    }
+                    it->second = rec.Share(ops);
+                }
                 Event& e = rec.NewEvent();
                 e.kind = EventKind::VertexShade;
                 e.eq = Eq::Illumination;
                 e.polygon = p.id;
                 e.edge = int32_t(i);
                 e.label = Indexed("Iv", i);  // the face's corner i (before clipping)
-                SetOps(e.operands, {{"N", N}, {"P", P}, {"V", V}, {"ambient", terms.ambient}}, 3 * terms.lights.size());
-                for (size_t l = 0; l < terms.lights.size(); ++l) {
-                    e.operands.push_back({Indexed("NdotL", l), double(terms.lights[l].NdotL)});
-                    e.operands.push_back({Indexed("diffuse", l), terms.lights[l].diffuse});
-                    e.operands.push_back({Indexed("specular", l), terms.lights[l].specular});
-                }
+                e.shared = it->second;
                 e.result = f.vertex_I[size_t(p.object)][idx[i]];
                 e.note = "[Eq 14-37] vertex normal from the mesh";
             }
