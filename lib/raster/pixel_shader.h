@@ -98,7 +98,10 @@ struct PixelShader {
     // and V's reciprocals come from one division (within two ulp; pixel_shader_lanes.inc). N is
     // renormalized here (a zero normal stays zero) and the unit normals are returned in Nu.
     // `lanes` is a multiple of LaneGroup(), at most kChunk; every array holds kChunk floats.
-    static constexpr int kChunk = 32;
+    // 128: the Phong queue (raster/scan.h) is shaded when it cannot take sixteen more pixels, so
+    // with 32 a quarter of the shader's lanes idled and every batch of about 24 pixels paid the
+    // per-chunk set-up; 128 made a Phong frame 8% faster (64: 5%, 256: the same as 128).
+    static constexpr int kChunk = 128;
     int LaneGroup() const { return avx512 ? 16 : 8; }
     // `pixels` rounded up to whole lane groups.
     int RoundToLanes(int pixels) const { return (pixels + LaneGroup() - 1) & ~(LaneGroup() - 1); }
