@@ -91,7 +91,7 @@ struct PixelShader {
     // long chain of dependent divisions and square roots; in passes, the groups of a chunk are
     // independent work the processor overlaps, so the chunk should be full (the rasterizer
     // queues pixels from many spans into one chunk: PhongQueue in raster/scan.h). 32 pixels cost
-    // 88 ns on eight AVX2 lanes and 64 ns on sixteen AVX-512 lanes (BM_PhongShaderBatch/32).
+    // 88 ns on eight AVX2 lanes and 60-63 ns on sixteen AVX-512 lanes (BM_PhongShaderBatch/32).
     // Every division and square root is unconditional on a safe operand, selects come after;
     // the arithmetic is Illuminate()'s, lane by lane, except that unit vectors are formed with
     // one reciprocal and three products (within an ulp of Illuminate's three divisions), and N's
