@@ -42,6 +42,9 @@ struct ActiveEdge {
 
 constexpr int kMaxSorted = 64;  // active edges sorted through an index array
 
+// Three consecutive attributes from o on (an RGB intensity, a normal or a position) as a Vec3.
+inline Vec3 Vec3At(const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); }
+
 // Two floats and two doubles, for a span's set-up two attributes at a time.
 typedef float F2 __attribute__((vector_size(8)));
 typedef double D2 __attribute__((vector_size(16)));
@@ -683,19 +686,18 @@ struct Scanner {
 
     template <Kind K>
     void ShareSpanOperands(const RasterPolygon& p, const Span& s) {
-        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         const double t0 = (s.x_begin + 0.5) - s.x4;
         span_ops.polygon = p.id;
         span_ops.y = s.y;
         span_ops.x_begin = s.x_begin;
         if constexpr (K == Kind::Gouraud) {
-            const Operand ops[] = {{"x4", s.x4}, {"x5", s.x5}, {"t0", t0}, {"I4", vec(s.a4, 0)},
-                                   {"I5", vec(s.a5, 0)}, {"dIdx", vec(s.dadx, 0)}, {"I0", vec(s.a0, 0)}};
+            const Operand ops[] = {{"x4", s.x4}, {"x5", s.x5}, {"t0", t0}, {"I4", Vec3At(s.a4, 0)},
+                                   {"I5", Vec3At(s.a5, 0)}, {"dIdx", Vec3At(s.dadx, 0)}, {"I0", Vec3At(s.a0, 0)}};
             span_ops.ops = rec.Share(ops);
         } else if constexpr (K == Kind::Phong) {
             const Operand ops[] = {{"x4", s.x4},          {"x5", s.x5},          {"t0", t0},
-                                   {"N4", vec(s.a4, 0)},  {"N5", vec(s.a5, 0)},  {"dNdx", vec(s.dadx, 0)},
-                                   {"N0", vec(s.a0, 0)},  {"P4", vec(s.a4, 3)},  {"P5", vec(s.a5, 3)}};
+                                   {"N4", Vec3At(s.a4, 0)},  {"N5", Vec3At(s.a5, 0)},  {"dNdx", Vec3At(s.dadx, 0)},
+                                   {"N0", Vec3At(s.a0, 0)},  {"P4", Vec3At(s.a4, 3)},  {"P5", Vec3At(s.a5, 3)}};
             span_ops.ops = rec.Share(ops);
         } else {
             const Operand ops[] = {{"x4", s.x4}, {"x5", s.x5}, {"t0", t0}};
@@ -711,7 +713,6 @@ struct Scanner {
             ShareSpanOperands<K>(p, s);
         const int x = s.x_begin + i;
         const double xp = x + 0.5;
-        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         Event& e = rec.NewEvent();
         e.kind = EventKind::Pixel;
         e.eq = K == Kind::Gouraud ? Eq::Eq14_39 : K == Kind::Phong ? Eq::Eq14_39 : Eq::DepthTest;
@@ -720,22 +721,24 @@ struct Scanner {
         e.y = s.y;
         e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
         e.shared = span_ops.ops;
-        if constexpr (K == Kind::Phong && Persp && NA > 0)
-            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"P", vec(a, 3)}, {"N_unit", N},
-                                {"q", double(raw[NA - 1])}, {"value", vec(a, 0)}, {"z", double(z)},
-                                {"zbuffer", double(zbuf)}, {"colour", c}});
-        else if constexpr (K == Kind::Phong)
-            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"P", vec(a, 3)}, {"N_unit", N}, {"z", double(z)},
-                                {"zbuffer", double(zbuf)}, {"colour", c}});
-        else if constexpr (Persp && NA > 0)
-            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"q", double(raw[NA - 1])}, {"value", vec(a, 0)},
-                                {"z", double(z)}, {"zbuffer", double(zbuf)}, {"colour", c}});
-        else
-            SetOps(e.operands, {{"xp", xp}, {"i", double(i)}, {"z", double(z)}, {"zbuffer", double(zbuf)},
-                                {"colour", c}});
+        // The pixel's own operands: xp, i, (Phong) P, N_unit, (perspective) q, value, then z,
+        // zbuffer, colour.
+        constexpr size_t own = 5 + (K == Kind::Phong ? 2 : 0) + (Persp && NA > 0 ? 2 : 0);
+        SetOps(e.operands, {{"xp", xp}, {"i", double(i)}}, own - 2);
+        if constexpr (K == Kind::Phong) {
+            e.operands.push_back({"P", Vec3At(a, 3)});
+            e.operands.push_back({"N_unit", N});
+        }
+        if constexpr (Persp && NA > 0) {
+            e.operands.push_back({"q", double(raw[NA - 1])});
+            e.operands.push_back({"value", Vec3At(a, 0)});
+        }
+        e.operands.push_back({"z", double(z)});
+        e.operands.push_back({"zbuffer", double(zbuf)});
+        e.operands.push_back({"colour", c});
         if constexpr (K == Kind::Gouraud || K == Kind::Phong) {
             // The interpolated value (before any perspective division), and Eq 14-39 as written.
-            e.result = vec(raw, 0);
+            e.result = Vec3At(raw, 0);
             e.has_direct = true;
             const double w = s.x5 - s.x4;
             const DVec3 a4(s.a4[0], s.a4[1], s.a4[2]), a5(s.a5[0], s.a5[1], s.a5[2]);
@@ -816,22 +819,21 @@ struct Scanner {
         SetOps(e.operands, {{"y", s.y + 0.5}, {"x4", s.x4}, {"x5", s.x5},
                       {"x_begin", double(s.x_begin)}, {"x_end", double(s.x_end)},
                       {"z4", double(s.z4)}, {"z5", double(s.z5)}, {"dzdx", double(s.dzdx)}}, 9);
-        auto vec = [](const float* v, int o) { return Vec3(v[o], v[o + 1], v[o + 2]); };
         if constexpr (K == Kind::Gouraud) {
             e.label = "dIdx";
-            e.operands.push_back({"I4", vec(s.a4, 0)});
-            e.operands.push_back({"I5", vec(s.a5, 0)});
-            e.operands.push_back({"I0", vec(s.a0, 0)});
-            e.result = vec(s.dadx, 0);  // (I5 - I4) / (x5 - x4)
+            e.operands.push_back({"I4", Vec3At(s.a4, 0)});
+            e.operands.push_back({"I5", Vec3At(s.a5, 0)});
+            e.operands.push_back({"I0", Vec3At(s.a0, 0)});
+            e.result = Vec3At(s.dadx, 0);  // (I5 - I4) / (x5 - x4)
         } else if constexpr (K == Kind::Phong) {
             e.label = "dNdx";
-            e.operands.push_back({"N4", vec(s.a4, 0)});
-            e.operands.push_back({"N5", vec(s.a5, 0)});
-            e.operands.push_back({"P4", vec(s.a4, 3)});
-            e.operands.push_back({"P5", vec(s.a5, 3)});
-            e.operands.push_back({"dPdx", vec(s.dadx, 3)});
-            e.operands.push_back({"N0", vec(s.a0, 0)});
-            e.result = vec(s.dadx, 0);
+            e.operands.push_back({"N4", Vec3At(s.a4, 0)});
+            e.operands.push_back({"N5", Vec3At(s.a5, 0)});
+            e.operands.push_back({"P4", Vec3At(s.a4, 3)});
+            e.operands.push_back({"P5", Vec3At(s.a5, 3)});
+            e.operands.push_back({"dPdx", Vec3At(s.dadx, 3)});
+            e.operands.push_back({"N0", Vec3At(s.a0, 0)});
+            e.result = Vec3At(s.dadx, 0);
         } else {
             e.label = "span";
             e.result = double(s.x_end - s.x_begin);
@@ -867,7 +869,6 @@ struct Scanner {
             DVec3 a1(v1.a[o], v1.a[o + 1], v1.a[o + 2]), a2(v2.a[o], v2.a[o + 1], v2.a[o + 2]);
             return (y4 - v2.y) / (v1.y - v2.y) * a1 + (v1.y - y4) / (v1.y - v2.y) * a2;
         };
-        auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
         const int groups = p.kind == Kind::Phong ? 2 : 1;
         for (int g = 0; g < groups; ++g) {
             Event& ev = rec.NewEvent();
@@ -877,10 +878,10 @@ struct Scanner {
             ev.polygon = p.id; ev.edge = ae.index; ev.y = y;
             ev.label = std::string(sym) + (left ? "4" : "5");
             SetOps(ev.operands, {{"y4", y4}, {"y1", v1.y}, {"y2", v2.y},
-                           {std::string(sym) + "1", vec(v1.a, 3 * g)},
-                           {std::string(sym) + "2", vec(v2.a, 3 * g)},
-                           {std::string("d") + sym + "dy", vec(e.dady, 3 * g)}});
-            ev.result = vec(ae.a, 3 * g);
+                           {std::string(sym) + "1", Vec3At(v1.a, 3 * g)},
+                           {std::string(sym) + "2", Vec3At(v2.a, 3 * g)},
+                           {std::string("d") + sym + "dy", Vec3At(e.dady, 3 * g)}});
+            ev.result = Vec3At(ae.a, 3 * g);
             ev.has_direct = true;
             ev.direct = lerp(3 * g);
             ev.note = incr ? "incremental: [Eq 14-41] I' = I + dIdy from the band's first scanline"
@@ -1083,21 +1084,20 @@ struct Scanner {
             e.label = "edge";
             SetOps(e.operands, {{"x1", v1.x}, {"y1", v1.y}, {"x2", v2.x}, {"y2", v2.y}, {"z1", double(v1.z)},
                           {"z2", double(v2.z)}, {"dxdy", ed.dxdy}, {"dzdy", double(ed.dzdy)}}, 8);
-            auto vec = [](const float* a, int o) { return Vec3(a[o], a[o + 1], a[o + 2]); };
             if (p.kind == Kind::Gouraud) {
-                e.operands.push_back({"I1", vec(v1.a, 0)});
-                e.operands.push_back({"I2", vec(v2.a, 0)});
-                e.operands.push_back({"dIdy", vec(ed.dady, 0)});
-                e.result = vec(ed.dady, 0);  // [Eq 14-41] (I2 - I1) / (y2 - y1), y down
+                e.operands.push_back({"I1", Vec3At(v1.a, 0)});
+                e.operands.push_back({"I2", Vec3At(v2.a, 0)});
+                e.operands.push_back({"dIdy", Vec3At(ed.dady, 0)});
+                e.result = Vec3At(ed.dady, 0);  // [Eq 14-41] (I2 - I1) / (y2 - y1), y down
                 e.label = "dIdy";
             } else if (p.kind == Kind::Phong) {
-                e.operands.push_back({"N1", vec(v1.a, 0)});
-                e.operands.push_back({"N2", vec(v2.a, 0)});
-                e.operands.push_back({"dNdy", vec(ed.dady, 0)});
-                e.operands.push_back({"P1", vec(v1.a, 3)});
-                e.operands.push_back({"P2", vec(v2.a, 3)});
-                e.operands.push_back({"dPdy", vec(ed.dady, 3)});
-                e.result = vec(ed.dady, 0);
+                e.operands.push_back({"N1", Vec3At(v1.a, 0)});
+                e.operands.push_back({"N2", Vec3At(v2.a, 0)});
+                e.operands.push_back({"dNdy", Vec3At(ed.dady, 0)});
+                e.operands.push_back({"P1", Vec3At(v1.a, 3)});
+                e.operands.push_back({"P2", Vec3At(v2.a, 3)});
+                e.operands.push_back({"dPdy", Vec3At(ed.dady, 3)});
+                e.result = Vec3At(ed.dady, 0);
                 e.label = "dNdy";
             } else {
                 e.result = ed.dxdy;

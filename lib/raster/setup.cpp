@@ -121,6 +121,15 @@ uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edg
     return uint32_t(count);
 }
 
+namespace {
+// 3. The viewport position of clip coordinates c, with q = 1/w: pixels, y = 0 at the top row.
+// (The early back-face test and the viewport step both call this, so they agree to the bit.)
+void ViewportXY(const DVec4& c, double q, int width, int height, ScreenVertex& s) {
+    s.x = (c.x * q * 0.5 + 0.5) * width;
+    s.y = (0.5 - c.y * q * 0.5) * height;
+}
+}  // namespace
+
 double SignedArea2(const ScreenVertex* v, int n) {  // shoelace, y down
     double s = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -292,7 +301,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     };
     // When no corner needs near clipping, the screen corners are known from the clip
     // coordinates alone: reject by area before copying any per-vertex value (half the polygons of
-    // a closed mesh). Step 3 computes the same positions the same way, so the decision is the one
+    // a closed mesh). Step 3 computes the same positions (ViewportXY), so the decision is the one
     // step 4 would make.
     bool near_clip = false;
     for (int i = 0; i < n; ++i) {
@@ -303,9 +312,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
         screen.resize(size_t(n));
         for (int i = 0; i < n; ++i) {
             const DVec4& c = clip[idx[i]];
-            const double q = 1.0 / c.w;
-            screen[size_t(i)].x = (c.x * q * 0.5 + 0.5) * f.width;
-            screen[size_t(i)].y = (0.5 - c.y * q * 0.5) * f.height;
+            ViewportXY(c, 1.0 / c.w, f.width, f.height, screen[size_t(i)]);
         }
         if (rejected_by_area(SignedArea2(screen.data(), n))) return;
     }
@@ -342,8 +349,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
         const ClipVertex& c = poly[size_t(i)];
         ScreenVertex& s = screen[size_t(i)];
         const double q = 1.0 / c.c.w;
-        s.x = (c.c.x * q * 0.5 + 0.5) * f.width;
-        s.y = (0.5 - c.c.y * q * 0.5) * f.height;   // y = 0 at the top row
+        ViewportXY(c.c, q, f.width, f.height, s);
         s.z = float(c.c.z * q * 0.5 + 0.5);
         for (int k = 0; k < kMaxAttr; ++k) s.a[k] = 0.0f;
         for (int k = 0; k < K; ++k) s.a[k] = f.perspective ? float(c.a[k] * q) : c.a[k];

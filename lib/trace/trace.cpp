@@ -18,23 +18,18 @@ static_assert(std::size(kKindNames) == size_t(EventKind::Count));
 constexpr std::string_view kRayKindNames[] = {"primary", "shadow", "reflection", "refraction"};
 }  // namespace
 
-Event::Event(const Event& o)
-    : kind(o.kind), eq(o.eq), polygon(o.polygon), edge(o.edge), x(o.x), y(o.y), label(o.label),
-      result(o.result), has_direct(o.has_direct), direct(o.direct), note(o.note) {
-    operands.reserve(o.OperandCount());
-    operands.assign(o.shared.begin(), o.shared.end());
-    operands.insert(operands.end(), o.operands.begin(), o.operands.end());
-}
+Event::Event(const Event& o) { *this = o; }
 
 Event& Event::operator=(const Event& o) {
     if (this == &o) return *this;
     kind = o.kind; eq = o.eq; polygon = o.polygon; edge = o.edge; x = o.x; y = o.y;
     label = o.label;
-    OperandList all(operands.get_allocator());  // o's operands may be this one's (o.shared)
-    all.reserve(o.OperandCount());
-    all.assign(o.shared.begin(), o.shared.end());
-    all.insert(all.end(), o.operands.begin(), o.operands.end());
-    operands = std::move(all);
+    // All of o's operands, shared first (AllOperands' order), into this event's own list. (o's
+    // shared operands live in its trace's arena, never in this event's list.)
+    operands.clear();
+    operands.reserve(o.OperandCount());
+    operands.insert(operands.end(), o.shared.begin(), o.shared.end());
+    operands.insert(operands.end(), o.operands.begin(), o.operands.end());
     shared = {};
     result = o.result; has_direct = o.has_direct; direct = o.direct;
     note = o.note;

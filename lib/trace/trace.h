@@ -133,8 +133,8 @@ struct Event {
     Event() = default;
     // An event whose operands live in `arena` (which must outlive the event: see Trace::arena).
     explicit Event(std::pmr::memory_resource* arena) : operands(arena), note(arena) {}
-    // A copy owns all its operands: the shared ones are copied in after its own (`shared` is
-    // empty in a copy, so it can outlive the trace it came from).
+    // A copy owns all its operands: the shared ones are copied into its own list, before the
+    // others (`shared` is empty in a copy, so it can outlive the trace it came from).
     Event(const Event& o);
     Event& operator=(const Event& o);
     Event(Event&&) noexcept = default;

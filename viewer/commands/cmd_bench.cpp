@@ -60,8 +60,6 @@ int RunLlvmpipeSideBySide(const BenchArgs& args) {
     llvmpipe::SideBySideConfig config;
     if (args.quick) config.slices = {64};
     if (!args.slices.empty()) config.slices = args.slices;
-    for (int s : config.slices)
-        if (s < 3 || s > 2048) throw InputError("--slices", std::to_string(s) + " is out of range (3..2048)");
     config.repeats = args.repeats > 0 ? args.repeats : args.quick ? 11 : 21;
     ProgressBar bar(!args.no_progress && isatty(fileno(stderr)));
     llvmpipe::SideBySide result;
@@ -92,6 +90,8 @@ int RunBench(const BenchArgs& args) {
         throw InputError("--repeats", std::to_string(args.repeats) + " is out of range (1..1000)");
     if (!args.slices.empty() && !args.llvmpipe)
         throw InputError("--slices", "chooses the tessellations of --llvmpipe; the full run has its own");
+    for (int s : args.slices)
+        if (s < 3 || s > 2048) throw InputError("--slices", std::to_string(s) + " is out of range (3..2048)");
     if (!args.plot.empty() && !EndsWith(args.plot, ".svg"))
         throw InputError("--plot", "'" + args.plot + "' must end in .svg");
 
