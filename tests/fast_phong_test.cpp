@@ -475,5 +475,156 @@ TEST(FastPhongGuard, HostileInputNeverAcceptsNonFiniteQuadratics) {
     }
 }
 
+// A quad about 22 px across continuing MakeTriangle's patch of normals (corners 0, 1, 2 are
+// MakeTriangle's; corner 3 closes it on the far side of diagonal 02).
+void MakeQuad(FastPhongVertex q[4]) {
+    MakeTriangle(q);
+    std::swap(q[1], q[2]);  // 0, 2, 1 -> counter-clockwise order 0, 1, 2 below
+    q[3] = {Vec2(487.5f, 418.0f), glm::normalize(Vec3(0.02f, 0.08f, 1.0f)), Vec3(0.02f, 0.08f, 0.97f)};
+    std::swap(q[1], q[3]);
+    std::swap(q[2], q[3]);
+}
+
+void QuadFan(const FastPhongVertex q[4], FastPhongVertex a[3], FastPhongVertex b[3]) {
+    a[0] = q[0]; a[1] = q[1]; a[2] = q[2];
+    b[0] = q[0]; b[1] = q[2]; b[2] = q[3];
+}
+
+// The least-squares quadratic through nine points reproduces any quadratic exactly: T0..T5 set by
+// hand, sampled at a quad's corners and midpoints, come back to 1e-9.
+TEST(FastPhongQuad, LeastSquaresReproducesAQuadratic) {
+    const double T[3][6] = {{0.5, 0.01, -0.02, 3e-4, -2e-4, 1e-4},
+                            {0.25, -0.004, 0.006, -1e-4, 5e-5, 2e-4},
+                            {1.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    const Vec2 p[9] = {{10, 10}, {40, 12}, {42, 38}, {8, 35}, {25, 11}, {41, 25}, {25, 24}, {25, 36.5}, {9, 22.5}};
+    Color I[9];
+    for (int k = 0; k < 9; ++k) {
+        float v[3];
+        for (int c = 0; c < 3; ++c) {
+            const double dx = p[k].x - 20.0, dy = p[k].y - 30.0;
+            v[c] = float(T[c][0] + T[c][1] * dy + T[c][2] * dx + T[c][3] * dy * dy + T[c][4] * dx * dy + T[c][5] * dx * dx);
+        }
+        I[k] = Color(v[0], v[1], v[2]);
+    }
+    Quadratic q[3];
+    ASSERT_TRUE(FitQuadratic(p, I, 9, 20.0, 30.0, q));
+    for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 6; ++k) EXPECT_NEAR(q[c].T[k], T[c][k], 2e-7 * (1.0 + std::abs(T[c][k]) * 1e3)) << c << " " << k;
+    // Points on one line do not determine a quadratic.
+    const Vec2 line[6] = {{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}};
+    EXPECT_FALSE(FitQuadratic(line, I, 6, 0.0, 0.0, q));
+    EXPECT_FALSE(FitQuadratic(p, I, 5, 20.0, 30.0, q));
+}
+
+// kP2Lebesgue is the maximum of the summed |P2 basis| over the triangle (5/3, at the centroid).
+TEST(FastPhongQuad, LebesgueConstantOfP2Interpolation) {
+    double worst = 0.0;
+    const int n = 120;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; i + j <= n; ++j) {
+            const double l0 = double(i) / n, l1 = double(j) / n, l2 = 1.0 - l0 - l1;
+            const double s = std::abs(l0 * (2 * l0 - 1)) + std::abs(l1 * (2 * l1 - 1)) + std::abs(l2 * (2 * l2 - 1)) +
+                             4 * (l0 * l1 + l1 * l2 + l2 * l0);
+            worst = std::max(worst, s);
+        }
+    EXPECT_NEAR(worst, kP2Lebesgue, 1e-12);
+}
+
+// FitFastPhongQuad's 3 x 3 form of the least squares gives the normal equations' quadratic, its
+// residuals are those of the nine samples, and its error bound holds over the whole quad.
+TEST(FastPhongQuad, FitIsTheLeastSquaresQuadraticAndItsBoundHolds) {
+    FastPhongVertex q[4], a[3], b[3];
+    MakeQuad(q);
+    QuadFan(q, a, b);
+    const Material m = Shiny();
+    for (bool perspective : {true, false}) {
+        const Scene s = TwoLightScene(perspective, SpecularModel::Phong);
+        const float tol = 1.0f / 255.0f;
+        const FastPhongTriangle ta = SetupFastPhong(a, s, m, FastPhongForm::Quadratic, tol, 0);
+        const FastPhongTriangle tb = SetupFastPhong(b, s, m, FastPhongForm::Quadratic, tol, 0);
+        const FastPhongTriangle fit = FitFastPhongQuad(q, ta, tb);
+        ASSERT_EQ(fit.info.samples, 9);
+        EXPECT_EQ(fit.info.corners, 4);
+        // The nine samples are exact: corners, then midpoints 01, 12, 20, 23, 30.
+        const Vec2 expect_p[9] = {q[0].p, q[1].p, q[2].p, q[3].p, 0.5f * (q[0].p + q[1].p), 0.5f * (q[1].p + q[2].p),
+                                  0.5f * (q[2].p + q[0].p), 0.5f * (q[2].p + q[3].p), 0.5f * (q[3].p + q[0].p)};
+        for (int k = 0; k < 9; ++k) {
+            EXPECT_LT(glm::length(fit.info.sample_p[k] - expect_p[k]), 1e-4f) << k;
+            const FastPhongVertex* tri = k == 3 || k >= 7 ? b : a;
+            const Vec2 p = fit.info.sample_p[k];
+            EXPECT_LT(MaxDiff(fit.info.sample_I[k], ExactPhongAt(tri, s, m, p.x, p.y)), 2e-6) << k;
+        }
+        Quadratic ls[3];
+        ASSERT_TRUE(FitQuadratic(fit.info.sample_p, fit.info.sample_I, 9, fit.I[0].ox, fit.I[0].oy, ls));
+        double resid = 0.0;
+        for (int k = 0; k < 9; ++k) {
+            const Vec2 p = fit.info.sample_p[k];
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_NEAR(fit.I[c](p.x, p.y), ls[c](p.x, p.y), 1e-7) << "sample " << k << " channel " << c;
+                resid = std::max(resid, std::abs(fit.I[c](p.x, p.y) - double(fit.info.sample_I[k][c])));
+            }
+        }
+        EXPECT_NEAR(fit.info.fit_residual, resid, 1e-8);
+        EXPECT_GT(resid, 0.0);  // nine samples of a non-quadratic: the fit is not exact
+        // The bound: est_error >= |Q - exact| over a dense grid of both triangles (the triangles'
+        // own estimates are estimates, checked the same way in SubdividesAboveToleranceAndAcceptsBelow).
+        double truth = 0.0;
+        for (const FastPhongVertex* tri : {a, b}) {
+            const int n = 40;
+            for (int i = 0; i <= n; ++i)
+                for (int j = 0; i + j <= n; ++j) {
+                    const float l0 = float(i) / n, l1 = float(j) / n, l2 = 1.0f - l0 - l1;
+                    const Vec2 p = l0 * tri[0].p + l1 * tri[1].p + l2 * tri[2].p;
+                    truth = std::max(truth, MaxDiff(fit.Evaluate(p.x, p.y), ExactPhongAt(tri, s, m, p.x, p.y)));
+                }
+        }
+        EXPECT_GE(fit.info.est_error * 1.05, truth) << "bound " << fit.info.est_error << " true " << truth;
+        EXPECT_LE(fit.info.est_error, std::max(ta.info.est_error, tb.info.est_error) + kP2Lebesgue * resid + 1e-12);
+        EXPECT_EQ(fit.decision, fit.info.est_error <= tol ? FastPhongDecision::Accept : FastPhongDecision::Fallback);
+    }
+}
+
+// MakeSpreadTriangle's triangle and its mirror image across edge 20: a parallelogram.
+void MakeSpreadQuad(double half_angle_deg, FastPhongVertex q[4], Scene& s, Material& m) {
+    FastPhongVertex tri[3];
+    MakeSpreadTriangle(half_angle_deg, tri, s, m, 40.0, 270.0);
+    q[0] = tri[0];
+    q[1] = tri[1];
+    q[2] = tri[2];
+    q[3].p = q[0].p + q[2].p - q[1].p;
+    q[3].N = q[0].N + q[2].N - q[1].N;  // the linear field continued (FastPhongVertex::N need not be unit)
+    q[3].P = q[0].P + q[2].P - q[1].P;
+}
+
+// A quad whose normals spread too far for one quadratic is refused (its triangles then go their
+// own way), and a triangle set-up that failed makes the quad fail.
+TEST(FastPhongQuad, RefusesWhatOneQuadraticCannotFit) {
+    FastPhongVertex q[4], a[3], b[3];
+    Scene s;
+    Material m;
+    const float tol = 1.0f / 255.0f;
+    // 8.7 deg of spread over each triangle: one quadratic fits the whole quad.
+    MakeSpreadQuad(5.0, q, s, m);
+    QuadFan(q, a, b);
+    const FastPhongTriangle easy = FitFastPhongQuad(q, SetupFastPhong(a, s, m, FastPhongForm::Quadratic, tol, 0),
+                                                    SetupFastPhong(b, s, m, FastPhongForm::Quadratic, tol, 0));
+    EXPECT_EQ(easy.decision, FastPhongDecision::Accept) << easy.info.est_error * 255 << "/255";
+    EXPECT_GT(easy.info.est_error, 0.0);
+    // 34.5 deg: its triangles are still accepted one by one (0.0035), the quad is not.
+    MakeSpreadQuad(20.0, q, s, m);
+    QuadFan(q, a, b);
+    const FastPhongTriangle ta = SetupFastPhong(a, s, m, FastPhongForm::Quadratic, tol, 0);
+    const FastPhongTriangle tb = SetupFastPhong(b, s, m, FastPhongForm::Quadratic, tol, 0);
+    EXPECT_EQ(ta.decision, FastPhongDecision::Accept);
+    const FastPhongTriangle fit = FitFastPhongQuad(q, ta, tb);
+    EXPECT_GT(fit.info.est_error, tol);
+    EXPECT_EQ(fit.decision, FastPhongDecision::Fallback);
+    FastPhongTriangle broken = tb;
+    broken.info.est_error = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(FitFastPhongQuad(q, ta, broken).decision, FastPhongDecision::Fallback);
+    const FastPhongTriangle vertex_form = SetupFastPhong(a, s, m, FastPhongForm::Vertex, tol, 0);
+    EXPECT_EQ(FitFastPhongQuad(q, vertex_form, tb).decision, FastPhongDecision::Fallback);
+}
+
 }  // namespace
 }  // namespace shadelab

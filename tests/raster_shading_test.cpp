@@ -479,6 +479,27 @@ TEST(RasterFastPhong, CloseToPhong) {
     }
 }
 
+// Quads big enough for fast Phong are fitted as one polygon (FitFastPhongQuad) where one
+// quadratic meets the tolerance: on bench-sphere 64 at 512 x 512 most of them are, the picture
+// stays within 2/255 of exact Phong, and every pixel keeps its polygon.
+TEST(RasterFastPhong, QuadsFittedAsOneStayCloseToPhong) {
+    Scene scene = BenchSphere(64);
+    RenderOptions o = Opts(Shading::Phong, 512, 512);
+    RenderResult phong = Render(scene, o);
+    o.shading = Shading::FastPhong;
+    RenderResult fast = Render(scene, o);
+    EXPECT_GT(fast.stats.fast_phong_quads, 200u);
+    EXPECT_LE(fast.stats.fast_phong_quads, fast.stats.fast_phong_accepted);
+    ErrorStats e = CompareImages(phong.framebuffer.color, fast.framebuffer.color);
+    EXPECT_LT(e.max_abs, 2.0 / 255.0);
+    EXPECT_LT(e.rms, 0.5 / 255.0);
+    EXPECT_EQ(phong.framebuffer.polygon, fast.framebuffer.polygon);
+    // Bit-identical reruns, and with two threads.
+    EXPECT_TRUE(SameFramebuffer(fast.framebuffer, Render(scene, o).framebuffer));
+    o.threads = 2;
+    EXPECT_TRUE(SameFramebuffer(fast.framebuffer, Render(scene, o).framebuffer));
+}
+
 TEST(RasterStats, CountsAndCulling) {
     Scene scene = BenchSphere(16);  // 16 x 8: 32 pole triangles + 96 quads
     RenderResult r = Render(scene, Opts(Shading::Gouraud, 128, 128));

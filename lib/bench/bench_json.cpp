@@ -45,6 +45,7 @@ std::string BenchJson(const std::vector<BenchRecord>& records) {
             j["max_error_vs_phong"] = Number(r.max_vs_phong);
             j["max_error_vs_phong_at"] = {r.max_vs_phong_x, r.max_vs_phong_y};
             j["fast_phong_accepted"] = r.stats.fast_phong_accepted;
+            j["fast_phong_quads"] = r.stats.fast_phong_quads;
             j["fast_phong_subdivided"] = r.stats.fast_phong_subdivided;
             j["fast_phong_fallback"] = r.stats.fast_phong_fallback;
         }

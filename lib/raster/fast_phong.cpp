@@ -360,6 +360,8 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     info.form = form;
     info.depth = depth;
     info.tolerance = tolerance;
+    info.corners = 3;
+    info.samples = form == FastPhongForm::Quadratic ? 6 : 0;
     info.decision = FastPhongDecision::Fallback;
     info.est_error = std::numeric_limits<double>::infinity();
     if (!Finite(v[0]) || !Finite(v[1]) || !Finite(v[2])) return t;
@@ -489,6 +491,183 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         info.decision = FastPhongDecision::Fallback;
     t.decision = info.decision;
     return t;
+}
+
+bool FitQuadratic(const Vec2* p, const Color* I, int count, double ox, double oy, Quadratic out[3]) {
+    if (count < 6) return false;
+    // Scaled coordinates u = (x - ox) s, w = (y - oy) s in [-1, 1] keep the normal equations well
+    // conditioned whatever the polygon's size.
+    double extent = 0.0;
+    for (int k = 0; k < count; ++k)
+        extent = std::max({extent, std::abs(p[k].x - ox), std::abs(p[k].y - oy)});
+    if (!(extent > 0.0) || !std::isfinite(extent)) return false;
+    const double s = 1.0 / extent;
+    // Normal equations M c = r (M = sum of phi phi^T over the samples, phi the six monomials).
+    double M[6][6] = {}, r[3][6] = {};
+    for (int k = 0; k < count; ++k) {
+        const double u = (p[k].x - ox) * s, w = (p[k].y - oy) * s;
+        const double phi[6] = {1.0, w, u, w * w, u * w, u * u};
+        const double v[3] = {I[k].r, I[k].g, I[k].b};
+        for (int i = 0; i < 6; ++i) {
+            for (int j = 0; j <= i; ++j) M[i][j] += phi[i] * phi[j];
+            for (int c = 0; c < 3; ++c) r[c][i] += phi[i] * v[c];
+        }
+    }
+    // Cholesky, M = L L^T (lower triangle in place).
+    for (int j = 0; j < 6; ++j) {
+        double d = M[j][j];
+        for (int k = 0; k < j; ++k) d -= M[j][k] * M[j][k];
+        if (!(d > 1e-12 * double(count))) return false;  // the samples do not pin this monomial
+        M[j][j] = std::sqrt(d);
+        for (int i = j + 1; i < 6; ++i) {
+            double e = M[i][j];
+            for (int k = 0; k < j; ++k) e -= M[i][k] * M[j][k];
+            M[i][j] = e / M[j][j];
+        }
+    }
+    const double unscale[6] = {1.0, s, s, s * s, s * s, s * s};
+    for (int c = 0; c < 3; ++c) {
+        double y[6], x[6];
+        for (int i = 0; i < 6; ++i) {  // L y = r
+            double e = r[c][i];
+            for (int k = 0; k < i; ++k) e -= M[i][k] * y[k];
+            y[i] = e / M[i][i];
+        }
+        for (int i = 5; i >= 0; --i) {  // L^T x = y
+            double e = y[i];
+            for (int k = i + 1; k < 6; ++k) e -= M[k][i] * x[k];
+            x[i] = e / M[i][i];
+        }
+        double T[6];
+        for (int i = 0; i < 6; ++i) T[i] = x[i] * unscale[i];
+        SetQuadratic(out[c], T, ox, oy);
+    }
+    return true;
+}
+
+FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTriangle& t012,
+                                   const FastPhongTriangle& t023) {
+    FastPhongTriangle q;
+    q.n = t012.n;
+    FastPhongSetupInfo& info = q.info;
+    info = t012.info;  // A, B, C and the first light's Eq 14-47 values: those of triangle 012
+    info.corners = 4;
+    info.decision = FastPhongDecision::Fallback;
+    info.est_error = std::numeric_limits<double>::infinity();
+    const FastPhongSetupInfo& a = t012.info;
+    const FastPhongSetupInfo& b = t023.info;
+    if (a.form != FastPhongForm::Quadratic || b.form != FastPhongForm::Quadratic || a.samples != 6 ||
+        b.samples != 6 || !std::isfinite(a.est_error) || !std::isfinite(b.est_error))
+        return q;
+    // The nine distinct samples: 012's six (v0, v1, v2, m01, m12, m20), then 023's v3, m23, m30
+    // (its v0, v2 and m02 are 012's nodes 0, 2 and 5).
+    static constexpr int kExtra[3] = {2, 4, 5};     // in 023's samples
+    static constexpr int kShared[3] = {0, 2, 5};    // 023's nodes 0, 1, 3 among 012's
+    info.samples = 9;
+    for (int k = 0; k < 6; ++k) {
+        info.sample_p[k < 3 ? k : k + 1] = a.sample_p[k];
+        info.sample_I[k < 3 ? k : k + 1] = a.sample_I[k];
+    }
+    info.sample_p[3] = b.sample_p[2];
+    info.sample_I[3] = b.sample_I[2];
+    for (int k = 1; k < 3; ++k) {
+        info.sample_p[6 + k] = b.sample_p[kExtra[k]];
+        info.sample_I[6 + k] = b.sample_I[kExtra[k]];
+    }
+    const Vec2 centre = (v[0].p + v[1].p + v[2].p + v[3].p) / 4.0f;
+    info.origin = centre;
+    const double ox = centre.x, oy = centre.y;
+    const Barycentric bary = MakeBarycentric(v, ox, oy);  // of triangle 012
+    if (!bary.ok) return q;
+    const Linear* l = bary.l;
+
+    // Least squares over the nine samples, written as 012's P2 interpolant with corrected node
+    // values: Q = sum_j (I_j + d_j) phi_j (phi_j the P2 basis of triangle 012). Q's residuals are
+    // d_j at 012's six nodes and (Phi d - e)_s at the three others, where e_s = I_s - P2(p_s) is
+    // the interpolant's miss there and Phi[s][j] = phi_j(p_s). Minimizing |d|^2 + |Phi d - e|^2
+    // gives d = Phi^T (I + Phi Phi^T)^-1 e: a 3 x 3 system instead of the 6 x 6 normal equations.
+    auto basis_at = [&](const Vec2& p, double phi[6]) {
+        double m[3];
+        for (int k = 0; k < 3; ++k) m[k] = l[k].alpha + l[k].beta * (p.x - ox) + l[k].gamma * (p.y - oy);
+        for (int k = 0; k < 3; ++k) phi[k] = m[k] * (2.0 * m[k] - 1.0);
+        phi[3] = 4.0 * m[0] * m[1];
+        phi[4] = 4.0 * m[1] * m[2];
+        phi[5] = 4.0 * m[2] * m[0];
+    };
+    double Phi[3][6];
+    for (int s = 0; s < 3; ++s) basis_at(b.sample_p[kExtra[s]], Phi[s]);
+    double G[3][3];  // I + Phi Phi^T
+    for (int r = 0; r < 3; ++r)
+        for (int s = 0; s < 3; ++s) {
+            double g = r == s ? 1.0 : 0.0;
+            for (int j = 0; j < 6; ++j) g += Phi[r][j] * Phi[s][j];
+            G[r][s] = g;
+        }
+    const double det = G[0][0] * (G[1][1] * G[2][2] - G[1][2] * G[2][1]) -
+                       G[0][1] * (G[1][0] * G[2][2] - G[1][2] * G[2][0]) +
+                       G[0][2] * (G[1][0] * G[2][1] - G[1][1] * G[2][0]);
+    if (!(det >= 1.0) || !std::isfinite(det)) return q;  // I + Phi Phi^T has eigenvalues >= 1
+    double Gi[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int s = 0; s < 3; ++s) {
+            const int r1 = (s + 1) % 3, r2 = (s + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+            Gi[r][s] = (G[r1][c1] * G[r2][c2] - G[r1][c2] * G[r2][c1]) / det;
+        }
+    double node[3][6], d[3][6], miss[3][3];  // per channel: corrected node values, d, Phi d - e
+    for (int c = 0; c < 3; ++c) {
+        double I[6], e[3], w[3];
+        for (int j = 0; j < 6; ++j) I[j] = a.sample_I[j][c];
+        for (int s = 0; s < 3; ++s) {
+            double p2 = 0.0;
+            for (int j = 0; j < 6; ++j) p2 += Phi[s][j] * I[j];
+            e[s] = double(b.sample_I[kExtra[s]][c]) - p2;
+        }
+        for (int r = 0; r < 3; ++r) w[r] = Gi[r][0] * e[0] + Gi[r][1] * e[1] + Gi[r][2] * e[2];
+        for (int j = 0; j < 6; ++j) {
+            d[c][j] = Phi[0][j] * w[0] + Phi[1][j] * w[1] + Phi[2][j] * w[2];
+            node[c][j] = I[j] + d[c][j];
+        }
+        for (int s = 0; s < 3; ++s) {
+            double pd = 0.0;
+            for (int j = 0; j < 6; ++j) pd += Phi[s][j] * d[c][j];
+            miss[c][s] = pd - e[s];
+        }
+    }
+    // Q's monomials: the P2 basis polynomials about the centre, weighted by the node values.
+    double basis[6][6] = {};
+    for (int k = 0; k < 3; ++k) {
+        LinearProduct(l[k], l[k], 2.0, basis[k]);
+        basis[k][0] -= l[k].alpha;
+        basis[k][1] -= l[k].gamma;
+        basis[k][2] -= l[k].beta;
+    }
+    LinearProduct(l[0], l[1], 4.0, basis[3]);
+    LinearProduct(l[1], l[2], 4.0, basis[4]);
+    LinearProduct(l[2], l[0], 4.0, basis[5]);
+    for (int c = 0; c < 3; ++c) {
+        double T[6] = {};
+        for (int s = 0; s < 6; ++s)
+            for (int j = 0; j < 6; ++j) T[j] += node[c][s] * basis[s][j];
+        SetQuadratic(q.I[c], T, ox, oy);
+    }
+    // The guard's bound on each triangle: its own estimate plus (5/3) its nodes' residuals.
+    double r012 = 0.0, r023 = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        for (int j = 0; j < 6; ++j) r012 = std::max(r012, std::abs(d[c][j]));
+        for (int j : kShared) r023 = std::max(r023, std::abs(d[c][j]));
+        for (int s = 0; s < 3; ++s) r023 = std::max(r023, std::abs(miss[c][s]));
+    }
+    info.fit_residual = std::max(r012, r023);
+    const double bound012 = a.est_error + kP2Lebesgue * r012, bound023 = b.est_error + kP2Lebesgue * r023;
+    double worst = std::max(bound012, bound023);
+    if (!std::isfinite(worst)) worst = std::numeric_limits<double>::infinity();
+    info.worst_point = bound012 >= bound023 ? a.worst_point : b.worst_point;
+    info.est_error = worst;
+    info.checks = a.checks + b.checks;
+    info.spread_deg = std::max(a.spread_deg, b.spread_deg);
+    info.decision = worst <= info.tolerance ? FastPhongDecision::Accept : FastPhongDecision::Fallback;
+    q.decision = info.decision;
+    return q;
 }
 
 PowTable::PowTable(float n) : n_(n), table_(kSize + 2) {

@@ -87,9 +87,13 @@ struct FastPhongSetupInfo {
     int lights = 0;
     FastPhongLightInfo light[kFastPhongInfoLights];
     DVec3 V{0.0};               // unit, toward the eye, held constant (Vertex / Centroid)
-    // Quadratic: the six exact samples (vertices 0, 1, 2, then midpoints 01, 12, 20).
-    Vec2 sample_p[6];
-    Color sample_I[6];
+    // Quadratic: the exact samples. A triangle's six: vertices 0, 1, 2, then midpoints 01, 12, 20.
+    // A quad's nine (FitFastPhongQuad): vertices 0, 1, 2, 3, then midpoints 01, 12, 20, 23, 30.
+    int corners = 3;            // 3: a triangle; 4: a quad fitted as one (FitFastPhongQuad)
+    int samples = 6;
+    Vec2 sample_p[9];
+    Color sample_I[9];
+    double fit_residual = 0.0;  // quad: max |quadratic - sample| over the nine samples
 };
 
 struct FastPhongTriangle {
@@ -115,6 +119,28 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene,
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
                                  const Scene& scene, const Material& m, FastPhongForm form,
                                  float tolerance, int depth);
+// Least squares: per channel, the quadratic in T order about (ox, oy) that best fits `count`
+// (>= 6) samples I at screen points p. False when the points do not determine a quadratic
+// (fewer than six, or all on one conic such as a line).
+bool FitQuadratic(const Vec2* p, const Color* I, int count, double ox, double oy, Quadratic out[3]);
+
+// The Lebesgue constant of quadratic interpolation through a triangle's vertices and edge
+// midpoints: max over the triangle of the sum of |P2 basis|. A quadratic whose values at the six
+// nodes are within r of zero stays within (5/3) r over the whole triangle.
+inline constexpr double kP2Lebesgue = 5.0 / 3.0;
+
+// Fast Phong for a convex quad as one polygon (the Quadratic form): one quadratic per channel,
+// fitted by least squares to the nine exact samples of its fan triangles (0, 1, 2) and (0, 2, 3)
+// (their corners and edge midpoints), which must be SetupFastPhong's Quadratic set-ups of
+// v[0], v[1], v[2] and v[0], v[2], v[3]. The guard's bound: on each triangle T,
+//   |Q - exact| <= |Q - P2_T| + |P2_T - exact| <= (5/3) max |Q - sample| over T's six nodes
+//                                                 + T's own guard estimate,
+// because Q - P2_T is a quadratic whose node values are Q's residuals (kP2Lebesgue). Accepted
+// when the larger of the two bounds is within the tolerance; otherwise Fallback, and the caller
+// shades the two triangles by their own set-ups.
+FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTriangle& t012,
+                                   const FastPhongTriangle& t023);
+
 // ExactPhongAt at a vertex: Illuminate(P, N/|N|, camera.ToEye(P)).
 Color ExactPhongAtVertex(const FastPhongVertex& v, const Scene& scene, const Material& m);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "raster/fast_phong.h"
+#include "raster/lanes.h"
 #include "raster/pixel_shader.h"
 #include "render/render.h"
 #include "scene/scene.h"
@@ -78,19 +79,27 @@ struct FastQuads {
     bool has_spec = false;   // + spec_scale * (spec_base)^n per pixel
     Quadratic spec_base;
     Color spec_scale{0.0f};
+    // Direct mode's copy: T0..T5 as floats, lanes r, g, b and the specular base, about (ox, oy)
+    // (SetupFastPhong gives all four quadratics one origin).
+    F4 T[6];
+    double ox = 0.0, oy = 0.0;
     explicit FastQuads(const FastPhongTriangle& t)
-        : I{t.I[0], t.I[1], t.I[2]}, has_spec(t.has_spec), spec_base(t.spec_base), spec_scale(t.spec_scale) {}
+        : I{t.I[0], t.I[1], t.I[2]}, has_spec(t.has_spec), spec_base(t.spec_base), spec_scale(t.spec_scale),
+          ox(t.I[0].ox), oy(t.I[0].oy) {
+        for (int k = 0; k < 6; ++k)
+            T[k] = F4{float(I[0].T[k]), float(I[1].T[k]), float(I[2].T[k]), has_spec ? float(spec_base.T[k]) : 0.0f};
+    }
 };
 
 // Per-thread counters, summed at the end.
 struct Counters {
     size_t pixels_shaded = 0, pixels_tested = 0;
     size_t culled = 0, outside = 0, clipped = 0, degenerate = 0;
-    size_t fp_accept = 0, fp_subdivide = 0, fp_fallback = 0;
+    size_t fp_accept = 0, fp_subdivide = 0, fp_fallback = 0, fp_quads = 0;
     void Add(const Counters& o) {
         pixels_shaded += o.pixels_shaded; pixels_tested += o.pixels_tested;
         culled += o.culled; outside += o.outside; clipped += o.clipped; degenerate += o.degenerate;
-        fp_accept += o.fp_accept; fp_subdivide += o.fp_subdivide; fp_fallback += o.fp_fallback;
+        fp_accept += o.fp_accept; fp_subdivide += o.fp_subdivide; fp_fallback += o.fp_fallback; fp_quads += o.fp_quads;
     }
 };
 

@@ -393,6 +393,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     st.polygons_clipped = counters.clipped;
     st.degenerate_skipped = counters.degenerate;
     st.fast_phong_accepted = counters.fp_accept;
+    st.fast_phong_quads = counters.fp_quads;
     st.fast_phong_subdivided = counters.fp_subdivide;
     st.fast_phong_fallback = counters.fp_fallback;
     (void)total_vertices;

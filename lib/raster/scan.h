@@ -294,29 +294,28 @@ struct Scanner {
                 // c = T5: no loop-carried additions (Incremental mode below keeps the lecture's
                 // two additions per pixel). Specular triangles add spec_scale (spec_base)^n, the
                 // base by its own polynomial and the power from the table.
-                float A[3], Bc[3], Cc[3];
-                for (int c = 0; c < 3; ++c) {
-                    const SpanPoly sp = SpanPolynomial(ft.I[c], xc, yc);
-                    A[c] = float(sp.a);
-                    Bc[c] = float(sp.b);
-                    Cc[c] = float(sp.c);
-                }
-                float As = 0.0f, Bs = 0.0f, Cs = 0.0f;
-                if (ft.has_spec) {
-                    const SpanPoly sp = SpanPolynomial(ft.spec_base, xc, yc);
-                    As = float(sp.a);
-                    Bs = float(sp.b);
-                    Cs = float(sp.c);
-                }
+                // The four polynomials at once in float lanes (r, g, b, specular base), from the
+                // span's first pixel centre relative to the origin: a = q(x0, y), b = T2 + T4 dy +
+                // 2 T5 dx, c = T5.
+                const F4* T = ft.T;
+                const float dx = float(xc - ft.ox), dy = float(yc - ft.oy);
+                const F4 Bq = T[2] + T[4] * Splat(dy) + Splat(2.0f * dx) * T[5];
+                const F4 Aq = T[0] + Splat(dy) * (T[1] + T[3] * Splat(dy)) + Splat(dx) * (T[2] + T[4] * Splat(dy) + T[5] * Splat(dx));
+                const F4 Cq = T[5];
+                [[maybe_unused]] const float A[3] = {Aq[0], Aq[1], Aq[2]}, Bc[3] = {Bq[0], Bq[1], Bq[2]},
+                                             Cc[3] = {Cq[0], Cq[1], Cq[2]};
+                const float As = Aq[3], Bs = Bq[3], Cs = Cq[3];
                 int i = 0;
                 if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
                     const I4 ids = I4{id, id, id, id};
                     I4 passed = I4{0, 0, 0, 0};
                     F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
                     // The coefficients laid out as the row's words (r g b r | g b r g | b r g b).
-                    const ColorWords4 Aw = InterleaveColors4(Splat(A[0]), Splat(A[1]), Splat(A[2])),
-                                      Bw = InterleaveColors4(Splat(Bc[0]), Splat(Bc[1]), Splat(Bc[2])),
-                                      Cw = InterleaveColors4(Splat(Cc[0]), Splat(Cc[1]), Splat(Cc[2]));
+                    auto words = [](F4 v) {
+                        return ColorWords4{{SHADELAB_SHUFFLE1(v, 0, 1, 2, 0), SHADELAB_SHUFFLE1(v, 1, 2, 0, 1),
+                                            SHADELAB_SHUFFLE1(v, 2, 0, 1, 2)}};
+                    };
+                    const ColorWords4 Aw = words(Aq), Bw = words(Bq), Cw = words(Cq);
                     for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
                         const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
                         ColorWords4 c;
@@ -1046,7 +1045,7 @@ struct Scanner {
             e.polygon = p.id;
             e.label = "T";
             SetOps(e.operands, {{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
-                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 29);
+                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 30);
             for (size_t k = 0; k < 6; ++k) e.operands.push_back({Indexed("T", k), in.T[k]});
             for (int c = 0; c < 3; ++c)
                 for (size_t k = 0; k < 6; ++k)
@@ -1057,9 +1056,11 @@ struct Scanner {
             e.operands.push_back({"spread_deg", in.spread_deg});
             e.operands.push_back({"depth", double(p.fast_depth)});
             e.result = in.est_error;
+            if (in.corners == 4) e.operands.push_back({"fit_residual", in.fit_residual});
             e.note = in.form == FastPhongForm::Vertex     ? "form: vertex (textbook)"
                      : in.form == FastPhongForm::Centroid ? "form: centroid"
-                                                          : "form: quadratic through 6 exact samples";
+                     : in.corners == 4 ? "form: quad, least-squares quadratic through 9 exact samples"
+                                       : "form: quadratic through 6 exact samples";
             Event& g = rec.NewEvent();
             g.kind = EventKind::GuardDecision;
             g.polygon = p.id;

@@ -190,6 +190,11 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
     }
     FastPhongTriangle t = SetupFastPhong(tri, vertex_I, scene, *proto.material, f.options.fast_phong,
                                          f.options.fast_phong_tolerance, depth);
+    PlaceFastPhong(proto, tri, sv, depth, t);
+}
+
+void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
+                           int depth, FastPhongTriangle& t) {
     if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {
         ++out.counters.fp_subdivide;
         // Midpoints in screen space; N and P linearly, exactly as Phong interpolates them.
@@ -244,6 +249,66 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
         }
     }
     AddPolygon(p, sv, 3);
+}
+
+// A convex screen quad as one fast-Phong polygon: the two fan triangles' set-ups (which the
+// fallback uses as they are), then one least-squares quadratic over both (FitFastPhongQuad). Half
+// the edges and spans of two triangles, for no more exact evaluations. False when the quad is not
+// convex, or a fan triangle is too small for fast Phong (the caller then fans it as usual).
+bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool clipped, size_t object) {
+    const Scene& scene = *f.scene;
+    const Mesh& mesh = scene.objects[object].mesh;
+    FastPhongVertex v[4];
+    for (int k = 0; k < 4; ++k) {
+        const ScreenVertex& s = screen[size_t(k)];
+        const ClipVertex& cv = poly[size_t(k)];
+        v[k].p = Vec2(float(s.x), float(s.y));
+        v[k].N = Vec3(cv.a[0], cv.a[1], cv.a[2]);
+        v[k].P = Vec3(cv.a[3], cv.a[4], cv.a[5]);
+    }
+    static constexpr int kFan[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    FastPhongVertex tri[2][3];
+    ScreenVertex sv[2][3];
+    double area2[2];
+    for (int t = 0; t < 2; ++t) {
+        for (int k = 0; k < 3; ++k) {
+            tri[t][k] = v[kFan[t][k]];
+            sv[t][k] = screen[size_t(kFan[t][k])];
+        }
+        area2[t] = SignedArea2(sv[t], 3);
+        if (!(0.5 * std::fabs(area2[t]) >= kFastPhongMinArea)) return false;
+    }
+    if ((area2[0] > 0.0) != (area2[1] > 0.0)) return false;  // not convex (diagonal 02 outside)
+    // The other diagonal must be inside too: 013 and 123 turn the same way.
+    const ScreenVertex d[2][3] = {{screen[0], screen[1], screen[3]}, {screen[1], screen[2], screen[3]}};
+    if ((SignedArea2(d[0], 3) > 0.0) != (area2[0] > 0.0) || (SignedArea2(d[1], 3) > 0.0) != (area2[0] > 0.0))
+        return false;
+    const bool known = !clipped && !mesh.normals.empty();
+    FastPhongTriangle ft[2];
+    for (int t = 0; t < 2; ++t) {
+        Color vI[3];
+        if (known)
+            for (int k = 0; k < 3; ++k) vI[k] = f.vertex_I[object][idx[kFan[t][k]]];
+        ft[t] = SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
+                               f.options.fast_phong_tolerance, 0);
+    }
+    FastPhongTriangle q = FitFastPhongQuad(v, ft[0], ft[1]);
+    if (q.decision == FastPhongDecision::Accept) {
+        ++out.counters.fp_accept;
+        ++out.counters.fp_quads;
+        RasterPolygon p = proto;
+        p.fast_depth = 0;
+        p.kind = Kind::Quadratic;
+        p.attrs = 0;
+        p.fast = int(out.fast.size());
+        out.fast.emplace_back(q);
+        if (keep_info) out.fast_info.push_back(q);
+        AddPolygon(p, screen.data(), 4);
+        return true;
+    }
+    // One quadratic does not fit the quad: each triangle by its own set-up.
+    for (int t = 0; t < 2; ++t) PlaceFastPhong(proto, tri[t], sv[t], 0, ft[t]);
+    return true;
 }
 
 void Setup::Face(size_t object, size_t face, bool wanted) {
@@ -379,6 +444,9 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
         AddPolygon(proto, screen.data(), m);
         return;
     }
+    if (shading == Shading::FastPhong && m == 4 && f.options.fast_phong == FastPhongForm::Quadratic &&
+        FastPhongQuad(proto, idx, clipped, object))
+        return;
     if (shading == Shading::FastPhong) {
         // Fan-triangulate; each triangle gets its quadratics (screen-space N and P).
         for (int i = 1; i + 1 < m; ++i) {

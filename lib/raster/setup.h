@@ -26,6 +26,11 @@ struct Setup {
     // vertex_I: the exact intensities at the corners when known (else null).
     void FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
                    int depth, const Color* vertex_I);
+    // The triangle by its set-up t: accepted, subdivided (depth + 1) or shaded by exact Phong.
+    void PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
+                        int depth, FastPhongTriangle& t);
+    // The current polygon (poly, screen: four corners) as one fast-Phong quad; see setup.cpp.
+    bool FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool clipped, size_t object);
 };
 
 }  // namespace shadelab::raster

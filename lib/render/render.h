@@ -49,7 +49,9 @@ struct RenderStats {
     double ms = 0.0;                   // the render alone: clear, set-up, rasterization
     // Rasterizer
     size_t polygons_culled = 0, polygons_outside = 0, polygons_clipped = 0, degenerate_skipped = 0;
-    size_t fast_phong_accepted = 0, fast_phong_subdivided = 0, fast_phong_fallback = 0;
+    // Fast Phong's guard, in polygons: accepted (of which quads fitted as one: fast_phong_quads),
+    // subdivided, and shaded by exact Phong (fallback, triangles).
+    size_t fast_phong_accepted = 0, fast_phong_subdivided = 0, fast_phong_fallback = 0, fast_phong_quads = 0;
     // Ray tracer
     double bvh_build_ms = 0.0;
     size_t primary_rays = 0, shadow_rays = 0, secondary_rays = 0, shadow_rays_skipped = 0;

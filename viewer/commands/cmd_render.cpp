@@ -49,6 +49,7 @@ std::string StatsJson(const RenderStats& s, const std::string& scene, const Rend
     field("polygons_clipped", std::to_string(s.polygons_clipped));
     field("degenerate_skipped", std::to_string(s.degenerate_skipped));
     field("fast_phong_accepted", std::to_string(s.fast_phong_accepted));
+    field("fast_phong_quads", std::to_string(s.fast_phong_quads));
     field("fast_phong_subdivided", std::to_string(s.fast_phong_subdivided));
     field("fast_phong_fallback", std::to_string(s.fast_phong_fallback));
     field("bvh_build_ms", num(s.bvh_build_ms));
