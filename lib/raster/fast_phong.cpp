@@ -1,8 +1,10 @@
 #include "raster/fast_phong.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "shade/illumination.h"
 
@@ -223,18 +225,12 @@ Color P2At(const Color f[6], const float l[3]) {
            f[4] * (4.0f * l[1] * l[2]) + f[5] * (4.0f * l[2] * l[0]);
 }
 
-// Quadratic form: the P2 interpolant through the six exact samples, per channel.
-void SetupSixSample(const FastPhongVertex v[3], const Color* vertex_I, const Scene& scene,
-                    const Material& m, const Barycentric& bary, FastPhongTriangle& t) {
+// The six samples of the Quadratic form: vertices 0, 1, 2, then edge midpoints 01, 12, 20.
+constexpr float kSampleBary[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
+
+// Quadratic form: the P2 interpolant through the six exact samples (info.sample_I), per channel.
+void FitSixSample(const Barycentric& bary, FastPhongTriangle& t) {
     FastPhongSetupInfo& info = t.info;
-    // Samples: vertices 0, 1, 2, then edge midpoints 01, 12, 20.
-    static constexpr float kBary[6][3] = {{1, 0, 0},     {0, 1, 0},     {0, 0, 1},
-                                          {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
-    for (int s = 0; s < 6; ++s) {
-        const float* w = kBary[s];
-        info.sample_p[s] = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
-        info.sample_I[s] = vertex_I && s < 3 ? vertex_I[s] : ExactAtBary(v, scene, m, w[0], w[1], w[2]);
-    }
     // P2 basis: vertex k: l_k (2 l_k - 1); midpoint jk: 4 l_j l_k.
     const Linear* l = bary.l;
     double basis[6][6] = {};
@@ -257,6 +253,27 @@ void SetupSixSample(const FastPhongVertex v[3], const Color* vertex_I, const Sce
         }
     }
     for (int c = 0; c < 3; ++c) SetQuadratic(t.I[c], T[c], info.origin.x, info.origin.y);
+}
+
+// The exact function at `count` barycentric points of triangle v: by the sampler's lanes, or
+// one at a time (ExactAtBary).
+void ExactAtMany(const FastPhongVertex v[3], const Scene& scene, const Material& m, const ExactSampler* sampler,
+                 int count, const float (*w)[3], Color* out) {
+    if (!sampler) {
+        for (int k = 0; k < count; ++k) out[k] = ExactAtBary(v, scene, m, w[k][0], w[k][1], w[k][2]);
+        return;
+    }
+    constexpr int kMax = 32;
+    Vec3 N[kMax], P[kMax];
+    for (int k0 = 0; k0 < count; k0 += kMax) {
+        const int n = std::min(kMax, count - k0);
+        for (int k = 0; k < n; ++k) {
+            const float* l = w[k0 + k];
+            N[k] = l[0] * v[0].N + l[1] * v[1].N + l[2] * v[2].N;  // [Eq 14-45], renormalized by the sampler
+            P[k] = l[0] * v[0].P + l[1] * v[1].P + l[2] * v[2].P;
+        }
+        sampler->Shade(n, N, P, out + k0);
+    }
 }
 
 }  // namespace
@@ -353,7 +370,7 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene,
 
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
                                  const Scene& scene, const Material& m, FastPhongForm form,
-                                 float tolerance, int depth) {
+                                 float tolerance, int depth, const ExactSampler* sampler, bool describe) {
     FastPhongTriangle t;
     t.n = m.n;
     FastPhongSetupInfo& info = t.info;
@@ -373,12 +390,16 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     const double ox = info.origin.x, oy = info.origin.y;
     const Barycentric bary = MakeBarycentric(v, ox, oy);
     if (!bary.ok || !SolveNormalPlane(v, ox, oy, info.A, info.B, info.C)) return t;
-    info.spread_deg = SpreadDegrees(v);
+    if (describe) info.spread_deg = SpreadDegrees(v);
 
     if (form == FastPhongForm::Quadratic) {
-        SetupSixSample(v, vertex_I, scene, m, bary, t);
+        // (The samples themselves are evaluated with the guard's first checks, below.)
+        for (int s = 0; s < 6; ++s) {
+            const float* w = kSampleBary[s];
+            info.sample_p[s] = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+        }
         // First light's Eq 14-47 / 14-48 values for the trace, as the Taylor forms record them.
-        if (!scene.lights.empty()) {
+        if (describe && !scene.lights.empty()) {
             const Vec3 Pc = (v[0].P + v[1].P + v[2].P) / 3.0f;
             const RationalCoeffs k =
                 DotProducts(DVec3(SampleLight(scene.lights[0], Pc).L), info.A, info.B, info.C);
@@ -415,13 +436,14 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     static constexpr double kEarlyAccept = 0.25;
     double worst = 0.0;
     int count = 0;
-    auto check = [&](const float w[3]) {
+    // One check: the form against the exact value at barycentric w.
+    auto take = [&](const float w[3], const Color& exact) {
         const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
         // The Quadratic form's value straight from its Lagrange form (the same quadratic as
         // T0..T5, without the monomials); the Taylor forms through Evaluate.
         const Color approx = form == FastPhongForm::Quadratic ? P2At(info.sample_I, w)
                                                                : t.Evaluate(p.x, p.y);
-        const Color r = approx - ExactAtBary(v, scene, m, w[0], w[1], w[2]);
+        const Color r = approx - exact;
         ++count;
         const double err =
             std::max({std::abs(double(r.r)), std::abs(double(r.g)), std::abs(double(r.b))});
@@ -431,11 +453,33 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         }
         return r;
     };
+    auto check = [&](const float w[3]) { return take(w, ExactAtBary(v, scene, m, w[0], w[1], w[2])); };
     if (form == FastPhongForm::Vertex) {
         for (const auto& w : kVertexChecks) check(w);
     } else if (form == FastPhongForm::Centroid) {
         for (const auto& w : kCentroidChecks) check(w);
     } else {
+        // First round, evaluated together: the samples not handed in, the terminator crossings,
+        // and the first four checks.
+        // At most 6 samples, 2 crossings per light (N.L is linear along the edges) and 4 checks.
+        constexpr int kStack = 32;
+        const size_t need = 10 + 2 * scene.lights.size();
+        float stack_pts[kStack][3];
+        Color stack_exact[kStack];
+        std::vector<std::array<float, 3>> heap_pts;
+        std::vector<Color> heap_exact;
+        float (*pts)[3] = stack_pts;
+        Color* exact = stack_exact;
+        if (need > size_t(kStack)) {
+            heap_pts.resize(need);
+            heap_exact.resize(need);
+            pts = reinterpret_cast<float (*)[3]>(heap_pts.data());
+            exact = heap_exact.data();
+        }
+        int np = 0;
+        const int first_sample = vertex_I ? 3 : 0;
+        for (int s = first_sample; s < 6; ++s) std::copy(kSampleBary[s], kSampleBary[s] + 3, pts[np++]);
+        const int first_kink = np;
         bool kink = false;
         for (const Light& light : scene.lights) {
             float NL[3];
@@ -447,20 +491,27 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 const int b = (a + 1) % 3;
                 if ((NL[a] > 0.0f) == (NL[b] > 0.0f)) continue;
                 const float s = NL[a] / (NL[a] - NL[b]);
-                float w[3] = {0.0f, 0.0f, 0.0f};
+                float* w = pts[np++];
+                w[0] = w[1] = w[2] = 0.0f;
                 w[a] = 1.0f - s;
                 w[b] = s;
-                check(w);
                 kink = true;
             }
         }
+        const int first_check = np;
+        for (int k = 0; k < 4; ++k) std::copy(kQuadraticChecks[k], kQuadraticChecks[k] + 3, pts[np++]);
+        ExactAtMany(v, scene, m, sampler, np, pts, exact);
+        for (int s = 0; s < 6; ++s) info.sample_I[s] = s < first_sample ? vertex_I[s] : exact[s - first_sample];
+        FitSixSample(bary, t);
+        for (int k = first_kink; k < first_check; ++k) take(pts[k], exact[k]);
         Color r[7];
-        for (int k = 0; k < 4; ++k) r[k] = check(kQuadraticChecks[k]);
+        for (int k = 0; k < 4; ++k) r[k] = take(pts[first_check + k], exact[first_check + k]);
         // Edge ij's cubic coefficient: from its one check, or the antisymmetric part of two.
         static constexpr double kEdge = double(kQ) * (1.0 - kQ) * (2.0 * kQ - 1.0);
         Color c[3];
         if (kink || !(worst <= kEarlyAccept * tolerance)) {
-            for (int k = 4; k < 7; ++k) r[k] = check(kQuadraticChecks[k]);
+            ExactAtMany(v, scene, m, sampler, 3, kQuadraticChecks + 4, exact);
+            for (int k = 4; k < 7; ++k) r[k] = take(kQuadraticChecks[k], exact[k - 4]);
             for (int e = 0; e < 3; ++e) c[e] = (r[e] - r[e + 4]) / float(2.0 * kEdge);
         } else {
             for (int e = 0; e < 3; ++e) c[e] = r[e] / float(kEdge);

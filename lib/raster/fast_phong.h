@@ -108,6 +108,16 @@ struct FastPhongTriangle {
     Color Evaluate(double x, double y) const;
 };
 
+// The exact function at many points at once: out[k] = the illumination model at world point P[k]
+// with normal N[k] (renormalized here; the eye direction from P[k]). The rasterizer hands in its
+// Phong pixel shader's lanes, so that fast Phong fits and checks against the very values Phong
+// shading puts on the screen, sixteen points per instruction; without one, each point goes
+// through Illuminate (ExactPhongAt).
+struct ExactSampler {
+    virtual ~ExactSampler() = default;
+    virtual void Shade(int count, const Vec3* N, const Vec3* P, Color* out) const = 0;
+};
+
 // Sets up one triangle (screen-space linear interpolation). Degenerate (zero-area or non-finite)
 // triangles come back as Fallback with est_error = infinity.
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene, const Material& m,
@@ -116,9 +126,12 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene,
 // The same, with the exact intensities at the three vertices already known (the rasterizer shades
 // each mesh vertex once; sub-triangles reuse their parent's info.sample_I). They must be
 // ExactPhongAtVertex's values. Saves three of the Quadratic form's 10 to 13 exact evaluations.
+// sampler: evaluates the Quadratic form's samples and checks (null: Illuminate). describe = false
+// skips what only the trace shows (spread_deg and the first light's Eq 14-47/14-48 values).
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
                                  const Scene& scene, const Material& m, FastPhongForm form,
-                                 float tolerance, int depth);
+                                 float tolerance, int depth, const ExactSampler* sampler = nullptr,
+                                 bool describe = true);
 // Least squares: per channel, the quadratic in T order about (ox, oy) that best fits `count`
 // (>= 6) samples I at screen points p. False when the points do not determine a quadratic
 // (fewer than six, or all on one conic such as a line).

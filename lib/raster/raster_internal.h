@@ -3,6 +3,7 @@
 // Not part of the library's interface.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -88,6 +89,32 @@ struct FastQuads {
           ox(t.I[0].ox), oy(t.I[0].oy) {
         for (int k = 0; k < 6; ++k)
             T[k] = F4{float(I[0].T[k]), float(I[1].T[k]), float(I[2].T[k]), has_spec ? float(spec_base.T[k]) : 0.0f};
+    }
+};
+
+// Fast Phong's exact samples and guard checks by the Phong pixel shader's lanes (ExactSampler):
+// the values Phong shading puts on the screen, sixteen at a time. get() is null when the material
+// is not vectorizable (SetupFastPhong then calls Illuminate point by point).
+struct LaneSampler final : ExactSampler {
+    const PixelShader& shader;
+    explicit LaneSampler(const PixelShader& s) : shader(s) {}
+    const ExactSampler* get() const { return shader.vectorizable() ? this : nullptr; }
+    void Shade(int count, const Vec3* N, const Vec3* P, Color* out) const override {
+        constexpr int C = 32;  // SetupFastPhong's batches are smaller
+        alignas(64) float attr[6][C], nu[3][C], rgb[3][C];
+        PixelShader::Input in;
+        for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
+        for (int k0 = 0; k0 < count; k0 += C) {
+            const int n = std::min(C, count - k0);
+            const int lanes = shader.RoundToLanes(n);
+            for (int j = 0; j < lanes; ++j) {
+                const int k = k0 + (j < n ? j : 0);  // idle lanes repeat the first point
+                attr[0][j] = N[k].x; attr[1][j] = N[k].y; attr[2][j] = N[k].z;
+                attr[3][j] = P[k].x; attr[4][j] = P[k].y; attr[5][j] = P[k].z;
+            }
+            shader.ShadeChunk(lanes, in, nu[0], nu[1], nu[2], rgb[0], rgb[1], rgb[2]);
+            for (int j = 0; j < n; ++j) out[k0 + j] = Color(rgb[0][j], rgb[1][j], rgb[2][j]);
+        }
     }
 };
 

@@ -152,7 +152,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             const size_t b = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads);
             const PixelShader& shader = *f.shaders[o];
             const bool gouraud_lanes = options.shading == Shading::Gouraud && shader.vectorizable();
-            if (gouraud_lanes) {
+            // Fast Phong's exact samples at the mesh vertices (SetupFastPhong's vertex_I), the same way.
+            const bool fast_lanes = options.shading == Shading::FastPhong && !mesh.normals.empty() && shader.vectorizable();
+            if (gouraud_lanes || fast_lanes) {
                 // Gouraud step 2: the illumination model at each vertex, with its [Eq 14-37] unit
                 // vertex normal, kChunk vertices at a time by the Phong pixels' lane shader (the
                 // same model; at 1024 slices a million vertices, 8% of the frame one at a time).
@@ -192,7 +194,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                     f.vertex_I[o][v] = IsFinite(P) && IsFinite(N)
                                            ? Illuminate(scene, obj.material, P, N, scene.camera.ToEye(P))
                                            : Color(0.0f);
-                } else if (options.shading == Shading::FastPhong && !mesh.normals.empty()) {
+                } else if (options.shading == Shading::FastPhong && !mesh.normals.empty() && !fast_lanes) {
                     // Fast Phong's exact samples at the mesh vertices, once per vertex instead of
                     // once per triangle corner (SetupFastPhong's vertex_I).
                     const FastPhongVertex fv{Vec2(0.0f), mesh.normals[v], mesh.positions[v]};

@@ -803,7 +803,58 @@ struct Scanner {
                 return;
             }
         }
+        if constexpr (K == Kind::Quadratic && !Incr) {
+            if (!f.fast[size_t(p.fast)].has_spec && !f.options.coverage_count) {
+                QuadraticSpan(p, s);
+                return;
+            }
+        }
         ShadeSpan<K, Persp, Incr, false>(p, s);
+    }
+
+    // Fast Phong's plain span (direct mode, no per-pixel specular, not recorded): ShadeSpan's
+    // Quadratic loop alone, small enough to be inlined into the scanline loop as Gouraud's is.
+    // [Eq 14-48] along the span as a + i (b + i c) per channel, four pixels at a time.
+    void QuadraticSpan(const RasterPolygon& p, const Span& s) {
+        FlushPhong();
+        const FastQuads& ft = f.fast[size_t(p.fast)];
+        const int y = s.y, x0 = s.x_begin, n = s.x_end - s.x_begin;
+        Color* crow = t.color + size_t(y) * t.width;
+        float* drow = t.depth + size_t(y) * t.width;
+        int32_t* prow = t.polygon + size_t(y) * t.width;
+        const F4* T = ft.T;
+        const float dx = float((x0 + 0.5) - ft.ox), dy = float((y + 0.5) - ft.oy);
+        const F4 Bq = T[2] + T[4] * Splat(dy) + Splat(2.0f * dx) * T[5];
+        const F4 Aq = T[0] + Splat(dy) * (T[1] + T[3] * Splat(dy)) + Splat(dx) * (T[2] + T[4] * Splat(dy) + T[5] * Splat(dx));
+        const F4 Cq = T[5];
+        auto words = [](F4 v) {  // (r g b r | g b r g | b r g b)
+            return ColorWords4{{SHADELAB_SHUFFLE1(v, 0, 1, 2, 0), SHADELAB_SHUFFLE1(v, 1, 2, 0, 1), SHADELAB_SHUFFLE1(v, 2, 0, 1, 2)}};
+        };
+        const ColorWords4 Aw = words(Aq), Bw = words(Bq), Cw = words(Cq);
+        const I4 ids = SplatI(p.id);
+        I4 passed = SplatI(0);
+        F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
+        int i = 0;
+        for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
+            const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
+            ColorWords4 c;
+            const F4 base = Splat(float(i));
+            for (int k = 0; k < 3; ++k) {
+                const F4 fo = base + kWordPixel[k];
+                c.w[k] = Aw.w[k] + fo * (Bw.w[k] + fo * Cw.w[k]);
+            }
+            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z, ids, c);
+        }
+        size_t shaded = CountLanes(passed);
+        for (; i < n; ++i) {  // the last pixels of a span at the row's end
+            const float fi1 = float(i);
+            const float z = s.z0 + fi1 * s.dzdx;
+            const Color c(Aq[0] + fi1 * (Bq[0] + fi1 * Cq[0]), Aq[1] + fi1 * (Bq[1] + fi1 * Cq[1]),
+                          Aq[2] + fi1 * (Bq[2] + fi1 * Cq[2]));
+            shaded += WriteIfPassed(z < drow[x0 + i], drow, crow, prow, x0 + i, z, c, p.id);
+        }
+        counters.pixels_tested += size_t(n);
+        counters.pixels_shaded += shaded;
     }
 
     template <Kind K, bool Persp>

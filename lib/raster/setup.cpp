@@ -188,8 +188,9 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
         AddPolygon(p, sv, 3);
         return;
     }
+    const LaneSampler lanes(*f.shaders[size_t(proto.object)]);
     FastPhongTriangle t = SetupFastPhong(tri, vertex_I, scene, *proto.material, f.options.fast_phong,
-                                         f.options.fast_phong_tolerance, depth);
+                                         f.options.fast_phong_tolerance, depth, lanes.get(), keep_info);
     PlaceFastPhong(proto, tri, sv, depth, t);
 }
 
@@ -284,13 +285,14 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
     if ((SignedArea2(d[0], 3) > 0.0) != (area2[0] > 0.0) || (SignedArea2(d[1], 3) > 0.0) != (area2[0] > 0.0))
         return false;
     const bool known = !clipped && !mesh.normals.empty();
+    const LaneSampler lanes(*f.shaders[object]);
     FastPhongTriangle ft[2];
     for (int t = 0; t < 2; ++t) {
         Color vI[3];
         if (known)
             for (int k = 0; k < 3; ++k) vI[k] = f.vertex_I[object][idx[kFan[t][k]]];
         ft[t] = SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
-                               f.options.fast_phong_tolerance, 0);
+                               f.options.fast_phong_tolerance, 0, lanes.get(), keep_info);
     }
     FastPhongTriangle q = FitFastPhongQuad(v, ft[0], ft[1]);
     if (q.decision == FastPhongDecision::Accept) {
