@@ -389,7 +389,9 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     info.origin = form == FastPhongForm::Vertex ? v[0].p : centroid;
     const double ox = info.origin.x, oy = info.origin.y;
     const Barycentric bary = MakeBarycentric(v, ox, oy);
-    if (!bary.ok || !SolveNormalPlane(v, ox, oy, info.A, info.B, info.C)) return t;
+    if (!bary.ok) return t;
+    // [Eq 14-43] A, B, C: the Taylor forms' normal field; the Quadratic form shows them in the trace only.
+    if ((form != FastPhongForm::Quadratic || describe) && !SolveNormalPlane(v, ox, oy, info.A, info.B, info.C)) return t;
     if (describe) info.spread_deg = SpreadDegrees(v);
 
     if (form == FastPhongForm::Quadratic) {
