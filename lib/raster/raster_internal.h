@@ -18,6 +18,10 @@
 namespace shadelab::raster {
 
 constexpr int kBandRows = 32;   // rows per band: the unit of work of one thread
+// The set-up phases' units of work: vertices per block, and faces per block (at least
+// kMinFaceBlock, at most about 1/kFaceBlocksPerFrame of the faces).
+constexpr size_t kVertexBlock = 1024;
+constexpr size_t kMinFaceBlock = 256, kFaceBlocksPerFrame = 64;
 constexpr int kMaxAttr = 7;     // Phong: N (3) + P (3), + q = 1/w when perspective-correct
 constexpr int kMaxPolygonVertices = 4096;
 // Below this width (pixels) a span's increment is taken as 0: its single sample gets I4.
@@ -58,19 +62,28 @@ struct Edge {
     int v_top, v_bot;        // end points, indices into the polygon's screen vertices
 };
 
+struct FastQuads;
+
 struct RasterPolygon {
     int32_t id = -1, object = -1, face = -1;
     Kind kind = Kind::Flat;
     int attrs = 0;           // interpolated attributes incl. q
-    uint32_t first_vertex = 0, vertex_count = 0;
+    uint32_t first_vertex = 0, vertex_count = 0;  // (indices into its set-up block's arrays)
     uint32_t first_edge = 0, edge_count = 0;
     int y_begin = 0, y_end = 0;  // scanlines [y_begin, y_end)
     double x_min = 0, x_max = 0;
     Color flat{0.0f};
     const Material* material = nullptr;
-    int fast = -1;           // Quadratic: index into FrameData::fast
+    int fast = -1;           // fast Phong: index into its set-up block's `fast` (-1: none)
     int fast_depth = 0;
     bool wanted = false;     // the recorder wants this polygon (trace mode)
+    // Where the scanner finds them, set when the blocks are gathered (their arrays stay where the
+    // set-up made them: FrameData::setup): the screen vertices, the edge table, and for fast
+    // Phong the quadratics and (trace mode) the full set-up.
+    const ScreenVertex* vertices = nullptr;
+    const Edge* edges = nullptr;
+    const FastQuads* quads = nullptr;
+    const FastPhongTriangle* fast_info = nullptr;
 };
 
 // What a fast-Phong span needs of its triangle's set-up (FastPhongTriangle without the trace's
@@ -130,7 +143,7 @@ struct Counters {
     }
 };
 
-// Polygons set up by one worker over a contiguous range of faces (kept in face order).
+// Polygons set up from one block of consecutive faces (kept in face order).
 struct SetupChunk {
     std::vector<RasterPolygon> polygons;
     std::vector<ScreenVertex> vertices;
@@ -150,12 +163,10 @@ struct FrameData {
     bool perspective = false;      // perspective-correct interpolation
     bool incremental = false;      // SpanEval::Incremental
     DVec4 vp[4];                   // view-projection matrix columns (double)
-    // Set up polygons, in global polygon order.
+    // Set up polygons, in global polygon order; their vertices, edges and fast-Phong set-ups
+    // stay in the blocks' arrays (RasterPolygon::vertices ...), not copied together.
     std::vector<RasterPolygon> polygons;
-    std::vector<ScreenVertex> vertices;
-    std::vector<Edge> edges;
-    std::vector<FastQuads> fast;
-    std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
+    std::vector<SetupChunk> setup;
     std::vector<std::vector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
     std::vector<std::unique_ptr<PowTable>> pow_tables;   // per object (fast Phong specular)

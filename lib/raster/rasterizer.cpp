@@ -139,17 +139,31 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         total_faces += obj.mesh.FaceCount();
     }
 
-    std::vector<SetupChunk> chunks(static_cast<size_t>(threads));
+    // Each phase's work is claimed block by block (atomic counters) rather than split in equal
+    // parts: a thread that starts late (woken from the pool) or is preempted on these shared
+    // machines takes fewer blocks instead of holding the others at the next barrier. Set-up
+    // blocks keep their own output (SetupChunk), gathered in block order: the frame is the same
+    // whatever the thread count and whoever took which block.
+    struct VertexBlock {
+        size_t object, begin, end;
+    };
+    std::vector<VertexBlock> vertex_blocks;
+    for (size_t o = 0; o < objects; ++o)
+        for (size_t v = 0, n = scene.objects[o].mesh.VertexCount(); v < n; v += kVertexBlock)
+            vertex_blocks.push_back({o, v, std::min(n, v + kVertexBlock)});
+    const size_t face_block = std::max(kMinFaceBlock, total_faces / kFaceBlocksPerFrame + 1);
+    std::vector<SetupChunk> chunks(std::max<size_t>(1, (total_faces + face_block - 1) / face_block));
+    std::atomic<size_t> next_vertex_block{0}, next_face_block{0};
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
     std::atomic<int> next_band{0};
 
-    auto vertices_phase = [&](int t) {
-        for (size_t o = 0; o < objects; ++o) {
+    auto vertices_phase = [&](int) {
+        for (size_t blk = next_vertex_block.fetch_add(1); blk < vertex_blocks.size(); blk = next_vertex_block.fetch_add(1)) {
+            const size_t o = vertex_blocks[blk].object;
             const Object& obj = scene.objects[o];
             const Mesh& mesh = obj.mesh;
-            const size_t n = mesh.VertexCount();
-            const size_t b = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads);
+            const size_t b = vertex_blocks[blk].begin, e = vertex_blocks[blk].end;
             const PixelShader& shader = *f.shaders[o];
             const bool gouraud_lanes = options.shading == Shading::Gouraud && shader.vectorizable();
             // Fast Phong's exact samples at the mesh vertices (SetupFastPhong's vertex_I), the same way.
@@ -204,22 +218,29 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             }
         }
     };
-    auto faces_phase = [&](int t) {
-        Setup s{f, chunks[size_t(t)], {}, {}, {}, Rec::kEnabled};
-        const size_t b = total_faces * size_t(t) / size_t(threads);
-        const size_t e = total_faces * size_t(t + 1) / size_t(threads);
-        s.out.polygons.reserve(e - b);
-        s.out.vertices.reserve(4 * (e - b));
-        s.out.edges.reserve(4 * (e - b));
-        size_t base = 0;
-        for (size_t o = 0; o < objects; ++o) {
-            const size_t nf = scene.objects[o].mesh.FaceCount();
-            const size_t lo = std::max(b, base), hi = std::min(e, base + nf);
-            for (size_t g = lo; g < hi; ++g) {
-                const size_t face = g - base;
-                s.Face(o, face, Rec::kEnabled && rec.WantsPolygon(f.first_id[o] + int32_t(face)));
+    auto faces_phase = [&](int) {
+        std::vector<ClipVertex> poly, scratch;  // scratch buffers, from block to block
+        std::vector<ScreenVertex> screen;
+        for (size_t blk = next_face_block.fetch_add(1); blk < chunks.size(); blk = next_face_block.fetch_add(1)) {
+            SetupChunk& out = chunks[blk];
+            Setup block{f, out, std::move(poly), std::move(scratch), std::move(screen), Rec::kEnabled};
+            const size_t b = blk * face_block, e = std::min(total_faces, b + face_block);
+            out.polygons.reserve(e - b);
+            out.vertices.reserve(4 * (e - b));
+            out.edges.reserve(4 * (e - b));
+            size_t base = 0;
+            for (size_t o = 0; o < objects; ++o) {
+                const size_t nf = scene.objects[o].mesh.FaceCount();
+                const size_t lo = std::max(b, base), hi = std::min(e, base + nf);
+                for (size_t g = lo; g < hi; ++g) {
+                    const size_t face = g - base;
+                    block.Face(o, face, Rec::kEnabled && rec.WantsPolygon(f.first_id[o] + int32_t(face)));
+                }
+                base += nf;
             }
-            base += nf;
+            poly = std::move(block.poly);
+            scratch = std::move(block.scratch);
+            screen = std::move(block.screen);
         }
     };
     // Per band: clear its rows, then scan its polygons in polygon order. Trace mode (one thread)
@@ -292,46 +313,30 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         }
     };
 
-    // Concatenate the chunks in face order; bucket the polygons by band.
+    // The blocks' polygons in face order (their vertices, edges and fast-Phong set-ups stay in
+    // the blocks: only the polygons are copied, with pointers to those); bucket them by band.
     Counters counters;
     auto gather = [&] {
     {
-        size_t np = 0, nv = 0, ne = 0, nf = 0;
-        for (const SetupChunk& c : chunks) {
-            np += c.polygons.size(); nv += c.vertices.size(); ne += c.edges.size(); nf += c.fast.size();
-        }
-        f.polygons.reserve(np); f.vertices.reserve(nv); f.edges.reserve(ne); f.fast.reserve(nf);
+        size_t np = 0;
+        for (const SetupChunk& c : chunks) np += c.polygons.size();
+        f.polygons.reserve(np);
     }
     for (SetupChunk& c : chunks) {
-        if (&c == &chunks.front()) {  // the first chunk's arrays become the frame's (no copy)
-            const size_t np = f.polygons.capacity(), nv = f.vertices.capacity(), ne = f.edges.capacity(),
-                         nf = f.fast.capacity();
-            f.polygons = std::move(c.polygons);
-            f.vertices = std::move(c.vertices);
-            f.edges = std::move(c.edges);
-            f.fast = std::move(c.fast);
-            f.fast_info = std::move(c.fast_info);
-            f.polygons.reserve(np); f.vertices.reserve(nv); f.edges.reserve(ne); f.fast.reserve(nf);
-        } else {  // the others appended, their indices shifted
-            const uint32_t vbase = uint32_t(f.vertices.size()), ebase = uint32_t(f.edges.size());
-            const int fbase = int(f.fast.size());
-            for (RasterPolygon p : c.polygons) {
-                p.first_vertex += vbase;
-                p.first_edge += ebase;
-                if (p.fast >= 0) p.fast += fbase;
-                f.polygons.push_back(p);
+        for (RasterPolygon p : c.polygons) {
+            p.vertices = c.vertices.data() + p.first_vertex;
+            p.edges = c.edges.data() + p.first_edge;
+            if (p.fast >= 0) {
+                p.quads = &c.fast[size_t(p.fast)];
+                if (!c.fast_info.empty()) p.fast_info = &c.fast_info[size_t(p.fast)];
             }
-            f.vertices.insert(f.vertices.end(), c.vertices.begin(), c.vertices.end());
-            f.edges.insert(f.edges.end(), c.edges.begin(), c.edges.end());
-            f.fast.insert(f.fast.end(), c.fast.begin(), c.fast.end());
-            f.fast_info.insert(f.fast_info.end(), std::make_move_iterator(c.fast_info.begin()),
-                               std::make_move_iterator(c.fast_info.end()));
+            f.polygons.push_back(p);
         }
         if constexpr (Rec::kEnabled)
             for (Event& e : c.events) rec.Add(std::move(e));
         counters.Add(c.counters);
-        c = SetupChunk();
     }
+    f.setup = std::move(chunks);  // (moving the vector keeps every block's arrays where they are)
     f.bands.resize(size_t(nbands));
     {
         std::vector<uint32_t> count(size_t(nbands), 0);  // counted first: one allocation per band

@@ -271,7 +271,7 @@ struct Scanner {
             // Fast Phong: each channel's quadratic (Eq 14-48) along the span, from the quadratic at
             // the span's first pixel centre: by forward differences in incremental mode, as a
             // polynomial in the pixel index in direct mode.
-            const FastQuads& ft = f.fast[size_t(p.fast)];
+            const FastQuads& ft = *p.quads;
             const double yc = y + 0.5, xc = x0 + 0.5;
             float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
@@ -665,7 +665,7 @@ struct Scanner {
         SetOps(e.operands, operands, more);
         e.result = c;
         e.has_direct = true;
-        e.direct = f.fast_info[size_t(p.fast)].Evaluate(x + 0.5, y + 0.5);
+        e.direct = p.fast_info->Evaluate(x + 0.5, y + 0.5);
         e.note = pass ? "z test passed" : "z test failed";
         return e;
     }
@@ -804,7 +804,7 @@ struct Scanner {
             }
         }
         if constexpr (K == Kind::Quadratic && !Incr) {
-            if (!f.fast[size_t(p.fast)].has_spec && !f.options.coverage_count) {
+            if (!p.quads->has_spec && !f.options.coverage_count) {
                 QuadraticSpan(p, s);
                 return;
             }
@@ -817,7 +817,7 @@ struct Scanner {
     // [Eq 14-48] along the span as a + i (b + i c) per channel, four pixels at a time.
     void QuadraticSpan(const RasterPolygon& p, const Span& s) {
         FlushPhong();
-        const FastQuads& ft = f.fast[size_t(p.fast)];
+        const FastQuads& ft = *p.quads;
         const int y = s.y, x0 = s.x_begin, n = s.x_end - s.x_begin;
         Color* crow = t.color + size_t(y) * t.width;
         float* drow = t.depth + size_t(y) * t.width;
@@ -899,7 +899,7 @@ struct Scanner {
     void RecordEdgeStep(const RasterPolygon& p, const ActiveEdge& ae, int y, int attrs, bool left,
                         bool incr) {
         const Edge& e = *ae.e;
-        const ScreenVertex* v = &f.vertices[p.first_vertex];
+        const ScreenVertex* v = p.vertices;
         const ScreenVertex& v1 = v[e.v_top];
         const ScreenVertex& v2 = v[e.v_bot];
         const double y4 = y + 0.5;
@@ -943,7 +943,7 @@ struct Scanner {
     template <Kind K, bool Persp, bool Incr>
     void ScanPolygon(const RasterPolygon& p, int y0, int y1, bool& header_done) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
-        const Edge* table = &f.edges[p.first_edge];
+        const Edge* table = p.edges;
         const int ne = int(p.edge_count);
         ActiveEdge stack_ael[16];
         std::vector<ActiveEdge> heap_ael;
@@ -1031,7 +1031,7 @@ struct Scanner {
         tp.id = p.id;
         tp.object = p.object;
         tp.face = p.face;
-        const ScreenVertex* v = &f.vertices[p.first_vertex];
+        const ScreenVertex* v = p.vertices;
         tp.screen.reserve(p.vertex_count);
         if (p.kind == Kind::Gouraud || p.kind == Kind::Phong) tp.values.reserve(p.vertex_count);
         for (uint32_t i = 0; i < p.vertex_count; ++i) {
@@ -1087,8 +1087,8 @@ struct Scanner {
             }
         }
         // Fast Phong: the set-up and the guard's decision.
-        if (p.fast >= 0) {
-            const FastPhongTriangle& ft = f.fast_info[size_t(p.fast)];
+        if (p.fast >= 0 && p.fast_info) {
+            const FastPhongTriangle& ft = *p.fast_info;
             const FastPhongSetupInfo& in = ft.info;
             Event& e = rec.NewEvent();
             e.kind = EventKind::FastPhongSetup;
@@ -1123,7 +1123,7 @@ struct Scanner {
                      std::to_string(in.est_error);
         }
         // The edge table.
-        const Edge* table = &f.edges[p.first_edge];
+        const Edge* table = p.edges;
         for (uint32_t i = 0; i < p.edge_count; ++i) {
             const Edge& ed = table[i];
             const ScreenVertex& v1 = v[ed.v_top];
