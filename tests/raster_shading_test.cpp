@@ -308,6 +308,37 @@ TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
     }
 }
 
+// Flat, screen-space Gouraud and fast Phong spans take sixteen AVX-512 lanes where the processor
+// has them, four SSE2 lanes otherwise: the same image either way, also where spans end at the
+// row's end (the sphere pushed half out of the picture, odd widths) and where later polygons fail
+// the depth test (back faces drawn too), and the same pixel counts.
+TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
+    Scene scene = BenchSphere(24);
+    for (Vec3& P : scene.objects[0].mesh.positions) P.x += 0.9f;  // half out on the right
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::FastPhong}) {
+        for (bool cull : {true, false}) {
+            RenderOptions o = Opts(s, 203, 157);
+            o.cull_backfaces = cull;
+            unsetenv("SHADELAB_NO_AVX512");
+            RenderResult wide = Render(scene, o);
+            setenv("SHADELAB_NO_AVX512", "1", 1);
+            RenderResult narrow = Render(scene, o);
+            unsetenv("SHADELAB_NO_AVX512");
+            EXPECT_TRUE(SameFramebuffer(wide.framebuffer, narrow.framebuffer)) << ShadingName(s) << " cull " << cull;
+            EXPECT_EQ(wide.stats.pixels_shaded, narrow.stats.pixels_shaded) << ShadingName(s);
+            EXPECT_EQ(wide.stats.pixels_tested, narrow.stats.pixels_tested) << ShadingName(s);
+            EXPECT_GT(wide.stats.pixels_shaded, 3000u);
+            // The sphere reaches the right edge: some span ends in the row's last pixel.
+            size_t last_column = 0;
+            for (int y = 0; y < o.height; ++y) last_column += wide.framebuffer.polygon[size_t(y) * o.width + o.width - 1] >= 0;
+            EXPECT_GT(last_column, 10u) << ShadingName(s);
+            if (!cull) {
+                EXPECT_GT(wide.stats.pixels_tested, wide.stats.pixels_shaded) << "back faces fail the z test";
+            }
+        }
+    }
+}
+
 // The lane shader takes 1/|N| and 1/|eye - P| from one division of their product, and divides
 // each where that product is near float's limits: lanes with a normal of length 1e-20 or 1e18,
 // a point 1e18 or 1e-22 from the eye or on it, beside ordinary ones. Each lane's colour is finite, equal

@@ -140,17 +140,19 @@ SHADELAB_AVX2 inline void InterleaveRGB(F8 r, F8 g, F8 b, float* out) {
         std::memcpy(out + 8 * k, &w, sizeof w);
     }
 }
-SHADELAB_AVX512 inline void InterleaveRGB(F16 r, F16 g, F16 b, float* out) {
+SHADELAB_AVX512 inline void InterleaveRGBWords(F16 r, F16 g, F16 b, F16 w[3]) {
     const I16 rg[3] = {{0, 16, 0, 1, 17, 0, 2, 18, 0, 3, 19, 0, 4, 20, 0, 5},
                        {21, 0, 6, 22, 0, 7, 23, 0, 8, 24, 0, 9, 25, 0, 10, 26},
                        {0, 11, 27, 0, 12, 28, 0, 13, 29, 0, 14, 30, 0, 15, 31, 0}};
     const I16 rgb[3] = {{0, 1, 16, 3, 4, 17, 6, 7, 18, 9, 10, 19, 12, 13, 20, 15},
                         {0, 21, 2, 3, 22, 5, 6, 23, 8, 9, 24, 11, 12, 25, 14, 15},
                         {26, 1, 2, 27, 4, 5, 28, 7, 8, 29, 10, 11, 30, 13, 14, 31}};
-    for (int k = 0; k < 3; ++k) {
-        const F16 w = __builtin_shuffle(__builtin_shuffle(r, g, rg[k]), b, rgb[k]);
-        std::memcpy(out + 16 * k, &w, sizeof w);
-    }
+    for (int k = 0; k < 3; ++k) w[k] = __builtin_shuffle(__builtin_shuffle(r, g, rg[k]), b, rgb[k]);
+}
+SHADELAB_AVX512 inline void InterleaveRGB(F16 r, F16 g, F16 b, float* out) {
+    F16 w[3];
+    InterleaveRGBWords(r, g, b, w);
+    std::memcpy(out, w, sizeof w);
 }
 #endif
 

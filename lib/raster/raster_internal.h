@@ -175,6 +175,7 @@ struct FrameData {
     std::vector<std::vector<DVec4>> clip;
     std::vector<std::vector<Color>> vertex_I;
     const Selection* selection = nullptr;  // trace mode
+    bool avx512 = false;  // the span loops' sixteen-lane path (ProcessorHasAvx512)
 };
 
 

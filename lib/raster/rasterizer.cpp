@@ -103,6 +103,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     f.perspective = options.interpolation == Interpolation::Perspective;
     if (options.shading == Shading::FastPhong) f.perspective = false;  // fast Phong is screen-space
     f.selection = selection;
+    f.avx512 = ProcessorHasAvx512();
     const int threads = Rec::kEnabled ? 1 : std::max(1, options.threads);
 
     {

@@ -204,6 +204,64 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
 }
 #endif
 
+#if SHADELAB_HAS_AVX2_PATH
+// Flat, screen-space Gouraud and fast Phong's plain spans sixteen pixels at a time: the four-lane
+// loops' arithmetic lane for lane (so the same bits). Channel c of pixel i of the span is
+// a[c] (Degree 0: flat), a[c] + i b[c] (Degree 1: Gouraud, [Eq 14-39] as I0 + i dI/dx) or
+// a[c] + i (b[c] + i c2[c]) (Degree 2: fast Phong, [Eq 14-48] as a polynomial in i). Masked loads
+// and stores take the last pixels, at the row's end too. d, pid and rgb point at the span's first
+// pixel's depth, polygon id and colour. Returns the pixels written.
+template <int Degree>
+SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx, const float a[3], const float b[3],
+                                        const float c2[3], float* d, int32_t* pid, float* rgb) {
+    using L = LaneOps<F16>;
+    const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    // Float f of colour word k belongs to pixel (16 k + f) / 3.
+    const I16 pixel_of_float[3] = {{0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5},
+                                   {5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10},
+                                   {10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15}};
+    const __m512i ids = _mm512_set1_epi32(id);
+    F16 A[3], B[3], C[3];
+    for (int k = 0; k < 3; ++k) {
+        A[k] = L::Splat(a[k]);
+        B[k] = L::Splat(Degree >= 1 ? b[k] : 0.0f);
+        C[k] = L::Splat(Degree >= 2 ? c2[k] : 0.0f);
+    }
+    const F16 Z0 = L::Splat(z0), DZ = L::Splat(dzdx);
+    size_t written = 0;
+    for (int i = 0; i < n; i += 16) {
+        const int m = n - i < 16 ? n - i : 16;
+        const __mmask16 inside = __mmask16(m == 16 ? 0xFFFFu : (1u << m) - 1u);
+        const F16 idx = L::Splat(float(i)) + lane;  // i .. i + 15 (exact)
+        const F16 z = Z0 + idx * DZ;                  // depth: linear in screen space
+        const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d + i), _CMP_LT_OS);
+        if (!pass) continue;
+        _mm512_mask_storeu_ps(d + i, pass, z);
+        _mm512_mask_storeu_epi32(pid + i, pass, ids);
+        F16 ch[3];
+        for (int k = 0; k < 3; ++k) {
+            if constexpr (Degree == 0) ch[k] = A[k];
+            else if constexpr (Degree == 1) ch[k] = A[k] + idx * B[k];
+            else ch[k] = A[k] + idx * (B[k] + idx * C[k]);
+        }
+        F16 w[3];
+        InterleaveRGBWords(ch[0], ch[1], ch[2], w);
+        float* out = rgb + 3 * i;
+        if (pass == 0xFFFFu) {
+            for (int k = 0; k < 3; ++k) _mm512_storeu_ps(out + 16 * k, w[k]);
+        } else {
+            const I16 passed = I16(_mm512_movm_epi32(pass));  // -1 in the lanes that passed
+            for (int k = 0; k < 3; ++k) {
+                const I16 floats = __builtin_shuffle(passed, pixel_of_float[k]);  // each float its pixel's
+                _mm512_mask_storeu_ps(out + 16 * k, _mm512_movepi32_mask(__m512i(floats)), w[k]);
+            }
+        }
+        written += size_t(__builtin_popcount(unsigned(pass)));
+    }
+    return written;
+}
+#endif
+
 template <class Rec>
 struct Scanner {
     const FrameData& f;
@@ -571,6 +629,20 @@ struct Scanner {
         }
 
         int i = 0;
+#if SHADELAB_HAS_AVX2_PATH
+        if constexpr ((K == Kind::Flat || (K == Kind::Gouraud && !Persp)) && !Incr && !Record) {
+            if (f.avx512) {  // the same loop sixteen pixels at a time
+                const float flat[3] = {p.flat.r, p.flat.g, p.flat.b};
+                shaded = K == Kind::Flat
+                             ? ColourSpanAvx512<0>(n, id, s.z0, s.dzdx, flat, flat, flat, drow + x0, prow + x0, &crow[x0].x)
+                             : ColourSpanAvx512<1>(n, id, s.z0, s.dzdx, s.a0, s.dadx, s.dadx, drow + x0, prow + x0,
+                                                   &crow[x0].x);
+                counters.pixels_tested += size_t(n);
+                counters.pixels_shaded += shaded;
+                return;
+            }
+        }
+#endif
         if constexpr ((K == Kind::Flat || K == Kind::Gouraud) && !Incr && !Record) {
             // Four pixels at a time: the same arithmetic as the loop below, lane by lane (so the
             // same bits), with the depth test as a mask; the last group masks the lanes past the
@@ -830,6 +902,14 @@ struct Scanner {
         auto words = [](F4 v) {  // (r g b r | g b r g | b r g b)
             return ColorWords4{{SHADELAB_SHUFFLE1(v, 0, 1, 2, 0), SHADELAB_SHUFFLE1(v, 1, 2, 0, 1), SHADELAB_SHUFFLE1(v, 2, 0, 1, 2)}};
         };
+#if SHADELAB_HAS_AVX2_PATH
+        if (f.avx512) {  // the same loop sixteen pixels at a time
+            const float a[3] = {Aq[0], Aq[1], Aq[2]}, b[3] = {Bq[0], Bq[1], Bq[2]}, c[3] = {Cq[0], Cq[1], Cq[2]};
+            counters.pixels_tested += size_t(n);
+            counters.pixels_shaded += ColourSpanAvx512<2>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0, &crow[x0].x);
+            return;
+        }
+#endif
         const ColorWords4 Aw = words(Aq), Bw = words(Bq), Cw = words(Cq);
         const I4 ids = SplatI(p.id);
         I4 passed = SplatI(0);
