@@ -262,6 +262,34 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
 }
 #endif
 
+#if SHADELAB_HAS_AVX2_PATH
+// The Phong queue's colours (rgb: three floats a pixel, in queue order) into the frame, each run
+// of neighbouring pixels as one copy: runs found sixteen pixels at a time, copied by whole and
+// masked 16-float moves (no call a run: a span's 27 pixels are 81 floats).
+SHADELAB_AVX512 inline void CopyRunsAvx512(const uint32_t* pixel, int n, const float* rgb, float* colour) {
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    for (int j = 0; j < n;) {
+        int e = j + 1;
+        const int32_t first = int32_t(pixel[j]) - j;  // pixel[j] + (e - j) at e
+        while (e + 16 <= n &&
+               _mm512_cmpeq_epi32_mask(_mm512_loadu_si512(pixel + e), _mm512_add_epi32(_mm512_set1_epi32(first + e), lane)) ==
+                   0xFFFFu)
+            e += 16;
+        while (e < n && pixel[e] == pixel[j] + uint32_t(e - j)) ++e;
+        const float* src = rgb + 3 * j;
+        float* dst = colour + 3 * size_t(pixel[j]);
+        const int floats = 3 * (e - j);
+        int k = 0;
+        for (; k + 16 <= floats; k += 16) _mm512_storeu_ps(dst + k, _mm512_loadu_ps(src + k));
+        if (k < floats) {
+            const __mmask16 m = __mmask16((1u << (floats - k)) - 1u);
+            _mm512_mask_storeu_ps(dst + k, m, _mm512_maskz_loadu_ps(m, src + k));
+        }
+        j = e;
+    }
+}
+#endif
+
 template <class Rec>
 struct Scanner {
     const FrameData& f;
@@ -283,6 +311,13 @@ struct Scanner {
         float Nu[3][C], col[3][C];
         alignas(64) float rgb[3 * C];  // the colours as a row of Colors
         q.shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2], rgb);
+#if SHADELAB_HAS_AVX2_PATH
+        if (f.avx512) {
+            CopyRunsAvx512(q.pixel, q.n, rgb, &t.color[0].x);
+            q.n = 0;
+            return;
+        }
+#endif
         // Each run of neighbouring pixels is one copy.
         for (int j = 0; j < q.n;) {
             int e = j + 1;
