@@ -271,11 +271,18 @@ SHADELAB_AVX512 inline void CopyRunsAvx512(const uint32_t* pixel, int n, const f
     for (int j = 0; j < n;) {
         int e = j + 1;
         const int32_t first = int32_t(pixel[j]) - j;  // pixel[j] + (e - j) at e
-        while (e + 16 <= n &&
-               _mm512_cmpeq_epi32_mask(_mm512_loadu_si512(pixel + e), _mm512_add_epi32(_mm512_set1_epi32(first + e), lane)) ==
-                   0xFFFFu)
-            e += 16;
-        while (e < n && pixel[e] == pixel[j] + uint32_t(e - j)) ++e;
+        while (e < n) {  // the run goes on while pixel[e] = pixel[j] + (e - j)
+            const int left = n - e;
+            const __mmask16 valid = __mmask16(left >= 16 ? 0xFFFFu : (1u << left) - 1u);
+            const __mmask16 same = _mm512_mask_cmpeq_epi32_mask(
+                valid, _mm512_maskz_loadu_epi32(valid, pixel + e), _mm512_add_epi32(_mm512_set1_epi32(first + e), lane));
+            if (same == 0xFFFFu) {
+                e += 16;
+                continue;
+            }
+            e += __builtin_ctz(~unsigned(same));  // up to the first pixel that breaks it (or the end)
+            break;
+        }
         const float* src = rgb + 3 * j;
         float* dst = colour + 3 * size_t(pixel[j]);
         const int floats = 3 * (e - j);
