@@ -529,6 +529,14 @@ TEST(RasterFastPhong, QuadsFittedAsOneStayCloseToPhong) {
     EXPECT_TRUE(SameFramebuffer(fast.framebuffer, Render(scene, o).framebuffer));
     o.threads = 2;
     EXPECT_TRUE(SameFramebuffer(fast.framebuffer, Render(scene, o).framebuffer));
+    // fast_phong_quads = false: every quad as its two triangles, as close to Phong, more polygons.
+    o.threads = 1;
+    o.fast_phong_quads = false;
+    RenderResult tri = Render(scene, o);
+    EXPECT_EQ(tri.stats.fast_phong_quads, 0u);
+    EXPECT_GT(tri.stats.fast_phong_accepted, fast.stats.fast_phong_accepted);
+    EXPECT_LT(CompareImages(phong.framebuffer.color, tri.framebuffer.color).max_abs, 2.0 / 255.0);
+    EXPECT_FALSE(SameFramebuffer(fast.framebuffer, tri.framebuffer));
 }
 
 TEST(RasterStats, CountsAndCulling) {

@@ -213,6 +213,7 @@ const std::vector<ParamRule>& ParamRules() {
         {"specular", false, 0, 0, {"phong", "blinn"}},
         {"light", false, 0, 0, {"point", "area"}},
         {"fast_phong", false, 0, 0, {"vertex", "centroid", "quadratic"}},
+        {"fast_phong_quads", false, 0, 0, {"on", "off"}},
         {"span_eval", false, 0, 0, {"direct", "incremental"}},
         {"weighting", false, 0, 0, {"unweighted", "area", "angle"}},
     };

@@ -52,7 +52,7 @@ struct GridAxis {
 //            guard_tolerance (1e-6..1: fast Phong's guard; 1 lets every triangle through)
 //   words:   shading (flat, gouraud, phong, fast-phong, raytrace, reference, wireframe),
 //            specular (phong, blinn), light (point, area), fast_phong (vertex, centroid,
-//            quadratic), weighting (unweighted, area, angle), span_eval (direct: Eq 14-39 as
+//            quadratic), fast_phong_quads (on, off: quads fitted as one), weighting (unweighted, area, angle), span_eval (direct: Eq 14-39 as
 //            written; incremental: one addition per pixel)
 bool IsKnownParam(const std::string& name);
 

@@ -447,7 +447,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
         return;
     }
     if (shading == Shading::FastPhong && m == 4 && f.options.fast_phong == FastPhongForm::Quadratic &&
-        FastPhongQuad(proto, idx, clipped, object))
+        f.options.fast_phong_quads && FastPhongQuad(proto, idx, clipped, object))
         return;
     if (shading == Shading::FastPhong) {
         // Fan-triangulate; each triangle gets its quadratics (screen-space N and P).

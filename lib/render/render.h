@@ -34,6 +34,9 @@ struct RenderOptions {
     SpanEval span_eval = SpanEval::Direct;
     FastPhongForm fast_phong = FastPhongForm::Quadratic;
     float fast_phong_tolerance = 1.0f / 255.0f;  // guard: subdivide / fall back above this
+    // Quadratic form: a convex quad whose nine exact samples one quadratic fits within the
+    // tolerance is drawn as one polygon (FitFastPhongQuad); false: always its two triangles.
+    bool fast_phong_quads = true;
     std::optional<bool> cull_backfaces;          // default: on for closed meshes
     bool coverage_count = false;   // raster: count hits per pixel into the colour's red channel
     int supersample = 1;           // ray: n x n samples per pixel
