@@ -145,9 +145,23 @@ inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of wri
 struct PhongQueue {
     static constexpr int kCapacity = PixelShader::kChunk;
     alignas(32) float attr[6][kCapacity];
-    alignas(16) uint32_t pixel[kCapacity];  // index of the pixel in the frame
+    // Where the colours go: runs of neighbouring pixels (run k covers the frame's pixels
+    // run_at[k] .. run_at[k] + run_n[k] - 1), in queue order; a span's passing pixels make one.
+    uint32_t run_at[kCapacity];
+    uint32_t run_n[kCapacity];
+    int runs = 0;
     const PixelShader* shader = nullptr;
     int n = 0;
+    // The next `count` queued pixels are the frame's at .. at + count - 1.
+    void AddRun(uint32_t at, int count) {
+        if (runs > 0 && run_at[runs - 1] + run_n[runs - 1] == at) {
+            run_n[runs - 1] += uint32_t(count);
+        } else {
+            run_at[runs] = at;
+            run_n[runs] = uint32_t(count);
+            ++runs;
+        }
+    }
     PhongQueue() {
         for (int k = 0; k < 6; ++k)
             for (int j = 0; j < kCapacity; ++j) attr[k][j] = k == 2 ? 1.0f : 0.0f;  // idle lanes: N = z
@@ -166,7 +180,6 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
                                              int32_t* prow, PhongQueue& q, Flush&& flush) {
     constexpr int NA = 6 + (Persp ? 1 : 0);
     const __m512 lane = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512i lane_i = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m512 a0[NA], dadx[NA];
     for (int k = 0; k < NA; ++k) { a0[k] = _mm512_set1_ps(s.a0[k]); dadx[k] = _mm512_set1_ps(s.dadx[k]); }
     const __m512 z0 = _mm512_set1_ps(s.z0), dzdx = _mm512_set1_ps(s.dzdx);
@@ -193,8 +206,13 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
         // the lanes past the passed ones are zeros, overwritten by the next pixels or idle):
         // 1.3% of a Phong frame faster than compressing stores to memory.
         for (int k = 0; k < 6; ++k) _mm512_storeu_ps(q.attr[k] + q.n, _mm512_maskz_compress_ps(pass, a[k]));
-        const __m512i at = _mm512_add_epi32(_mm512_set1_epi32(int32_t(row + uint32_t(x0 + i))), lane_i);
-        _mm512_storeu_si512(q.pixel + q.n, _mm512_maskz_compress_epi32(pass, at));
+        // Where they go: the passing lanes' runs (usually one: the whole group).
+        const uint32_t at = row + uint32_t(x0 + i);
+        for (unsigned m = pass; m;) {
+            const int first = __builtin_ctz(m), count = __builtin_ctz(~(m >> first));
+            q.AddRun(at + uint32_t(first), count);
+            m &= ~(((1u << count) - 1u) << first);
+        }
         const int passed = __builtin_popcount(unsigned(pass));
         q.n += passed;
         written += size_t(passed);
@@ -263,36 +281,21 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
 #endif
 
 #if SHADELAB_HAS_AVX2_PATH
-// The Phong queue's colours (rgb: three floats a pixel, in queue order) into the frame, each run
-// of neighbouring pixels as one copy: runs found sixteen pixels at a time, copied by whole and
-// masked 16-float moves (no call a run: a span's 27 pixels are 81 floats).
-SHADELAB_AVX512 inline void CopyRunsAvx512(const uint32_t* pixel, int n, const float* rgb, float* colour) {
-    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    for (int j = 0; j < n;) {
-        int e = j + 1;
-        const int32_t first = int32_t(pixel[j]) - j;  // pixel[j] + (e - j) at e
-        while (e < n) {  // the run goes on while pixel[e] = pixel[j] + (e - j)
-            const int left = n - e;
-            const __mmask16 valid = __mmask16(left >= 16 ? 0xFFFFu : (1u << left) - 1u);
-            const __mmask16 same = _mm512_mask_cmpeq_epi32_mask(
-                valid, _mm512_maskz_loadu_epi32(valid, pixel + e), _mm512_add_epi32(_mm512_set1_epi32(first + e), lane));
-            if (same == 0xFFFFu) {
-                e += 16;
-                continue;
-            }
-            e += __builtin_ctz(~unsigned(same));  // up to the first pixel that breaks it (or the end)
-            break;
-        }
-        const float* src = rgb + 3 * j;
-        float* dst = colour + 3 * size_t(pixel[j]);
-        const int floats = 3 * (e - j);
+// The Phong queue's colours (rgb: three floats a pixel, in queue order) into the frame, a run of
+// neighbouring pixels at a time, by whole and masked 16-float moves (a span's 27 pixels are 81
+// floats: no call a run).
+SHADELAB_AVX512 inline void CopyRunsAvx512(const uint32_t* run_at, const uint32_t* run_n, int runs, const float* rgb,
+                                           float* colour) {
+    for (int r = 0; r < runs; ++r) {
+        float* dst = colour + 3 * size_t(run_at[r]);
+        const int floats = 3 * int(run_n[r]);
         int k = 0;
-        for (; k + 16 <= floats; k += 16) _mm512_storeu_ps(dst + k, _mm512_loadu_ps(src + k));
+        for (; k + 16 <= floats; k += 16) _mm512_storeu_ps(dst + k, _mm512_loadu_ps(rgb + k));
         if (k < floats) {
             const __mmask16 m = __mmask16((1u << (floats - k)) - 1u);
-            _mm512_mask_storeu_ps(dst + k, m, _mm512_maskz_loadu_ps(m, src + k));
+            _mm512_mask_storeu_ps(dst + k, m, _mm512_maskz_loadu_ps(m, rgb + k));
         }
-        j = e;
+        rgb += floats;
     }
 }
 #endif
@@ -320,18 +323,19 @@ struct Scanner {
         q.shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2], rgb);
 #if SHADELAB_HAS_AVX2_PATH
         if (f.avx512) {
-            CopyRunsAvx512(q.pixel, q.n, rgb, &t.color[0].x);
+            CopyRunsAvx512(q.run_at, q.run_n, q.runs, rgb, &t.color[0].x);
             q.n = 0;
+            q.runs = 0;
             return;
         }
 #endif
         // Each run of neighbouring pixels is one copy.
-        for (int j = 0; j < q.n;) {
-            int e = j + 1;
-            while (e < q.n && q.pixel[e] == q.pixel[j] + uint32_t(e - j)) ++e;
-            std::memcpy(t.color + q.pixel[j], rgb + 3 * j, size_t(e - j) * sizeof(Color));
-            j = e;
+        const float* src = rgb;
+        for (int r = 0; r < q.runs; ++r) {
+            std::memcpy(t.color + q.run_at[r], src, q.run_n[r] * sizeof(Color));
+            src += 3 * q.run_n[r];
         }
+        q.runs = 0;
         q.n = 0;
     }
 
@@ -576,13 +580,14 @@ struct Scanner {
                     const uint32_t at = row + uint32_t(x0 + i);
                     if (AllLanes(pass)) {
                         for (int k = 0; k < 6; ++k) Store(q.attr[k] + qn, a[k]);
-                        StoreI(reinterpret_cast<int32_t*>(q.pixel) + qn, SplatI(int32_t(at)) + LaneIndex(0));
+                        q.AddRun(at, 4);
                         qn += 4;
                     } else {
                         for (int l = 0; l < 4; ++l) {
                             if (!pass[l]) continue;
                             for (int k = 0; k < 6; ++k) q.attr[k][qn] = a[k][l];
-                            q.pixel[qn++] = at + uint32_t(l);
+                            q.AddRun(at + uint32_t(l), 1);
+                            ++qn;
                         }
                     }
                     flush_if_full();
@@ -605,7 +610,8 @@ struct Scanner {
                         for (int k = 0; k < 6; ++k) a[k] *= w;
                     }
                     for (int k = 0; k < 6; ++k) q.attr[k][qn] = a[k];
-                    q.pixel[qn++] = row + uint32_t(x0 + i);
+                    q.AddRun(row + uint32_t(x0 + i), 1);
+                    ++qn;
                     flush_if_full();
                 }
                 q.n = qn;
