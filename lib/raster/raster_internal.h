@@ -163,9 +163,9 @@ struct FrameData {
     bool perspective = false;      // perspective-correct interpolation
     bool incremental = false;      // SpanEval::Incremental
     DVec4 vp[4];                   // view-projection matrix columns (double)
-    // Set up polygons, in global polygon order; their vertices, edges and fast-Phong set-ups
-    // stay in the blocks' arrays (RasterPolygon::vertices ...), not copied together.
-    std::vector<RasterPolygon> polygons;
+    // Set up polygons, in global polygon order. They, their vertices, edges and fast-Phong
+    // set-ups stay in the set-up blocks that made them (RasterPolygon::vertices ...).
+    std::vector<const RasterPolygon*> polygons;
     std::vector<SetupChunk> setup;
     std::vector<std::vector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object

@@ -277,13 +277,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                             r1 = std::clamp(selection->scanline_max + 1, r0, y1);
                         }
                         bool header = header_done[pi] != 0, plain_header = true;
-                        if (r0 > y0) plain.Polygon(f.polygons[pi], y0, r0, plain_header);
-                        scanner.Polygon(f.polygons[pi], r0, r1, header);
-                        if (r1 < y1) plain.Polygon(f.polygons[pi], r1, y1, plain_header);
+                        if (r0 > y0) plain.Polygon(*f.polygons[pi], y0, r0, plain_header);
+                        scanner.Polygon(*f.polygons[pi], r0, r1, header);
+                        if (r1 < y1) plain.Polygon(*f.polygons[pi], r1, y1, plain_header);
                         header_done[pi] = header;
                         // The polygon's last recorded band closes it with a PolygonEnd (its pixel
                         // count, of the whole polygon, is filled in when the frame is done).
-                        const RasterPolygon& rp = f.polygons[pi];
+                        const RasterPolygon& rp = *f.polygons[pi];
                         const int last_band =
                             std::min(rp.y_end - 1, std::min(f.height - 1, selection->scanline_max)) / kBandRows;
                         if (header && end_event[pi] < 0 && band >= last_band) {
@@ -298,12 +298,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                         polygon_owner.resize(rec.trace().polygons.size(), int64_t(pi));
                     } else {
                         bool header = true;
-                        plain.Polygon(f.polygons[pi], y0, y1, header);
+                        plain.Polygon(*f.polygons[pi], y0, y1, header);
                     }
                     polygon_pixels[pi] += counters_t.pixels_shaded - pixels_before;
                 } else {
                     bool header = true;
-                    scanner.Polygon(f.polygons[pi], y0, y1, header);
+                    scanner.Polygon(*f.polygons[pi], y0, y1, header);
                 }
             }
             // The band's last deferred Phong pixels. (In trace mode the two scanners keep their
@@ -314,8 +314,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         }
     };
 
-    // The blocks' polygons in face order (their vertices, edges and fast-Phong set-ups stay in
-    // the blocks: only the polygons are copied, with pointers to those); bucket them by band.
+    // The blocks' polygons in face order: they stay in their blocks, given pointers to their
+    // vertices, edges and fast-Phong set-ups there, and the frame lists them (a million polygons
+    // at 1024 slices: copying them together took 4 ms); bucket them by band.
     Counters counters;
     auto gather = [&] {
     {
@@ -324,14 +325,14 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         f.polygons.reserve(np);
     }
     for (SetupChunk& c : chunks) {
-        for (RasterPolygon p : c.polygons) {
+        for (RasterPolygon& p : c.polygons) {
             p.vertices = c.vertices.data() + p.first_vertex;
             p.edges = c.edges.data() + p.first_edge;
             if (p.fast >= 0) {
                 p.quads = &c.fast[size_t(p.fast)];
                 if (!c.fast_info.empty()) p.fast_info = &c.fast_info[size_t(p.fast)];
             }
-            f.polygons.push_back(p);
+            f.polygons.push_back(&p);
         }
         if constexpr (Rec::kEnabled)
             for (Event& e : c.events) rec.Add(std::move(e));
@@ -341,12 +342,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     f.bands.resize(size_t(nbands));
     {
         std::vector<uint32_t> count(size_t(nbands), 0);  // counted first: one allocation per band
-        for (const RasterPolygon& p : f.polygons)
-            for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) ++count[size_t(b)];
+        for (const RasterPolygon* p : f.polygons)
+            for (int b = p->y_begin / kBandRows; b <= (p->y_end - 1) / kBandRows; ++b) ++count[size_t(b)];
         for (int b = 0; b < nbands; ++b) f.bands[size_t(b)].reserve(count[size_t(b)]);
     }
     for (uint32_t i = 0; i < f.polygons.size(); ++i) {
-        const RasterPolygon& p = f.polygons[i];
+        const RasterPolygon& p = *f.polygons[i];
         for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
     }
     };
