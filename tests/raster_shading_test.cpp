@@ -494,11 +494,12 @@ TEST(RasterSpanEval, IncrementalAgreesWithDirect) {
 }
 
 // Fast Phong approximates exactly this Phong: on bench-sphere 64 the difference stays under
-// the guard's tolerance (1/255) nearly everywhere.
+// the guard's tolerance (1/255) nearly everywhere. (512 x 512: at 256 x 256 every triangle is
+// under kFastPhongMinArea and shaded by exact Phong.)
 TEST(RasterFastPhong, CloseToPhong) {
     Scene scene = BenchSphere(64);
     for (FastPhongForm form : {FastPhongForm::Quadratic, FastPhongForm::Centroid, FastPhongForm::Vertex}) {
-        RenderOptions o = Opts(Shading::Phong, 256, 256);
+        RenderOptions o = Opts(Shading::Phong, 512, 512);
         RenderResult phong = Render(scene, o);
         o.shading = Shading::FastPhong;
         o.fast_phong = form;
@@ -511,15 +512,15 @@ TEST(RasterFastPhong, CloseToPhong) {
 }
 
 // Quads big enough for fast Phong are fitted as one polygon (FitFastPhongQuad) where one
-// quadratic meets the tolerance: on bench-sphere 64 at 512 x 512 most of them are, the picture
+// quadratic meets the tolerance: on bench-sphere 64 at 1024 x 1024 most of them are, the picture
 // stays within 2/255 of exact Phong, and every pixel keeps its polygon.
 TEST(RasterFastPhong, QuadsFittedAsOneStayCloseToPhong) {
     Scene scene = BenchSphere(64);
-    RenderOptions o = Opts(Shading::Phong, 512, 512);
+    RenderOptions o = Opts(Shading::Phong, 1024, 1024);
     RenderResult phong = Render(scene, o);
     o.shading = Shading::FastPhong;
     RenderResult fast = Render(scene, o);
-    EXPECT_GT(fast.stats.fast_phong_quads, 200u);
+    EXPECT_GT(fast.stats.fast_phong_quads, 300u);  // of 464 large enough to try (docs/fast-phong.md)
     EXPECT_LE(fast.stats.fast_phong_quads, fast.stats.fast_phong_accepted);
     ErrorStats e = CompareImages(phong.framebuffer.color, fast.framebuffer.color);
     EXPECT_LT(e.max_abs, 2.0 / 255.0);

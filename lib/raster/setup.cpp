@@ -166,8 +166,13 @@ void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n)
     out.polygons.push_back(p);
 }
 
-// Screen triangles smaller than this (pixels) skip fast Phong's set-up for exact Phong.
-constexpr float kFastPhongMinArea = 48.0f;
+// Screen triangles smaller than this (pixels) skip fast Phong's set-up for exact Phong: a
+// triangle's set-up (six exact samples, the guard, a share of the quad fit) costs about what
+// the quadratics save over exact Phong on 160 pixels, now that exact Phong runs sixteen pixels
+// to a lane group (about 4 ns a pixel against fast Phong's 1.5). Measured, frame harness: fast Phong over Phong
+// on bench-sphere 256 went from 1.14-1.18 (threshold 48) to 1.03-1.05, 128 slices from 0.97 to
+// 0.91-0.95, 64 slices unchanged (its triangles are larger).
+constexpr float kFastPhongMinArea = 160.0f;
 
 // Fast Phong for one screen triangle: accept its quadratics, subdivide at edge midpoints, or
 // fall back to exact Phong.
