@@ -228,12 +228,11 @@ Color P2At(const Color f[6], const float l[3]) {
 // The six samples of the Quadratic form: vertices 0, 1, 2, then edge midpoints 01, 12, 20.
 constexpr float kSampleBary[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
 
-// Quadratic form: the P2 interpolant through the six exact samples (info.sample_I), per channel.
-void FitSixSample(const Barycentric& bary, FastPhongTriangle& t) {
-    FastPhongSetupInfo& info = t.info;
-    // P2 basis: vertex k: l_k (2 l_k - 1); midpoint jk: 4 l_j l_k.
-    const Linear* l = bary.l;
-    double basis[6][6] = {};
+// The P2 basis of a triangle as polynomials in T order about its barycentric frame's origin:
+// vertex k: l_k (2 l_k - 1); midpoint jk: 4 l_j l_k (nodes 3, 4, 5: 01, 12, 20).
+void P2Basis(const Linear l[3], double basis[6][6]) {
+    for (int s = 0; s < 6; ++s)
+        for (int j = 0; j < 6; ++j) basis[s][j] = 0.0;
     for (int k = 0; k < 3; ++k) {
         LinearProduct(l[k], l[k], 2.0, basis[k]);
         basis[k][0] -= l[k].alpha;
@@ -243,16 +242,26 @@ void FitSixSample(const Barycentric& bary, FastPhongTriangle& t) {
     LinearProduct(l[0], l[1], 4.0, basis[3]);
     LinearProduct(l[1], l[2], 4.0, basis[4]);
     LinearProduct(l[2], l[0], 4.0, basis[5]);
-    double T[3][6] = {};
-    for (int s = 0; s < 6; ++s) {
-        const double r = info.sample_I[s].r, g = info.sample_I[s].g, b = info.sample_I[s].b;
-        for (int j = 0; j < 6; ++j) {
-            T[0][j] += r * basis[s][j];
-            T[1][j] += g * basis[s][j];
-            T[2][j] += b * basis[s][j];
-        }
+}
+
+// Per channel c, the quadratic sum_s value[c][s] basis[s]: the P2 interpolant of those node values.
+void P2Combine(const double basis[6][6], const double value[3][6], double ox, double oy, Quadratic out[3]) {
+    for (int c = 0; c < 3; ++c) {
+        double T[6] = {};
+        for (int s = 0; s < 6; ++s)
+            for (int j = 0; j < 6; ++j) T[j] += value[c][s] * basis[s][j];
+        SetQuadratic(out[c], T, ox, oy);
     }
-    for (int c = 0; c < 3; ++c) SetQuadratic(t.I[c], T[c], info.origin.x, info.origin.y);
+}
+
+// Quadratic form: the P2 interpolant through the six exact samples (info.sample_I), per channel.
+void FitSixSample(const Barycentric& bary, FastPhongTriangle& t) {
+    const FastPhongSetupInfo& info = t.info;
+    double basis[6][6], value[3][6];
+    P2Basis(bary.l, basis);
+    for (int s = 0; s < 6; ++s)
+        for (int c = 0; c < 3; ++c) value[c][s] = info.sample_I[s][c];
+    P2Combine(basis, value, info.origin.x, info.origin.y, t.I);
 }
 
 // The exact function at `count` barycentric points of triangle v: by the sampler's lanes, or
@@ -686,23 +695,10 @@ FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTr
             miss[c][s] = pd - e[s];
         }
     }
-    // Q's monomials: the P2 basis polynomials about the centre, weighted by the node values.
-    double basis[6][6] = {};
-    for (int k = 0; k < 3; ++k) {
-        LinearProduct(l[k], l[k], 2.0, basis[k]);
-        basis[k][0] -= l[k].alpha;
-        basis[k][1] -= l[k].gamma;
-        basis[k][2] -= l[k].beta;
-    }
-    LinearProduct(l[0], l[1], 4.0, basis[3]);
-    LinearProduct(l[1], l[2], 4.0, basis[4]);
-    LinearProduct(l[2], l[0], 4.0, basis[5]);
-    for (int c = 0; c < 3; ++c) {
-        double T[6] = {};
-        for (int s = 0; s < 6; ++s)
-            for (int j = 0; j < 6; ++j) T[j] += node[c][s] * basis[s][j];
-        SetQuadratic(q.I[c], T, ox, oy);
-    }
+    // Q's monomials: 012's P2 basis about the centre, weighted by the corrected node values.
+    double basis[6][6];
+    P2Basis(l, basis);
+    P2Combine(basis, node, ox, oy, q.I);
     // The guard's bound on each triangle: its own estimate plus (5/3) its nodes' residuals.
     double r012 = 0.0, r023 = 0.0;
     for (int c = 0; c < 3; ++c) {
