@@ -934,7 +934,8 @@ struct Scanner {
 
     // Fast Phong's plain span (direct mode, no per-pixel specular, not recorded): ShadeSpan's
     // Quadratic loop alone, small enough to be inlined into the scanline loop as Gouraud's is.
-    // [Eq 14-48] along the span as a + i (b + i c) per channel, four pixels at a time.
+    // [Eq 14-48] along the span as a + i (b + i c) per channel, sixteen pixels at a time on
+    // AVX-512 (ColourSpanAvx512), four otherwise.
     void QuadraticSpan(const RasterPolygon& p, const Span& s) {
         FlushPhong();
         const FastQuads& ft = *p.quads;
