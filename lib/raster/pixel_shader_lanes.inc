@@ -16,47 +16,136 @@
         using I4 = typename L::I;
         constexpr int W = int(sizeof(F4) / sizeof(float));
         const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        float nu_scratch[3][kChunk];  // the general passes' unit normals when the caller does not want them
+        if (!Nux && !fused) { Nux = nu_scratch[0]; Nuy = nu_scratch[1]; Nuz = nu_scratch[2]; }
         float Vx[kChunk], Vy[kChunk], Vz[kChunk];
-        // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
-        for (int j = 0; j < lanes; j += W) {
-            const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
-            const F4 len2 = nx * nx + ny * ny + nz * nz;
-            const F4 na = L::Sqrt(L::Select(len2 > zero, len2, one));  // |N|
-            F4 inv;                                                      // 1 / |N|
-            F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z);
-            if (!ortho) {
-                const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
-                         dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
-                const F4 d2 = dx * dx + dy * dy + dz * dz;
-                const I4 ok = d2 > zero;
-                const F4 vb = L::Sqrt(L::Select(ok, d2, one));  // |eye - P|
-                // Both reciprocals from one division, 1/|N| = vb/(na vb) and 1/vb = na/(na vb): the
-                // divider is the shader's bottleneck (a division of sixteen lanes takes as long as
-                // ten multiplications; 8% of the shader). Lanes whose product is far from 1 (near
-                // float's denormals or overflow) divide twice; a lane's result depends on that
-                // lane alone, so the four-, eight- and sixteen-lane paths agree.
-                const F4 nv = na * vb;
-                const I4 safe = (nv > L::Splat(kMinReciprocalProduct)) & (nv < L::Splat(kMaxReciprocalProduct));
-                const F4 q = one / nv;
-                inv = vb * q;
-                F4 vinv = na * q;
-                if (L::Any(~safe)) {
-                    inv = L::Select(safe, inv, one / na);
-                    vinv = L::Select(safe, vinv, one / vb);
+        // Fused (Phong's V.R, at most two lights; PixelShader::fused): N, V and L are not
+        // normalized one by one. With n = N, v = eye - P, l = light - P as interpolated and
+        // n2 = n.n, l2 = l.l, v2 = v.v:
+        //   N.L = (n.l) / sqrt(n2 l2)          V.R = 2 (N.L)(N.V) - L.V = (2 (n.l)(n.v) / n2 - l.v) / sqrt(l2 v2)
+        // two square roots a pixel and a light, and the three reciprocals from one division of
+        // their product (as below for N and V; lanes far from 1 divide three times). The general
+        // passes take three square roots and two divisions a pixel and a light.
+        float N2[kChunk], NV[kChunk], V2[kChunk];
+        if (fused) {
+            // 1'. n2, v (unnormalized; on the eye: the view direction), v2, n.v; ambient.
+            for (int j = 0; j < lanes; j += W) {
+                const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
+                const F4 n2r = nx * nx + ny * ny + nz * nz;
+                const F4 n2 = L::Select(n2r > zero, n2r, one);  // a zero normal stays zero
+                F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z), v2 = one;
+                if (!ortho) {
+                    const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
+                             dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
+                    const F4 d2 = dx * dx + dy * dy + dz * dz;
+                    const I4 ok = d2 > zero;
+                    vx = L::Select(ok, dx, vx); vy = L::Select(ok, dy, vy); vz = L::Select(ok, dz, vz);
+                    v2 = L::Select(ok, d2, one);
                 }
-                vx = L::Select(ok, dx * vinv, vx); vy = L::Select(ok, dy * vinv, vy); vz = L::Select(ok, dz * vinv, vz);
-            } else {
-                inv = one / na;
+                L::Store(N2 + j, n2); L::Store(V2 + j, v2); L::Store(NV + j, nx * vx + ny * vy + nz * vz);
+                L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
+                L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
+                if (Nux) {  // the unit normals, when asked for (the trace shows them)
+                    const F4 inv = one / L::Sqrt(n2);
+                    L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
+                }
             }
-            L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
-            L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
-            L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
+        } else {
+            // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
+            for (int j = 0; j < lanes; j += W) {
+                const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
+                const F4 len2 = nx * nx + ny * ny + nz * nz;
+                const F4 na = L::Sqrt(L::Select(len2 > zero, len2, one));  // |N|
+                F4 inv;                                                      // 1 / |N|
+                F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z);
+                if (!ortho) {
+                    const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
+                             dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
+                    const F4 d2 = dx * dx + dy * dy + dz * dz;
+                    const I4 ok = d2 > zero;
+                    const F4 vb = L::Sqrt(L::Select(ok, d2, one));  // |eye - P|
+                    // Both reciprocals from one division, 1/|N| = vb/(na vb) and 1/vb = na/(na vb): the
+                    // divider is the shader's bottleneck (a division of sixteen lanes takes as long as
+                    // ten multiplications; 8% of the shader). Lanes whose product is far from 1 (near
+                    // float's denormals or overflow) divide twice; a lane's result depends on that
+                    // lane alone, so the four-, eight- and sixteen-lane paths agree.
+                    const F4 nv = na * vb;
+                    const I4 safe = (nv > L::Splat(kMinReciprocalProduct)) & (nv < L::Splat(kMaxReciprocalProduct));
+                    const F4 q = one / nv;
+                    inv = vb * q;
+                    F4 vinv = na * q;
+                    if (L::Any(~safe)) {
+                        inv = L::Select(safe, inv, one / na);
+                        vinv = L::Select(safe, vinv, one / vb);
+                    }
+                    vx = L::Select(ok, dx * vinv, vx); vy = L::Select(ok, dy * vinv, vy); vz = L::Select(ok, dz * vinv, vz);
+                } else {
+                    inv = one / na;
+                }
+                L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
+                L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
+                L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
+            }
         }
         for (const PointLight& l : lights) {
             float Fa[kChunk], Base[kChunk], Lit[kChunk];
             I4 highlight = I4{} != I4{};  // some lit lane has a positive specular base
+            // 2'. Fused: l, f; N.L and the diffuse term; the specular base V.R.
+            for (int j = 0; fused && j < lanes; j += W) {
+                const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
+                const F4 n2 = L::Load(N2 + j);
+                F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), l2 = one, f = one;
+                I4 reach = one == one;  // a light exactly on the surface lights nothing
+                if (!l.directional) {
+                    lx = L::Splat(l.position.x) - L::Load(in.attr[3] + j);
+                    ly = L::Splat(l.position.y) - L::Load(in.attr[4] + j);
+                    lz = L::Splat(l.position.z) - L::Load(in.attr[5] + j);
+                    const F4 d2 = lx * lx + ly * ly + lz * lz;
+                    reach = d2 > zero;
+                    l2 = L::Select(reach, d2, one);
+                    if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
+                        const F4 dd = L::Select(reach, L::Sqrt(l2), zero);
+                        const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
+                        f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
+                    }
+                }
+                const F4 nl = nx * lx + ny * ly + nz * lz;
+                const F4 a = L::Sqrt(n2 * l2);  // |n| |l|
+                F4 inv_a, inv_b = zero, inv_n2 = zero;
+                if (k_s == 0.0f) {
+                    inv_a = one / a;
+                } else {
+                    const F4 b = L::Sqrt(l2 * L::Load(V2 + j));  // |l| |v|
+                    const F4 abn = a * b * n2;
+                    const I4 safe = (abn > L::Splat(kMinReciprocalProduct)) & (abn < L::Splat(kMaxReciprocalProduct));
+                    const F4 q = one / abn;
+                    inv_a = b * n2 * q;
+                    inv_b = a * n2 * q;
+                    inv_n2 = a * b * q;
+                    if (L::Any(~safe)) {
+                        inv_a = L::Select(safe, inv_a, one / a);
+                        inv_b = L::Select(safe, inv_b, one / b);
+                        inv_n2 = L::Select(safe, inv_n2, one / n2);
+                    }
+                }
+                const F4 NdotL = L::Select(reach, nl * inv_a, zero);
+                const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
+                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
+                const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
+                L::Store(r + j, L::Load(r + j) + Ir * diff * L::Splat(kd_Od.r));
+                L::Store(g + j, L::Load(g + j) + Ig * diff * L::Splat(kd_Od.g));
+                L::Store(b + j, L::Load(b + j) + Ib * diff * L::Splat(kd_Od.b));
+                if (k_s == 0.0f) continue;
+                const F4 lv = lx * L::Load(Vx + j) + ly * L::Load(Vy + j) + lz * L::Load(Vz + j);
+                const F4 base = L::Select(reach, (L::Splat(2.0f) * nl * L::Load(NV + j) * inv_n2 - lv) * inv_b, zero);
+                const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
+                L::Store(Base + j, L::Select(visible, base, zero));
+                L::Store(Fa + j, f);
+                L::Store(Lit + j, L::Select(lit, one, zero));
+                highlight |= visible & lit;
+            }
             // 2. L and the attenuation f; N.L and the diffuse term; the specular base.
-            for (int j = 0; j < lanes; j += W) {
+            for (int j = 0; !fused && j < lanes; j += W) {
                 const F4 nx = L::Load(Nux + j), ny = L::Load(Nuy + j), nz = L::Load(Nuz + j);
                 F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), f = one;
                 if (!l.directional) {

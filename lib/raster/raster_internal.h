@@ -114,7 +114,7 @@ struct LaneSampler final : ExactSampler {
     const ExactSampler* get() const { return shader.vectorizable() ? this : nullptr; }
     void Shade(int count, const Vec3* N, const Vec3* P, Color* out) const override {
         constexpr int C = 32;  // SetupFastPhong's batches are smaller
-        alignas(64) float attr[6][C], nu[3][C], rgb[3][C];
+        alignas(64) float attr[6][C], rgb[3][C];
         PixelShader::Input in;
         for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
         for (int k0 = 0; k0 < count; k0 += C) {
@@ -125,7 +125,7 @@ struct LaneSampler final : ExactSampler {
                 attr[0][j] = N[k].x; attr[1][j] = N[k].y; attr[2][j] = N[k].z;
                 attr[3][j] = P[k].x; attr[4][j] = P[k].y; attr[5][j] = P[k].z;
             }
-            shader.ShadeChunk(lanes, in, nu[0], nu[1], nu[2], rgb[0], rgb[1], rgb[2]);
+            shader.ShadeChunk(lanes, in, nullptr, nullptr, nullptr, rgb[0], rgb[1], rgb[2]);
             for (int j = 0; j < n; ++j) out[k0 + j] = Color(rgb[0][j], rgb[1][j], rgb[2][j]);
         }
     }

@@ -174,7 +174,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                 // vertex normal, kChunk vertices at a time by the Phong pixels' lane shader (the
                 // same model; at 1024 slices a million vertices, 8% of the frame one at a time).
                 constexpr int C = PixelShader::kChunk;
-                alignas(64) float attr[6][C], nux[C], nuy[C], nuz[C], r[C], g[C], bl[C];
+                alignas(64) float attr[6][C], r[C], g[C], bl[C];
                 bool finite[C];
                 PixelShader::Input in;
                 for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
@@ -192,7 +192,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                         attr[0][j] = N.x; attr[1][j] = N.y; attr[2][j] = N.z;  // renormalized by the shader
                         attr[3][j] = P.x; attr[4][j] = P.y; attr[5][j] = P.z;
                     }
-                    shader.ShadeChunk(shader.RoundToLanes(count), in, nux, nuy, nuz, r, g, bl);
+                    shader.ShadeChunk(shader.RoundToLanes(count), in, nullptr, nullptr, nullptr, r, g, bl);
                     for (int j = 0; j < count; ++j)
                         f.vertex_I[o][v0 + size_t(j)] = finite[j] ? Color(r[j], g[j], bl[j]) : Color(0.0f);
                 }

@@ -318,9 +318,9 @@ struct Scanner {
         const int lanes = q.shader->RoundToLanes(q.n);
         PixelShader::Input in;
         for (int k = 0; k < 6; ++k) in.attr[k] = q.attr[k];
-        float Nu[3][C], col[3][C];
+        float col[3][C];
         alignas(64) float rgb[3 * C];  // the colours as a row of Colors
-        q.shader->ShadeChunk(lanes, in, Nu[0], Nu[1], Nu[2], col[0], col[1], col[2], rgb);
+        q.shader->ShadeChunk(lanes, in, nullptr, nullptr, nullptr, col[0], col[1], col[2], rgb);
 #if SHADELAB_HAS_AVX2_PATH
         if (f.avx512) {
             CopyRunsAvx512(q.run_at, q.run_n, q.runs, rgb, &t.color[0].x);
