@@ -339,8 +339,9 @@ TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
     }
 }
 
-// The lane shader takes 1/|N| and 1/|eye - P| from one division of their product, and divides
-// each where that product is near float's limits: lanes with a normal of length 1e-20 or 1e18,
+// The lane shader takes its reciprocals from one division of their product (1/|N| and
+// 1/|eye - P|; fused: 1/(|N||L|), 1/(|L||V|) and 1/|N|^2), and divides each where that product
+// is near float's limits: lanes with a normal of length 1e-20 or 1e18,
 // a point 1e18 or 1e-22 from the eye or on it, beside ordinary ones. Each lane's colour is finite, equal
 // on the four-, eight- and sixteen-lane paths, and near Illuminate's (its three divisions).
 TEST(RasterDeterminism, PhongLanesNearFloatLimitsAgreeAndStayFinite) {
@@ -368,31 +369,41 @@ TEST(RasterDeterminism, PhongLanesNearFloatLimitsAgreeAndStayFinite) {
     }
     raster::PixelShader::Input in;
     for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
-    auto shade = [&](bool avx2, bool avx512, std::vector<float>& out) {
-        raster::PixelShader s = base;
-        s.avx2 = avx2 && base.avx2;
-        s.avx512 = avx512 && base.avx512;
-        alignas(64) float nx[n], ny[n], nz[n], r[n], g[n], b[n];
-        s.ShadeChunk(n, in, nx, ny, nz, r, g, b);
-        out.assign(r, r + n);
-        out.insert(out.end(), g, g + n);
-        out.insert(out.end(), b, b + n);
-    };
-    std::vector<float> four, eight, sixteen;
-    shade(false, false, four);
-    shade(true, false, eight);
-    shade(true, true, sixteen);
-    EXPECT_EQ(four, eight);
-    EXPECT_EQ(eight, sixteen);
-    const Material& m = scene.objects[0].material;
-    for (int j = 0; j < n; ++j) {
-        const auto& [N, P] = lane[size_t(j)];
-        const Color got(four[size_t(j)], four[size_t(n + j)], four[size_t(2 * n + j)]);
-        ASSERT_TRUE(std::isfinite(got.r) && std::isfinite(got.g) && std::isfinite(got.b)) << "lane " << j;
-        const Color want = Illuminate(scene, m, P, glm::normalize(N), scene.camera.ToEye(P));
-        EXPECT_NEAR(got.r, want.r, 1e-5f) << "lane " << j;
-        EXPECT_NEAR(got.g, want.g, 1e-5f) << "lane " << j;
-        EXPECT_NEAR(got.b, want.b, 1e-5f) << "lane " << j;
+    // Both the fused passes (Phong's V.R, one light: the default here) and the general ones.
+    ASSERT_TRUE(base.fused);
+    for (bool fused : {true, false}) {
+        auto shade = [&](bool avx2, bool avx512, std::vector<float>& out) {
+            raster::PixelShader s = base;
+            s.avx2 = avx2 && base.avx2;
+            s.avx512 = avx512 && base.avx512;
+            s.fused = fused;
+            alignas(64) float nx[n], ny[n], nz[n], r[n], g[n], b[n];
+            s.ShadeChunk(n, in, nx, ny, nz, r, g, b);
+            out.assign(r, r + n);
+            out.insert(out.end(), g, g + n);
+            out.insert(out.end(), b, b + n);
+            for (int j = 0; j < n; ++j) {  // the unit normals asked for
+                const auto& N = lane[size_t(j)].first;
+                const Vec3 want = glm::length(N) > 0.0f ? glm::normalize(N) : Vec3(0.0f);
+                EXPECT_NEAR(nx[j], want.x, 1e-6f) << "lane " << j << " fused " << fused;
+            }
+        };
+        std::vector<float> four, eight, sixteen;
+        shade(false, false, four);
+        shade(true, false, eight);
+        shade(true, true, sixteen);
+        EXPECT_EQ(four, eight) << "fused " << fused;
+        EXPECT_EQ(eight, sixteen) << "fused " << fused;
+        const Material& m = scene.objects[0].material;
+        for (int j = 0; j < n; ++j) {
+            const auto& [N, P] = lane[size_t(j)];
+            const Color got(four[size_t(j)], four[size_t(n + j)], four[size_t(2 * n + j)]);
+            ASSERT_TRUE(std::isfinite(got.r) && std::isfinite(got.g) && std::isfinite(got.b)) << "lane " << j;
+            const Color want = Illuminate(scene, m, P, glm::normalize(N), scene.camera.ToEye(P));
+            EXPECT_NEAR(got.r, want.r, 1e-5f) << "lane " << j << " fused " << fused;
+            EXPECT_NEAR(got.g, want.g, 1e-5f) << "lane " << j << " fused " << fused;
+            EXPECT_NEAR(got.b, want.b, 1e-5f) << "lane " << j << " fused " << fused;
+        }
     }
 }
 
