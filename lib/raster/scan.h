@@ -127,6 +127,34 @@ inline I4 LaneIndex(int i) { return I4{i, i + 1, i + 2, i + 3}; }
 // (r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3).
 inline constexpr F4 kWordPixel[3] = {{0, 0, 0, 1}, {1, 1, 2, 2}, {2, 3, 3, 3}};
 inline I4 SplatI(int v) { return I4{v, v, v, v}; }
+
+// Fast Phong in direct mode: the four quadratics (lanes r, g, b and the specular base) along the
+// span from pixel centre (xc, yc) as polynomials in the pixel index i, q(i) = a + i (b + i c):
+// a = q(xc, yc), b = T2 + T4 dy + 2 T5 dx, c = T5, with dx, dy from the quadratics' origin.
+struct SpanQuadratics {
+    F4 a, b, c;
+};
+inline SpanQuadratics SpanQuadraticsAt(const FastQuads& ft, double xc, double yc) {
+    const F4* T = ft.T;
+    const float dx = float(xc - ft.ox), dy = float(yc - ft.oy);
+    return {T[0] + Splat(dy) * (T[1] + T[3] * Splat(dy)) + Splat(dx) * (T[2] + T[4] * Splat(dy) + T[5] * Splat(dx)),
+            T[2] + T[4] * Splat(dy) + Splat(2.0f * dx) * T[5], T[5]};
+}
+// The r, g, b lanes of v laid out as a row's three words (r g b r | g b r g | b r g b).
+inline ColorWords4 RgbWords(F4 v) {
+    return ColorWords4{{SHADELAB_SHUFFLE1(v, 0, 1, 2, 0), SHADELAB_SHUFFLE1(v, 1, 2, 0, 1), SHADELAB_SHUFFLE1(v, 2, 0, 1, 2)}};
+}
+// [Eq 14-48] along the span for the four pixels i .. i + 3 as the row's words: each float of word
+// k is pixel i + o's (o from kWordPixel) channel, a + (i + o) (b + (i + o) c).
+inline ColorWords4 QuadraticWords4(const ColorWords4& a, const ColorWords4& b, const ColorWords4& c, int i) {
+    ColorWords4 w;
+    const F4 first = Splat(float(i));
+    for (int k = 0; k < 3; ++k) {
+        const F4 fo = first + kWordPixel[k];
+        w.w[k] = a.w[k] + fo * (b.w[k] + fo * c.w[k]);
+    }
+    return w;
+}
 // How many of a span's n pixels from x the four-lane loop takes: all of them when the last
 // group of four stays in the row, else the whole groups (the scalar loop does the rest).
 inline int VectorPixels(int x, int n, int width) { return x + ((n + 3) & ~3) <= width ? n : n & ~3; }
@@ -401,11 +429,8 @@ struct Scanner {
                 // The four polynomials at once in float lanes (r, g, b, specular base), from the
                 // span's first pixel centre relative to the origin: a = q(x0, y), b = T2 + T4 dy +
                 // 2 T5 dx, c = T5.
-                const F4* T = ft.T;
-                const float dx = float(xc - ft.ox), dy = float(yc - ft.oy);
-                const F4 Bq = T[2] + T[4] * Splat(dy) + Splat(2.0f * dx) * T[5];
-                const F4 Aq = T[0] + Splat(dy) * (T[1] + T[3] * Splat(dy)) + Splat(dx) * (T[2] + T[4] * Splat(dy) + T[5] * Splat(dx));
-                const F4 Cq = T[5];
+                const SpanQuadratics sq = SpanQuadraticsAt(ft, xc, yc);
+                const F4 Aq = sq.a, Bq = sq.b, Cq = sq.c;
                 [[maybe_unused]] const float A[3] = {Aq[0], Aq[1], Aq[2]}, Bc[3] = {Bq[0], Bq[1], Bq[2]},
                                              Cc[3] = {Cq[0], Cq[1], Cq[2]};
                 const float As = Aq[3], Bs = Bq[3], Cs = Cq[3];
@@ -414,20 +439,10 @@ struct Scanner {
                     const I4 ids = I4{id, id, id, id};
                     I4 passed = I4{0, 0, 0, 0};
                     F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
-                    // The coefficients laid out as the row's words (r g b r | g b r g | b r g b).
-                    auto words = [](F4 v) {
-                        return ColorWords4{{SHADELAB_SHUFFLE1(v, 0, 1, 2, 0), SHADELAB_SHUFFLE1(v, 1, 2, 0, 1),
-                                            SHADELAB_SHUFFLE1(v, 2, 0, 1, 2)}};
-                    };
-                    const ColorWords4 Aw = words(Aq), Bw = words(Bq), Cw = words(Cq);
+                    const ColorWords4 Aw = RgbWords(Aq), Bw = RgbWords(Bq), Cw = RgbWords(Cq);
                     for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
                         const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
-                        ColorWords4 c;
-                        const F4 base = Splat(float(i));
-                        for (int k = 0; k < 3; ++k) {  // [Eq 14-48] along the span, pixel i + o of word k
-                            const F4 fo = base + kWordPixel[k];
-                            c.w[k] = Aw.w[k] + fo * (Bw.w[k] + fo * Cw.w[k]);
-                        }
+                        ColorWords4 c = QuadraticWords4(Aw, Bw, Cw, i);  // [Eq 14-48] along the span
                         if (ft.has_spec) {
                             alignas(16) float sb[4], pw[4];
                             Store(sb, Splat(As) + fi * (Splat(Bs) + fi * Splat(Cs)));
@@ -943,14 +958,8 @@ struct Scanner {
         Color* crow = t.color + size_t(y) * t.width;
         float* drow = t.depth + size_t(y) * t.width;
         int32_t* prow = t.polygon + size_t(y) * t.width;
-        const F4* T = ft.T;
-        const float dx = float((x0 + 0.5) - ft.ox), dy = float((y + 0.5) - ft.oy);
-        const F4 Bq = T[2] + T[4] * Splat(dy) + Splat(2.0f * dx) * T[5];
-        const F4 Aq = T[0] + Splat(dy) * (T[1] + T[3] * Splat(dy)) + Splat(dx) * (T[2] + T[4] * Splat(dy) + T[5] * Splat(dx));
-        const F4 Cq = T[5];
-        auto words = [](F4 v) {  // (r g b r | g b r g | b r g b)
-            return ColorWords4{{SHADELAB_SHUFFLE1(v, 0, 1, 2, 0), SHADELAB_SHUFFLE1(v, 1, 2, 0, 1), SHADELAB_SHUFFLE1(v, 2, 0, 1, 2)}};
-        };
+        const SpanQuadratics sq = SpanQuadraticsAt(ft, x0 + 0.5, y + 0.5);
+        const F4 Aq = sq.a, Bq = sq.b, Cq = sq.c;
 #if SHADELAB_HAS_AVX2_PATH
         if (f.avx512) {  // the same loop sixteen pixels at a time
             const float a[3] = {Aq[0], Aq[1], Aq[2]}, b[3] = {Bq[0], Bq[1], Bq[2]}, c[3] = {Cq[0], Cq[1], Cq[2]};
@@ -959,20 +968,15 @@ struct Scanner {
             return;
         }
 #endif
-        const ColorWords4 Aw = words(Aq), Bw = words(Bq), Cw = words(Cq);
+        const ColorWords4 Aw = RgbWords(Aq), Bw = RgbWords(Bq), Cw = RgbWords(Cq);
         const I4 ids = SplatI(p.id);
         I4 passed = SplatI(0);
         F4 fi = F4{0.0f, 1.0f, 2.0f, 3.0f};
         int i = 0;
         for (const int nv = VectorPixels(x0, n, t.width); i < nv; i += 4, fi += Splat(4.0f)) {
             const F4 z = Splat(s.z0) + fi * Splat(s.dzdx);
-            ColorWords4 c;
-            const F4 base = Splat(float(i));
-            for (int k = 0; k < 3; ++k) {
-                const F4 fo = base + kWordPixel[k];
-                c.w[k] = Aw.w[k] + fo * (Bw.w[k] + fo * Cw.w[k]);
-            }
-            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z, ids, c);
+            passed += DepthTestAndWrite4(drow, prow, crow, x0 + i, LaneIndex(i) < SplatI(n), z, ids,
+                                         QuadraticWords4(Aw, Bw, Cw, i));
         }
         size_t shaded = CountLanes(passed);
         for (; i < n; ++i) {  // the last pixels of a span at the row's end

@@ -261,17 +261,17 @@ void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri
 // fallback uses as they are), then one least-squares quadratic over both (FitFastPhongQuad). Half
 // the edges and spans of two triangles, for no more exact evaluations. False when the quad is not
 // convex, or a fan triangle is too small for fast Phong (the caller then fans it as usual).
+FastPhongVertex Setup::FastPhongCorner(int k) const {
+    const ScreenVertex& s = screen[size_t(k)];
+    const ClipVertex& cv = poly[size_t(k)];
+    return {Vec2(float(s.x), float(s.y)), Vec3(cv.a[0], cv.a[1], cv.a[2]), Vec3(cv.a[3], cv.a[4], cv.a[5])};
+}
+
 bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool clipped, size_t object) {
     const Scene& scene = *f.scene;
     const Mesh& mesh = scene.objects[object].mesh;
     FastPhongVertex v[4];
-    for (int k = 0; k < 4; ++k) {
-        const ScreenVertex& s = screen[size_t(k)];
-        const ClipVertex& cv = poly[size_t(k)];
-        v[k].p = Vec2(float(s.x), float(s.y));
-        v[k].N = Vec3(cv.a[0], cv.a[1], cv.a[2]);
-        v[k].P = Vec3(cv.a[3], cv.a[4], cv.a[5]);
-    }
+    for (int k = 0; k < 4; ++k) v[k] = FastPhongCorner(k);
     static constexpr int kFan[2][3] = {{0, 1, 2}, {0, 2, 3}};
     FastPhongVertex tri[2][3];
     ScreenVertex sv[2][3];
@@ -461,12 +461,8 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
             FastPhongVertex tri[3];
             ScreenVertex sv[3];
             for (int k = 0; k < 3; ++k) {
-                const ScreenVertex& s = screen[size_t(c[k])];
-                const ClipVertex& cv = poly[size_t(c[k])];
-                tri[k].p = Vec2(float(s.x), float(s.y));
-                tri[k].N = Vec3(cv.a[0], cv.a[1], cv.a[2]);
-                tri[k].P = Vec3(cv.a[3], cv.a[4], cv.a[5]);
-                sv[k] = s;
+                tri[k] = FastPhongCorner(c[k]);
+                sv[k] = screen[size_t(c[k])];
             }
             if (SignedArea2(sv, 3) == 0.0) continue;  // a zero-area fan triangle covers nothing
             // The exact values at mesh vertices, computed once per vertex (not for clipped

@@ -29,6 +29,8 @@ struct Setup {
     // The triangle by its set-up t: accepted, subdivided (depth + 1) or shaded by exact Phong.
     void PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
                         int depth, FastPhongTriangle& t);
+    // Corner k of the current polygon (screen position, N and P after clipping) for fast Phong.
+    FastPhongVertex FastPhongCorner(int k) const;
     // The current polygon (poly, screen: four corners) as one fast-Phong quad; see setup.cpp.
     bool FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool clipped, size_t object);
 };
