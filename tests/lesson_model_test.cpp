@@ -98,6 +98,9 @@ TEST(LessonModel, OutOfRangeParameter) {
                                  "cols": {"param": "slices", "values": [8, 2]})"),
                       "a.json"),
               "a.json: figures[0].cols.values[1]: 2 is out of range [3, 1024]");
+    // A word parameter outside its words (fast_phong_quads: on or off).
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"fast_phong_quads": "maybe"})"), "a.json"),
+              "a.json: figures[0].set.fast_phong_quads: unknown value 'maybe' (on, off)");
 }
 
 TEST(LessonModel, UnknownKeysAndWrongTypes) {
