@@ -86,10 +86,11 @@ public:
     static constexpr size_t kCapacity = 15;
 
     constexpr Symbol() = default;
-    constexpr Symbol(const char* s) : Symbol(std::string_view(s)) {}  // NOLINT: implicit on purpose
+    // Always inlined, so that a literal's length is known where it is recorded and its name
+    // becomes two stores (out of line, with strlen, it was a quarter of a recorded pixel's cost).
+    [[gnu::always_inline]] constexpr Symbol(const char* s) : Symbol(std::string_view(s)) {}  // NOLINT: implicit on purpose
     Symbol(const std::string& s) : Symbol(std::string_view(s)) {}  // NOLINT
-    // Inline and small, so that a literal's name is folded to two stores where it is recorded.
-    constexpr Symbol(std::string_view s) {                          // NOLINT
+    [[gnu::always_inline]] constexpr Symbol(std::string_view s) {  // NOLINT
         if (s.size() > kCapacity) [[unlikely]] TooLong(s);
         size_ = uint8_t(s.size());
         std::copy_n(s.data(), s.size(), chars_);
