@@ -212,6 +212,35 @@ TEST(BenchPlot, OneLinePerMethodOnLogAxes) {
     EXPECT_EQ(svg.find("inf"), std::string::npos);
 }
 
+TEST(BenchPlot, LabelsOfCoincidentPointsDoNotOverlap) {
+    // Phong and fast Phong at the same time and error (as at 256 and 512 slices, where the two
+    // methods meet): their "256" labels must sit apart, and neither on a point.
+    const std::vector<BenchRecord> recs{Rec("bench-sphere", 64, "phong", 4.0, 1.3e-3, 0.1),
+                                        Rec("bench-sphere", 256, "phong", 11.0, 1e-4, 0.01),
+                                        Rec("bench-sphere", 64, "fast-phong", 3.0, 1.3e-3, 0.1),
+                                        Rec("bench-sphere", 256, "fast-phong", 11.0, 1e-4, 0.01)};
+    const std::string svg = BenchPlotSvg(recs);
+    const std::regex text("<text x=\"([-0-9.]+)\" y=\"([-0-9.]+)\" font-size=\"15\" fill=\"[^\"]+\" "
+                          "text-anchor=\"(start|end|middle)\"[^>]*>([0-9]+)</text>");
+    struct Box {
+        double x0, y0, x1, y1;
+    };
+    std::vector<Box> boxes;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text); it != std::sregex_iterator(); ++it) {
+        const double x = std::stod((*it)[1]), y = std::stod((*it)[2]);
+        const double w = 9.0 * double((*it)[4].length());  // 15 px digits are about 9 px wide
+        const std::string anchor = (*it)[3];
+        const double x0 = anchor == "start" ? x : anchor == "end" ? x - w : x - w / 2;
+        boxes.push_back({x0, y - 12, x0 + w, y + 2});
+    }
+    ASSERT_EQ(boxes.size(), 4u);
+    for (size_t i = 0; i < boxes.size(); ++i)
+        for (size_t j = i + 1; j < boxes.size(); ++j) {
+            const Box &a = boxes[i], &b = boxes[j];
+            EXPECT_FALSE(a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) << "labels " << i << " and " << j;
+        }
+}
+
 TEST(BenchPlot, EmptyRunStillAValidSvg) {
     const std::string svg = BenchPlotSvg({});
     EXPECT_NE(svg.find("</svg>"), std::string::npos);
