@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "shade/illumination.h"
@@ -379,7 +382,8 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene,
 
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
                                  const Scene& scene, const Material& m, FastPhongForm form,
-                                 float tolerance, int depth, const ExactSampler* sampler, bool describe) {
+                                 float tolerance, int depth, const ExactSampler* sampler, bool describe,
+                                 bool monomials) {
     FastPhongTriangle t;
     t.n = m.n;
     FastPhongSetupInfo& info = t.info;
@@ -513,7 +517,7 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         for (int k = 0; k < 4; ++k) std::copy(kQuadraticChecks[k], kQuadraticChecks[k] + 3, pts[np++]);
         ExactAtMany(v, scene, m, sampler, np, pts, exact);
         for (int s = 0; s < 6; ++s) info.sample_I[s] = s < first_sample ? vertex_I[s] : exact[s - first_sample];
-        FitSixSample(bary, t);
+        if (monomials) FitSixSample(bary, t);
         for (int k = first_kink; k < first_check; ++k) take(pts[k], exact[k]);
         Color r[7];
         for (int k = 0; k < 4; ++k) r[k] = take(pts[first_check + k], exact[first_check + k]);
@@ -719,8 +723,26 @@ FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTr
     return q;
 }
 
+void FitFastPhongMonomials(const FastPhongVertex v[3], FastPhongTriangle& t) {
+    if (t.info.form != FastPhongForm::Quadratic || t.info.samples != 6) return;
+    const Barycentric bary = MakeBarycentric(v, t.info.origin.x, t.info.origin.y);
+    if (bary.ok) FitSixSample(bary, t);
+}
+
 PowTable::PowTable(float n) : n_(n), table_(kSize + 2) {
     for (int k = 0; k <= kSize + 1; ++k) table_[k] = float(std::pow(double(k) / kSize, double(n)));
+}
+
+std::shared_ptr<const PowTable> PowTable::Shared(float n) {
+    static std::mutex mutex;
+    static std::vector<std::shared_ptr<const PowTable>> recent;  // the last few exponents asked for
+    constexpr size_t kKept = 8;
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& t : recent)
+        if (std::bit_cast<uint32_t>(t->n()) == std::bit_cast<uint32_t>(n)) return t;
+    if (recent.size() >= kKept) recent.erase(recent.begin());
+    recent.push_back(std::make_shared<const PowTable>(n));
+    return recent.back();
 }
 
 void MakeSpreadTriangle(double half_angle_deg, FastPhongVertex v[3], Scene& scene, Material& m,

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "core/math.h"
@@ -128,10 +129,16 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Scene& scene,
 // ExactPhongAtVertex's values. Saves three of the Quadratic form's 10 to 13 exact evaluations.
 // sampler: evaluates the Quadratic form's samples and checks (null: Illuminate). describe = false
 // skips what only the trace shows (spread_deg and the first light's Eq 14-47/14-48 values).
+// monomials = false leaves the Quadratic form's T0..T5 (t.I) unset, for FitFastPhongMonomials to
+// fill if they are needed: a quad's fan triangles, which the quad's own fit usually replaces (the
+// guard works from the samples alone).
 FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_I[3],
                                  const Scene& scene, const Material& m, FastPhongForm form,
                                  float tolerance, int depth, const ExactSampler* sampler = nullptr,
-                                 bool describe = true);
+                                 bool describe = true, bool monomials = true);
+// The Quadratic form's T0..T5 of a set-up made with monomials = false: the P2 interpolant of its
+// six samples, about its origin.
+void FitFastPhongMonomials(const FastPhongVertex v[3], FastPhongTriangle& t);
 // Least squares: per channel, the quadratic in T order about (ox, oy) that best fits `count`
 // (>= 6) samples I at screen points p. False when the points do not determine a quadratic
 // (fewer than six, or all on one conic such as a line).
@@ -215,6 +222,9 @@ class PowTable {
 public:
     static constexpr int kSize = 1024;
     explicit PowTable(float n);
+    // The table for exponent n, built on the first call and kept for the next frames (one per
+    // frame cost 1026 calls to pow, about 20 us of a fast-Phong frame). Thread-safe.
+    static std::shared_ptr<const PowTable> Shared(float n);
     float n() const { return n_; }
     float operator()(float x) const {
         if (!(x > 0.0f)) return 0.0f;

@@ -169,7 +169,7 @@ struct FrameData {
     std::vector<SetupChunk> setup;
     std::vector<std::vector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
-    std::vector<std::unique_ptr<PowTable>> pow_tables;   // per object (fast Phong specular)
+    std::vector<std::shared_ptr<const PowTable>> pow_tables;   // per object (fast Phong specular)
     // Per object: first global polygon id, per-vertex clip coordinates and Gouraud intensities.
     std::vector<int32_t> first_id;
     std::vector<std::vector<DVec4>> clip;

@@ -134,7 +134,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         if (options.shading == Shading::Gouraud || options.shading == Shading::FastPhong)
             f.vertex_I[o].resize(obj.mesh.VertexCount());
         f.shaders.push_back(std::make_unique<PixelShader>(scene, obj.material));
-        f.pow_tables.push_back(options.shading == Shading::FastPhong ? std::make_unique<PowTable>(obj.material.n)
+        f.pow_tables.push_back(options.shading == Shading::FastPhong ? PowTable::Shared(obj.material.n)
                                                                      : nullptr);
         total_vertices += obj.mesh.VertexCount();
         total_faces += obj.mesh.FaceCount();

@@ -296,10 +296,15 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
         Color vI[3];
         if (known)
             for (int k = 0; k < 3; ++k) vI[k] = f.vertex_I[object][idx[kFan[t][k]]];
+        // (Their own T0..T5 only if the quad is refused: the quad's fit replaces them.)
         ft[t] = SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
-                               f.options.fast_phong_tolerance, 0, lanes.get(), keep_info);
+                               f.options.fast_phong_tolerance, 0, lanes.get(), keep_info, false);
     }
-    FastPhongTriangle q = FitFastPhongQuad(v, ft[0], ft[1]);
+    // The quad's bound on each triangle is at least the triangle's own estimate: with either
+    // past the tolerance no fit can pass, so none is made.
+    const double tol = f.options.fast_phong_tolerance;
+    FastPhongTriangle q;
+    if (ft[0].info.est_error <= tol && ft[1].info.est_error <= tol) q = FitFastPhongQuad(v, ft[0], ft[1]);
     if (q.decision == FastPhongDecision::Accept) {
         ++out.counters.fp_accept;
         ++out.counters.fp_quads;
@@ -314,7 +319,10 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
         return true;
     }
     // One quadratic does not fit the quad: each triangle by its own set-up.
-    for (int t = 0; t < 2; ++t) PlaceFastPhong(proto, tri[t], sv[t], 0, ft[t]);
+    for (int t = 0; t < 2; ++t) {
+        FitFastPhongMonomials(tri[t], ft[t]);
+        PlaceFastPhong(proto, tri[t], sv[t], 0, ft[t]);
+    }
     return true;
 }
 
