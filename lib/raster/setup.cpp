@@ -291,20 +291,22 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
         return false;
     const bool known = !clipped && !mesh.normals.empty();
     const LaneSampler lanes(*f.shaders[object]);
-    FastPhongTriangle ft[2];
-    for (int t = 0; t < 2; ++t) {
+    auto setup = [&](int t) {
         Color vI[3];
         if (known)
             for (int k = 0; k < 3; ++k) vI[k] = f.vertex_I[object][idx[kFan[t][k]]];
         // (Their own T0..T5 only if the quad is refused: the quad's fit replaces them.)
-        ft[t] = SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
-                               f.options.fast_phong_tolerance, 0, lanes.get(), keep_info, false);
-    }
+        return SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
+                              f.options.fast_phong_tolerance, 0, lanes.get(), keep_info, false);
+    };
+    // (Built in place: a set-up is 1.5 KB, and assigning them into a default array zeroed and
+    // copied each twice more.)
+    FastPhongTriangle ft[2] = {setup(0), setup(1)};
     // The quad's bound on each triangle is at least the triangle's own estimate: with either
     // past the tolerance no fit can pass, so none is made.
     const double tol = f.options.fast_phong_tolerance;
-    FastPhongTriangle q;
-    if (ft[0].info.est_error <= tol && ft[1].info.est_error <= tol) q = FitFastPhongQuad(v, ft[0], ft[1]);
+    FastPhongTriangle q = ft[0].info.est_error <= tol && ft[1].info.est_error <= tol ? FitFastPhongQuad(v, ft[0], ft[1])
+                                                                                    : FastPhongTriangle{};
     if (q.decision == FastPhongDecision::Accept) {
         ++out.counters.fp_accept;
         ++out.counters.fp_quads;
