@@ -1,6 +1,7 @@
 #include "plot.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include "lesson.h"
@@ -171,6 +172,21 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
         double ex = (hx - lx) * 1e-9, ey = (hy - ly) * 1e-9;
         return x >= lx - ex && x <= hx + ex && y >= ly - ey && y <= hy + ey;
     };
+    // Point labels are drawn after every series, each where it covers no marker and no label
+    // placed before it (right above, right below, left above, left below, above, below), inside
+    // the frame: two series that meet (fast Phong and Phong at fine tessellations) would
+    // otherwise print their labels over each other.
+    struct Box {
+        float x0, y0, x1, y1;
+        bool Overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+    };
+    struct Label {
+        Vec2 p;
+        std::string text;
+        Color color;
+    };
+    std::vector<Box> taken;
+    std::vector<Label> labels;
     for (const PlotSeries& s : series) {
         std::vector<Vec2> run;
         auto flush = [&] {
@@ -187,13 +203,45 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
                 if (!inside(s.x[i], s.y[i])) continue;
                 Vec2 p = a.Map(s.x[i], s.y[i]);
                 d.Circle(p, 3.0f, Fill(s.color));
-                if (i < s.point_labels.size() && !s.point_labels[i].empty()) {
-                    TextStyle t;
-                    t.size = 9.0f;
-                    t.color = s.color * 0.8f;
-                    d.Text(p + Vec2(4.0f, -4.0f), s.point_labels[i], t);
-                }
+                taken.push_back({p.x - 3, p.y - 3, p.x + 3, p.y + 3});
+                if (i < s.point_labels.size() && !s.point_labels[i].empty())
+                    labels.push_back({p, s.point_labels[i], s.color * 0.8f});
             }
+    }
+    constexpr float kSize = 9.0f;
+    struct Place {
+        Vec2 offset;  // the baseline's anchor point, from the marker
+        Anchor anchor;
+    };
+    static const Place kPlaces[] = {{{4, -4}, Anchor::Start}, {{4, 11}, Anchor::Start}, {{-4, -4}, Anchor::End},
+                                    {{-4, 11}, Anchor::End},   {{0, -6}, Anchor::Middle}, {{0, 14}, Anchor::Middle}};
+    for (const Label& l : labels) {
+        const float w = TextWidth(l.text, kSize);
+        auto box = [&](const Place& pl) {
+            const Vec2 b = l.p + pl.offset;
+            const float x = b.x - (pl.anchor == Anchor::End ? w : pl.anchor == Anchor::Middle ? 0.5f * w : 0.0f);
+            return Box{x - 1, b.y - 0.75f * kSize - 1, x + w + 1, b.y + 2};
+        };
+        const Place* best = &kPlaces[0];
+        float best_cost = std::numeric_limits<float>::infinity();
+        for (const Place& pl : kPlaces) {
+            const Box b = box(pl);
+            float cost = 0;
+            for (const Box& o : taken)
+                if (b.Overlaps(o)) cost += (std::min(b.x1, o.x1) - std::max(b.x0, o.x0)) * (std::min(b.y1, o.y1) - std::max(b.y0, o.y0));
+            if (b.x0 < a.lo.x || b.x1 > a.hi.x || b.y0 < a.lo.y || b.y1 > a.hi.y) cost += 1e6f;  // outside the frame
+            if (cost < best_cost) {
+                best_cost = cost;
+                best = &pl;
+            }
+            if (cost == 0) break;
+        }
+        taken.push_back(box(*best));
+        TextStyle t;
+        t.size = kSize;
+        t.color = l.color;
+        t.anchor = best->anchor;
+        d.Text(l.p + best->offset, l.text, t);
     }
 }
 
