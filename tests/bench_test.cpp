@@ -1,6 +1,7 @@
 // The benchmark harness (lib/bench): statistics, records, JSON, tables, targets and the plot.
 // No timing is asserted here: only what the harness computes from given numbers.
 #include "bench/bench.h"
+#include "image/label_layout.h"
 
 #include <gtest/gtest.h>
 
@@ -239,6 +240,25 @@ TEST(BenchPlot, LabelsOfCoincidentPointsDoNotOverlap) {
             const Box &a = boxes[i], &b = boxes[j];
             EXPECT_FALSE(a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) << "labels " << i << " and " << j;
         }
+}
+
+TEST(LabelLayout, CoincidentPointsAndTheFrameEdge) {
+    const std::vector<LabelPlace> places = DefaultLabelPlaces(10, 4);
+    ASSERT_EQ(places.size(), 6u);
+    const LabelBox frame{0, 0, 100, 100};
+    // Two labels 20 wide at the same point: the first takes the first place (right, above), the
+    // second the next free one (right, below: the same x, a baseline 4 + 7.5 below the point).
+    std::vector<int> at = PlaceLabels({{50, 50, 20}, {50, 50, 20}}, 10, places, {}, frame);
+    ASSERT_EQ(at.size(), 2u);
+    EXPECT_EQ(at[0], 0);
+    EXPECT_EQ(at[1], 1);
+    EXPECT_FALSE(LabelBoxAt(50, 50, 20, 10, places[0]).Overlaps(LabelBoxAt(50, 50, 20, 10, places[1])));
+    // At the right edge the right-hand places leave the frame: the label goes left (anchor end).
+    at = PlaceLabels({{95, 50, 20}}, 10, places, {}, frame);
+    EXPECT_EQ(places[size_t(at[0])].anchor, LabelAnchor::End);
+    // A marker where the first place would be pushes the label to the next.
+    at = PlaceLabels({{50, 50, 20}}, 10, places, {LabelBoxAt(50, 50, 20, 10, places[0])}, frame);
+    EXPECT_EQ(at[0], 1);
 }
 
 TEST(BenchPlot, EmptyRunStillAValidSvg) {

@@ -1,9 +1,9 @@
 #include "plot.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 
+#include "image/label_layout.h"
 #include "lesson.h"
 
 namespace shadelab::lessons {
@@ -173,20 +173,16 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
         return x >= lx - ex && x <= hx + ex && y >= ly - ey && y <= hy + ey;
     };
     // Point labels are drawn after every series, each where it covers no marker and no label
-    // placed before it (right above, right below, left above, left below, above, below), inside
-    // the frame: two series that meet (fast Phong and Phong at fine tessellations) would
-    // otherwise print their labels over each other.
-    struct Box {
-        float x0, y0, x1, y1;
-        bool Overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
-    };
+    // placed before it, inside the frame (PlaceLabels): two series that meet (fast Phong and
+    // Phong at fine tessellations) would otherwise print their labels over each other.
     struct Label {
-        Vec2 p;
         std::string text;
         Color color;
     };
-    std::vector<Box> taken;
-    std::vector<Label> labels;
+    std::vector<LabelBox> markers;
+    std::vector<PlotLabel> labels;
+    std::vector<Label> text;
+    constexpr float kSize = 9.0f;
     for (const PlotSeries& s : series) {
         std::vector<Vec2> run;
         auto flush = [&] {
@@ -203,45 +199,22 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
                 if (!inside(s.x[i], s.y[i])) continue;
                 Vec2 p = a.Map(s.x[i], s.y[i]);
                 d.Circle(p, 3.0f, Fill(s.color));
-                taken.push_back({p.x - 3, p.y - 3, p.x + 3, p.y + 3});
-                if (i < s.point_labels.size() && !s.point_labels[i].empty())
-                    labels.push_back({p, s.point_labels[i], s.color * 0.8f});
+                markers.push_back({p.x - 3.0, p.y - 3.0, p.x + 3.0, p.y + 3.0});
+                if (i < s.point_labels.size() && !s.point_labels[i].empty()) {
+                    labels.push_back({p.x, p.y, TextWidth(s.point_labels[i], kSize)});
+                    text.push_back({s.point_labels[i], s.color * 0.8f});
+                }
             }
     }
-    constexpr float kSize = 9.0f;
-    struct Place {
-        Vec2 offset;  // the baseline's anchor point, from the marker
-        Anchor anchor;
-    };
-    static const Place kPlaces[] = {{{4, -4}, Anchor::Start}, {{4, 11}, Anchor::Start}, {{-4, -4}, Anchor::End},
-                                    {{-4, 11}, Anchor::End},   {{0, -6}, Anchor::Middle}, {{0, 14}, Anchor::Middle}};
-    for (const Label& l : labels) {
-        const float w = TextWidth(l.text, kSize);
-        auto box = [&](const Place& pl) {
-            const Vec2 b = l.p + pl.offset;
-            const float x = b.x - (pl.anchor == Anchor::End ? w : pl.anchor == Anchor::Middle ? 0.5f * w : 0.0f);
-            return Box{x - 1, b.y - 0.75f * kSize - 1, x + w + 1, b.y + 2};
-        };
-        const Place* best = &kPlaces[0];
-        float best_cost = std::numeric_limits<float>::infinity();
-        for (const Place& pl : kPlaces) {
-            const Box b = box(pl);
-            float cost = 0;
-            for (const Box& o : taken)
-                if (b.Overlaps(o)) cost += (std::min(b.x1, o.x1) - std::max(b.x0, o.x0)) * (std::min(b.y1, o.y1) - std::max(b.y0, o.y0));
-            if (b.x0 < a.lo.x || b.x1 > a.hi.x || b.y0 < a.lo.y || b.y1 > a.hi.y) cost += 1e6f;  // outside the frame
-            if (cost < best_cost) {
-                best_cost = cost;
-                best = &pl;
-            }
-            if (cost == 0) break;
-        }
-        taken.push_back(box(*best));
+    const std::vector<LabelPlace> places = DefaultLabelPlaces(kSize, 4);
+    const std::vector<int> at = PlaceLabels(labels, kSize, places, markers, {a.lo.x, a.lo.y, a.hi.x, a.hi.y});
+    for (size_t i = 0; i < labels.size(); ++i) {
+        const LabelPlace& pl = places[size_t(at[i])];
         TextStyle t;
         t.size = kSize;
-        t.color = l.color;
-        t.anchor = best->anchor;
-        d.Text(l.p + best->offset, l.text, t);
+        t.color = text[i].color;
+        t.anchor = pl.anchor == LabelAnchor::Start ? Anchor::Start : pl.anchor == LabelAnchor::End ? Anchor::End : Anchor::Middle;
+        d.Text(Vec2(float(labels[i].x + pl.dx), float(labels[i].y + pl.dy)), text[i].text, t);
     }
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bench/bench.h"
+#include "image/label_layout.h"
 
 namespace shadelab {
 
@@ -352,20 +353,11 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
     s << "<text transform=\"translate(36," << top + ph / 2
       << ") rotate(-90)\" font-size=\"24\" text-anchor=\"middle\">RMS error against the exact sphere (log)</text>\n";
 
-    // One line per method, then the points' labels (their slices), each put where it covers no
-    // point and no label placed before it: right above, right below, left above, left below,
-    // above, below (whichever comes first), with a white halo over the lines.
-    struct Box {
-        double x0, y0, x1, y1;
-        bool Overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
-    };
-    struct Label {
-        double x, y;
-        int slices;
-        std::string colour;
-    };
-    std::vector<Box> taken;  // points and placed labels
-    std::vector<Label> labels;
+    // One line per method, then the points' labels (their slices), each where it covers no point
+    // and no label placed before it (PlaceLabels), with a white halo over the lines.
+    std::vector<LabelBox> points;
+    std::vector<PlotLabel> labels;
+    std::vector<std::pair<int, std::string>> label_text;  // slices, colour
     double legend_y = top + 20;
     for (const auto& [method, colour] : methods) {
         auto it = lines.find(method);
@@ -378,8 +370,10 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
         for (const Point& p : pts) {
             s << "<circle cx=\"" << X(p.ms) << "\" cy=\"" << Y(p.err) << "\" r=\"6\" fill=\"" << colour
               << "\"/>\n";
-            taken.push_back({X(p.ms) - 6, Y(p.err) - 6, X(p.ms) + 6, Y(p.err) + 6});
-            labels.push_back({X(p.ms), Y(p.err), p.slices, colour});
+            points.push_back({X(p.ms) - 6, Y(p.err) - 6, X(p.ms) + 6, Y(p.err) + 6});
+            constexpr double kDigit = 9;  // 15 px DejaVu Sans digits are about 0.6 em wide
+            labels.push_back({X(p.ms), Y(p.err), kDigit * double(std::to_string(p.slices).size())});
+            label_text.emplace_back(p.slices, colour);
         }
         const double lx = left + pw + 24;
         s << "<line x1=\"" << lx << "\" y1=\"" << legend_y << "\" x2=\"" << lx + 40 << "\" y2=\"" << legend_y
@@ -389,39 +383,15 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
           << XmlEscape(method) << "</text>\n";
         legend_y += 40;
     }
-    constexpr double kFont = 15, kDigit = 9;  // DejaVu Sans digits are about 0.6 em wide
-    struct Place {
-        double dx, dy;  // baseline start, from the point
-        int anchor;     // 0 start, 1 end, 2 middle
-    };
-    static constexpr Place kPlaces[] = {{8, -8, 0}, {8, 19, 0}, {-8, -8, 1}, {-8, 19, 1}, {0, -11, 2}, {0, 25, 2}};
-    for (const Label& l : labels) {
-        const double w = kDigit * double(std::to_string(l.slices).size());
-        auto box = [&](const Place& pl) {
-            const double x = l.x + pl.dx - (pl.anchor == 1 ? w : pl.anchor == 2 ? w / 2 : 0);
-            const double y = l.y + pl.dy;
-            return Box{x - 1, y - kFont + 3, x + w + 1, y + 2};
-        };
-        const Place* best = &kPlaces[0];
-        double best_overlap = 1e300;
-        for (const Place& pl : kPlaces) {
-            const Box b = box(pl);
-            double overlap = 0;
-            for (const Box& o : taken)
-                if (b.Overlaps(o))
-                    overlap += (std::min(b.x1, o.x1) - std::max(b.x0, o.x0)) * (std::min(b.y1, o.y1) - std::max(b.y0, o.y0));
-            if (b.x0 < left || b.x1 > left + pw || b.y0 < top || b.y1 > top + ph) overlap += 1e6;  // outside the frame
-            if (overlap < best_overlap) {
-                best_overlap = overlap;
-                best = &pl;
-            }
-            if (overlap == 0) break;
-        }
-        taken.push_back(box(*best));
-        s << "<text x=\"" << l.x + best->dx << "\" y=\"" << l.y + best->dy << "\" font-size=\"" << kFont
-          << "\" fill=\"" << l.colour << "\" text-anchor=\""
-          << (best->anchor == 0 ? "start" : best->anchor == 1 ? "end" : "middle")
-          << "\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">" << l.slices << "</text>\n";
+    constexpr double kFont = 15;
+    const std::vector<LabelPlace> places = DefaultLabelPlaces(kFont, 8);
+    const std::vector<int> at = PlaceLabels(labels, kFont, places, points, {left, top, left + pw, top + ph});
+    for (size_t i = 0; i < labels.size(); ++i) {
+        const LabelPlace& pl = places[size_t(at[i])];
+        s << "<text x=\"" << labels[i].x + pl.dx << "\" y=\"" << labels[i].y + pl.dy << "\" font-size=\"" << kFont
+          << "\" fill=\"" << label_text[i].second << "\" text-anchor=\""
+          << (pl.anchor == LabelAnchor::Start ? "start" : pl.anchor == LabelAnchor::End ? "end" : "middle")
+          << "\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">" << label_text[i].first << "</text>\n";
     }
     s << "<text x=\"" << left + pw + 24 << "\" y=\"" << legend_y + 10
       << "\" font-size=\"16\" fill=\"#444\">labels: slices</text>\n";
