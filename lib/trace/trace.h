@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/math.h"
@@ -121,6 +122,13 @@ private:
 struct Operand {
     Symbol name;  // the lecture's symbol: "y4", "I1", "x5", "dIdx", "N1", "T0" ...
     Value value;
+
+    Operand() = default;
+    // Each member made from its argument, so that emplace_back("z", z) builds the operand in place
+    // (C++20's parenthesized aggregate initialization would do it, but clang 14, which builds the
+    // fuzz targets, lacks it).
+    template <class N, class V>
+    Operand(N&& n, V&& v) : name(std::forward<N>(n)), value(std::forward<V>(v)) {}  // NOLINT: implicit on purpose
 };
 
 // An event's operands. A recorder puts them in its trace's arena (Trace::arena): a recorded
