@@ -841,7 +841,7 @@ struct Scanner {
 
     // The recording helpers are [[gnu::flatten]]: everything they call (the operand lists'
     // reserve and growth, the names, the strings) is inlined into them, and each operand is built
-    // in place. A recorded Gouraud scanline of bench-sphere 64 (row 512) went from 1.28 to 0.60
+    // in place. A recorded Gouraud scanline of bench-sphere 64 (row 512) went from 1.28 to 0.56
     // million instructions (callgrind), its frame overhead from about 9% to 5-8%.
     template <Kind K, bool Persp>
     [[gnu::flatten]] void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw,
