@@ -16,6 +16,20 @@
 #include "shade/illumination.h"
 #include "trace/recorder.h"
 
+// [[gnu::flatten]] for the recorder's helpers (Scanner::RecordPixel and the others). It costs
+// compile time (rasterizer.cpp 16 -> 25 s at -O3, 27 -> 47 s under ThreadSanitizer), so the
+// sanitizer builds, which check behaviour rather than speed, leave it out.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SHADELAB_FLATTEN
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SHADELAB_FLATTEN
+#endif
+#endif
+#ifndef SHADELAB_FLATTEN
+#define SHADELAB_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace shadelab::raster {
 
 // ---------------------------------------------------------------------------------------------
@@ -839,12 +853,12 @@ struct Scanner {
         }
     }
 
-    // The recording helpers are [[gnu::flatten]]: everything they call (the operand lists'
-    // reserve and growth, the names, the strings) is inlined into them, and each operand is built
-    // in place. A recorded Gouraud scanline of bench-sphere 64 (row 512) went from 1.28 to 0.56
-    // million instructions (callgrind), its frame overhead from about 9% to 5-8%.
+    // The recording helpers are flattened (SHADELAB_FLATTEN): everything they call (the operand
+    // lists' reserve and growth, the names, the strings) is inlined into them, and each operand
+    // is built in place. A recorded Gouraud scanline of bench-sphere 64 (row 512) went from 1.28 to
+    // 0.56 million instructions (callgrind), its frame overhead from about 9% to 5-8%.
     template <Kind K, bool Persp>
-    [[gnu::flatten]] void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw,
+    SHADELAB_FLATTEN void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw,
                                       const float* a, const Vec3& N, const Color& c, float z, float zbuf,
                                       bool pass) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
@@ -1000,7 +1014,7 @@ struct Scanner {
     }
 
     template <Kind K, bool Persp>
-    [[gnu::flatten]] void RecordSpanSetup(const RasterPolygon& p, const Span& s) {
+    SHADELAB_FLATTEN void RecordSpanSetup(const RasterPolygon& p, const Span& s) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
         Event& e = rec.NewEvent();
         e.kind = EventKind::SpanSetup;
@@ -1044,7 +1058,7 @@ struct Scanner {
         }
     }
 
-    [[gnu::flatten]] void RecordEdgeStep(const RasterPolygon& p, const ActiveEdge& ae, int y, int attrs,
+    SHADELAB_FLATTEN void RecordEdgeStep(const RasterPolygon& p, const ActiveEdge& ae, int y, int attrs,
                                          bool left, bool incr) {
         const Edge& e = *ae.e;
         const ScreenVertex* v = p.vertices;
@@ -1179,7 +1193,7 @@ struct Scanner {
         }
     }
 
-    [[gnu::flatten]] void RecordHeader(const RasterPolygon& p) {
+    SHADELAB_FLATTEN void RecordHeader(const RasterPolygon& p) {
         const Scene& scene = *f.scene;
         const Object& obj = scene.objects[size_t(p.object)];
         const Mesh& mesh = obj.mesh;
