@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "core/error.h"
+#include "raster/fast_phong.h"
 #include "raster_test_scenes.h"
 #include "scene/scene_loader.h"
 #include "shade/illumination.h"
@@ -294,6 +295,55 @@ TEST(RasterTrace, PolygonsAndTheirEventsComeInTheSameOrder) {
     EXPECT_EQ(begins, t.polygons.size());
     EXPECT_GT(pixels, 5000u);
     EXPECT_EQ(outside, 0u) << "pixel events recorded under the wrong triangle";
+}
+
+// The guard subdivides only where the four pieces would each be at least 160 px² (below that
+// their set-ups cost more than exact Phong on the whole triangle): every triangle made by a
+// subdivision is at least that large, and every triangle refused before the depth limit that
+// was not subdivided is too small to be, and says so in its guard decision's note.
+TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
+    Scene scene = BenchSphere(8);
+    RenderOptions o;
+    o.shading = Shading::FastPhong;
+    o.width = o.height = 320;
+    Selection sel;
+    sel.scanline_min = 0;
+    sel.scanline_max = 319;
+    RenderResult r;
+    const Trace t = RenderTrace(scene, o, sel, &r);
+    ASSERT_GT(r.stats.fast_phong_subdivided, 0u);
+    auto area = [](const std::vector<Vec3>& q) {
+        double a2 = 0.0;
+        for (size_t i = 0; i < q.size(); ++i)
+            a2 += double(q[i].x) * q[(i + 1) % q.size()].y - double(q[(i + 1) % q.size()].x) * q[i].y;
+        return 0.5 * std::fabs(a2);
+    };
+    size_t begins = 0, children = 0, small_refused = 0;
+    const TracePolygon* current = nullptr;
+    for (const Event& e : t.events) {
+        if (e.kind == EventKind::PolygonBegin) current = &t.polygons[begins++];
+        if (e.kind != EventKind::GuardDecision) continue;
+        ASSERT_NE(current, nullptr);
+        if (current->screen.size() == 4) {  // a quad fitted as one: only ever accepted
+            EXPECT_EQ(e.label, "accept");
+            continue;
+        }
+        ASSERT_EQ(current->screen.size(), 3u);
+        const double a = area(current->screen), depth = e.Find("depth")->value[0];
+        const bool refused = e.Find("est_error")->value[0] > e.Find("tolerance")->value[0];
+        if (depth >= 1.0) {
+            ++children;
+            EXPECT_GE(a, 159.9) << "a piece of a subdivision under 160 px²";
+        }
+        if (refused && depth < double(kFastPhongMaxDepth)) {
+            EXPECT_EQ(e.label, "fallback");
+            EXPECT_LT(a / 4.0, 160.0) << "refused, large enough to subdivide, and not subdivided";
+            EXPECT_NE(std::string(e.note).find("too small to subdivide"), std::string::npos) << e.note;
+            ++small_refused;
+        }
+    }
+    EXPECT_GT(children, 0u);
+    EXPECT_GT(small_refused, 0u);
 }
 
 // Each recorded depth test names the depth the pixel held when the test ran: replaying the

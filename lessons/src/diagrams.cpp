@@ -675,11 +675,15 @@ FigureResult ForwardDifferences(const FigureSpec& spec, const FigureOptions& o) 
         if (runs.empty() || e.x != runs.back().back()->x + 1 || OpS(e, "i") == 0.0) runs.emplace_back();
         runs.back().push_back(&e);
     }
+    // Among the runs long enough to fill the table (or the longest there are).
+    size_t longest = 0;
+    for (const auto& r : runs) longest = std::max(longest, r.size());
+    const size_t enough = std::max<size_t>(3, std::min(longest, size_t(spec.steps)));
     size_t best = 0;
     double best_slope = -1.0;
     for (size_t r = 0; r < runs.size(); ++r) {
         double slope = std::fabs(OpS(*runs[r].front(), "delta"));
-        if (runs[r].size() >= 3 && slope > best_slope + 1e-12) best_slope = slope, best = r;
+        if (runs[r].size() >= enough && slope > best_slope + 1e-12) best_slope = slope, best = r;
     }
     std::vector<const Event*> steps(runs[best].begin(),
                                     runs[best].begin() + std::min<size_t>(runs[best].size(), size_t(spec.steps)));

@@ -1291,6 +1291,9 @@ struct Scanner {
             g.result = in.est_error;
             g.note = std::string(FastPhongDecisionName(ft.decision)) + ": estimated error " +
                      std::to_string(in.est_error);
+            if (ft.decision == FastPhongDecision::Fallback && in.est_error > in.tolerance &&
+                p.fast_depth < kFastPhongMaxDepth)
+                g.note += " (too small to subdivide)";
         }
         // The edge table.
         const Edge* table = p.edges;

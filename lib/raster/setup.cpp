@@ -174,6 +174,14 @@ void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n)
 // 0.91-0.95, 64 slices unchanged (its triangles are larger).
 constexpr float kFastPhongMinArea = 160.0f;
 
+namespace {
+// Twice a screen triangle's area (pixels).
+float ScreenArea2(const FastPhongVertex tri[3]) {
+    return std::fabs((tri[1].p.x - tri[0].p.x) * (tri[2].p.y - tri[0].p.y) -
+                     (tri[2].p.x - tri[0].p.x) * (tri[1].p.y - tri[0].p.y));
+}
+}  // namespace
+
 // Fast Phong for one screen triangle: accept its quadratics, subdivide at edge midpoints, or
 // fall back to exact Phong.
 void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
@@ -182,9 +190,7 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
     // Skip the set-up where it cannot pay: fitting the quadratics and the guard's checks cost
     // about as much as exact Phong on kFastPhongMinArea pixels, so a smaller triangle is
     // shaded by exact Phong directly (counted as a fallback; the trace's note says why).
-    const float area2 = std::fabs((tri[1].p.x - tri[0].p.x) * (tri[2].p.y - tri[0].p.y) -
-                                  (tri[2].p.x - tri[0].p.x) * (tri[1].p.y - tri[0].p.y));
-    if (depth == 0 && 0.5f * area2 < kFastPhongMinArea) {
+    if (depth == 0 && 0.5f * ScreenArea2(tri) < kFastPhongMinArea) {
         ++out.counters.fp_fallback;
         RasterPolygon p = proto;
         p.kind = Kind::Phong;
@@ -201,6 +207,13 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
 
 void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
                            int depth, FastPhongTriangle& t) {
+    // Subdividing makes four set-ups. Where the four would each be smaller than
+    // kFastPhongMinArea they cost more than exact Phong on the whole triangle, which is then
+    // shaded that way (a fallback before the depth limit: the trace's note says why). Measured,
+    // frame harness, bench-sphere 64: 68 -> 38 subdivisions, fast Phong / Gouraud paired medians
+    // 1.27-1.34 -> 1.23-1.28.
+    if (t.decision == FastPhongDecision::Subdivide && 0.125f * ScreenArea2(tri) < kFastPhongMinArea)
+        t.decision = t.info.decision = FastPhongDecision::Fallback;
     if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {
         ++out.counters.fp_subdivide;
         // Midpoints in screen space; N and P linearly, exactly as Phong interpolates them.
