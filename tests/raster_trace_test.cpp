@@ -253,16 +253,22 @@ TEST(RasterTrace, PolygonSelection) {
 // in the same order (the viewer and the fast-Phong guard figure pair them up by position). With
 // fast Phong's subdivision several triangles share one polygon id, so the check is geometric:
 // every pixel a polygon's events record lies inside the screen triangle listed for it.
-TEST(RasterTrace, PolygonsAndTheirEventsComeInTheSameOrder) {
-    Scene scene = BenchSphere(8);  // coarse: the guard subdivides
+// Fast Phong on bench-sphere 8 (coarse: the guard subdivides), every scanline of a size x size
+// frame recorded.
+Trace TraceCoarseFastPhong(int size, RenderResult& r) {
+    Scene scene = BenchSphere(8);
     RenderOptions o;
     o.shading = Shading::FastPhong;
-    o.width = o.height = 160;
+    o.width = o.height = size;
     Selection sel;
     sel.scanline_min = 0;
-    sel.scanline_max = 159;
+    sel.scanline_max = size - 1;
+    return RenderTrace(scene, o, sel, &r);
+}
+
+TEST(RasterTrace, PolygonsAndTheirEventsComeInTheSameOrder) {
     RenderResult r;
-    const Trace t = RenderTrace(scene, o, sel, &r);
+    const Trace t = TraceCoarseFastPhong(160, r);
     ASSERT_GT(r.stats.fast_phong_subdivided, 0u);
     size_t begins = 0, pixels = 0, outside = 0;
     const TracePolygon* current = nullptr;
@@ -302,15 +308,8 @@ TEST(RasterTrace, PolygonsAndTheirEventsComeInTheSameOrder) {
 // subdivision is at least that large, and every triangle refused before the depth limit that
 // was not subdivided is too small to be, and says so in its guard decision's note.
 TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
-    Scene scene = BenchSphere(8);
-    RenderOptions o;
-    o.shading = Shading::FastPhong;
-    o.width = o.height = 320;
-    Selection sel;
-    sel.scanline_min = 0;
-    sel.scanline_max = 319;
     RenderResult r;
-    const Trace t = RenderTrace(scene, o, sel, &r);
+    const Trace t = TraceCoarseFastPhong(320, r);
     ASSERT_GT(r.stats.fast_phong_subdivided, 0u);
     auto area = [](const std::vector<Vec3>& q) {
         double a2 = 0.0;
