@@ -522,6 +522,45 @@ TEST(RasterFastPhong, CloseToPhong) {
     }
 }
 
+// Where fast Phong makes no set-up or does not subdivide, by screen area (setup.cpp,
+// kFastPhongMinArea = 160 px^2): one right triangle at a time, legs in pixels.
+TEST(RasterFastPhong, SetUpAndSubdivisionOnlyWhereTheyPay) {
+    auto render = [](float leg, bool spread) {
+        Scene scene = PixelScene(256, 256);
+        Mesh mesh;
+        // Equal normals: the quadratic is exact. Spread ones (far apart around +z): refused.
+        const std::vector<Vec3> n = spread ? std::vector<Vec3>{glm::normalize(Vec3(1.0f, 0.0f, 0.3f)),
+                                                               glm::normalize(Vec3(-1.0f, 0.0f, 0.3f)),
+                                                               glm::normalize(Vec3(0.0f, 1.0f, 0.3f))}
+                                           : std::vector<Vec3>(3, NormalForIntensity(0.6f));
+        AddPixelPolygon(mesh, 256, 256, {{100, 100}, {100 + leg, 100}, {100, 100 + leg}}, n);
+        scene.objects.push_back(MeshObjectOf(mesh, DiffuseOnly()));
+        return Render(scene, Opts(Shading::FastPhong)).stats;
+    };
+    // 16 x 16 / 2 = 128 px^2: exact Phong without a set-up.
+    RenderStats s = render(16.0f, false);
+    EXPECT_EQ(s.fast_phong_small, 1u);
+    EXPECT_EQ(s.fast_phong_fallback, 1u);
+    EXPECT_EQ(s.fast_phong_accepted, 0u);
+    // 20 x 20 / 2 = 200 px^2: set up and accepted.
+    s = render(20.0f, false);
+    EXPECT_EQ(s.fast_phong_small, 0u);
+    EXPECT_EQ(s.fast_phong_accepted, 1u);
+    // 30 x 30 / 2 = 450 px^2, refused: its pieces would be 112.5 px^2, so exact Phong, unsplit.
+    s = render(30.0f, true);
+    EXPECT_EQ(s.fast_phong_subdivided, 0u);
+    EXPECT_EQ(s.fast_phong_unsplit, 1u);
+    EXPECT_EQ(s.fast_phong_fallback, 1u);
+    EXPECT_EQ(s.fast_phong_accepted, 0u);
+    // 40 x 40 / 2 = 800 px^2, refused: four pieces of 200 px^2 are set up (and, refused in turn,
+    // not split again: theirs would be 50 px^2).
+    s = render(40.0f, true);
+    EXPECT_EQ(s.fast_phong_subdivided, 1u);
+    EXPECT_EQ(s.fast_phong_accepted + s.fast_phong_fallback, 4u);
+    EXPECT_EQ(s.fast_phong_unsplit, s.fast_phong_fallback);
+    EXPECT_EQ(s.fast_phong_small, 0u);
+}
+
 // Quads big enough for fast Phong are fitted as one polygon (FitFastPhongQuad) where one
 // quadratic meets the tolerance: on bench-sphere 64 at 1024 x 1024 most of them are, the picture
 // stays within 2/255 of exact Phong, and every pixel keeps its polygon.

@@ -343,6 +343,8 @@ TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
     }
     EXPECT_GT(children, 0u);
     EXPECT_GT(small_refused, 0u);
+    EXPECT_EQ(small_refused, r.stats.fast_phong_unsplit);  // the stats count the same triangles
+    EXPECT_LE(r.stats.fast_phong_small + r.stats.fast_phong_unsplit, r.stats.fast_phong_fallback);
 }
 
 // Each recorded depth test names the depth the pixel held when the test ran: replaying the

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -285,6 +287,7 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
     sel.scanline_max = h - 1;
     Trace t = RenderTrace(ps.scene, ps.options, sel);
     int counts[3] = {0, 0, 0};  // accepted as is, accepted after subdivision, fell back
+    int too_small = 0;          // of the fallbacks: refused, but its pieces would not pay for their set-ups
     size_t poly = 0;
     for (size_t i = 0; i < t.events.size(); ++i) {
         const Event& e = t.events[i];
@@ -295,6 +298,7 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
         int cls = e.label == "fallback" ? 2 : (depth && depth->value[0] > 0) ? 1 : 0;
         if (e.label == "subdivide") continue;
         ++counts[cls];
+        if (cls == 2 && std::string_view(e.note).find("too small to subdivide") != std::string_view::npos) ++too_small;
         const Color colors[3] = {Color(0.1f, 0.75f, 0.25f), Color(0.2f, 0.45f, 1.0f), Color(1.0f, 0.2f, 0.15f)};
         std::vector<Vec2> q;
         for (const Vec3& v : tp.screen) q.push_back(Vec2(v.x, v.y));
@@ -309,11 +313,14 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
     const Color colors[3] = {Color(0.3f, 0.9f, 0.4f), Color(0.5f, 0.7f, 1.0f), Color(1.0f, 0.45f, 0.4f)};
     for (int k = 0; k < 3; ++k) {
         ts.color = colors[k];
-        out.drawing.Text(Vec2(6.0f, float(h) - 8.0f - 13.0f * float(2 - k)), std::to_string(counts[k]) + " " + names[k], ts);
+        std::string text = std::to_string(counts[k]) + " " + names[k];
+        if (k == 2 && too_small > 0) text += " (" + std::to_string(too_small) + " too small to subdivide)";
+        out.drawing.Text(Vec2(6.0f, float(h) - 8.0f - 13.0f * float(2 - k)), text, ts);
     }
     out.values.push_back({"guard_accepted", counts[0]});
     out.values.push_back({"guard_accepted_subdivided", counts[1]});
     out.values.push_back({"guard_fallback", counts[2]});
+    out.values.push_back({"guard_fallback_too_small", too_small});
 }
 
 FigureResult BuildRender(const FigureSpec& spec, const FigureOptions& o) {

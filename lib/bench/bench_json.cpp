@@ -48,6 +48,8 @@ std::string BenchJson(const std::vector<BenchRecord>& records) {
             j["fast_phong_quads"] = r.stats.fast_phong_quads;
             j["fast_phong_subdivided"] = r.stats.fast_phong_subdivided;
             j["fast_phong_fallback"] = r.stats.fast_phong_fallback;
+            j["fast_phong_small"] = r.stats.fast_phong_small;
+            j["fast_phong_unsplit"] = r.stats.fast_phong_unsplit;
         }
         if (r.available) {
             j["polygons"] = r.stats.polygons;

@@ -405,6 +405,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     st.fast_phong_quads = counters.fp_quads;
     st.fast_phong_subdivided = counters.fp_subdivide;
     st.fast_phong_fallback = counters.fp_fallback;
+    st.fast_phong_small = counters.fp_small;
+    st.fast_phong_unsplit = counters.fp_unsplit;
     (void)total_vertices;
     return result;
 }

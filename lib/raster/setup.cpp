@@ -192,6 +192,7 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
     // shaded by exact Phong directly (counted as a fallback; the trace's note says why).
     if (depth == 0 && 0.5f * ScreenArea2(tri) < kFastPhongMinArea) {
         ++out.counters.fp_fallback;
+        ++out.counters.fp_small;
         RasterPolygon p = proto;
         p.kind = Kind::Phong;
         p.attrs = 6;
@@ -212,8 +213,10 @@ void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri
     // shaded that way (a fallback before the depth limit: the trace's note says why). Measured,
     // frame harness, bench-sphere 64: 68 -> 38 subdivisions, fast Phong / Gouraud paired medians
     // 1.27-1.34 -> 1.23-1.28.
-    if (t.decision == FastPhongDecision::Subdivide && 0.125f * ScreenArea2(tri) < kFastPhongMinArea)
+    if (t.decision == FastPhongDecision::Subdivide && 0.125f * ScreenArea2(tri) < kFastPhongMinArea) {
         t.decision = t.info.decision = FastPhongDecision::Fallback;
+        ++out.counters.fp_unsplit;
+    }
     if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {
         ++out.counters.fp_subdivide;
         // Midpoints in screen space; N and P linearly, exactly as Phong interpolates them.
@@ -468,6 +471,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
         // Too small for fast Phong's set-up to pay (see kFastPhongMinArea): exact Phong on the
         // whole polygon, its triangles counted as fallbacks.
         out.counters.fp_fallback += size_t(m - 2);
+        out.counters.fp_small += size_t(m - 2);
         proto.kind = Kind::Phong;
         proto.attrs = 6;
         proto.fast = -1;

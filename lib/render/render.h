@@ -53,8 +53,12 @@ struct RenderStats {
     // Rasterizer
     size_t polygons_culled = 0, polygons_outside = 0, polygons_clipped = 0, degenerate_skipped = 0;
     // Fast Phong's guard, in polygons: accepted (of which quads fitted as one: fast_phong_quads),
-    // subdivided, and shaded by exact Phong (fallback, triangles).
+    // subdivided, and shaded by exact Phong (fallback, triangles). Of the fallbacks: triangles too
+    // small for a set-up to pay (fast_phong_small, under 160 px^2: no set-up is made) and refused
+    // ones whose four pieces would be (fast_phong_unsplit); the rest were still over the tolerance
+    // at the depth limit, or degenerate.
     size_t fast_phong_accepted = 0, fast_phong_subdivided = 0, fast_phong_fallback = 0, fast_phong_quads = 0;
+    size_t fast_phong_small = 0, fast_phong_unsplit = 0;
     // Ray tracer
     double bvh_build_ms = 0.0;
     size_t primary_rays = 0, shadow_rays = 0, secondary_rays = 0, shadow_rays_skipped = 0;
