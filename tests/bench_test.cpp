@@ -244,7 +244,7 @@ TEST(BenchPlot, LabelsOfCoincidentPointsDoNotOverlap) {
 
 TEST(LabelLayout, CoincidentPointsAndTheFrameEdge) {
     const std::vector<LabelPlace> places = DefaultLabelPlaces(10, 4);
-    ASSERT_EQ(places.size(), 6u);
+    ASSERT_EQ(places.size(), 8u);
     const LabelBox frame{0, 0, 100, 100};
     // Two labels 20 wide at the same point: the first takes the first place (right, above), the
     // second the next free one (right, below: the same x, a baseline 4 + 7.5 below the point).
@@ -259,6 +259,34 @@ TEST(LabelLayout, CoincidentPointsAndTheFrameEdge) {
     // A marker where the first place would be pushes the label to the next.
     at = PlaceLabels({{50, 50, 20}}, 10, places, {LabelBoxAt(50, 50, 20, 10, places[0])}, frame);
     EXPECT_EQ(at[0], 1);
+}
+
+// A plotted line through the first place's box sends the label to the next place it does not
+// cross; the clipped length is the part of a segment inside a box, by hand.
+TEST(LabelLayout, LinesAreAvoidedWhereTheyCanBe) {
+    const LabelBox box{0, 0, 10, 4};
+    EXPECT_DOUBLE_EQ(ClippedLength({-5, 2, 15, 2}, box), 10.0);   // straight across
+    EXPECT_DOUBLE_EQ(ClippedLength({0, 0, 3, 4}, box), 5.0);      // a 3-4-5 diagonal, wholly inside
+    EXPECT_DOUBLE_EQ(ClippedLength({-6, -8, 3, 4}, box), 5.0);    // the same line from outside: its inner 5
+    EXPECT_DOUBLE_EQ(ClippedLength({20, 0, 30, 4}, box), 0.0);    // beside it
+    EXPECT_DOUBLE_EQ(ClippedLength({-5, 6, 15, 6}, box), 0.0);    // below it, parallel
+    const std::vector<LabelPlace> places = DefaultLabelPlaces(10, 4);
+    const LabelBox frame{0, 0, 100, 100};
+    // A line leaving the point up and to the right crosses the first place (right, above).
+    const LabelBox first = LabelBoxAt(50, 50, 20, 10, places[0]);
+    const LabelSegment up_right{50, 50, 80, 40};
+    ASSERT_GT(ClippedLength(up_right, first), 0.0);
+    std::vector<int> at = PlaceLabels({{50, 50, 20}}, 10, places, {}, frame, {up_right});
+    EXPECT_EQ(at[0], 1);  // right, below
+    EXPECT_EQ(ClippedLength(up_right, LabelBoxAt(50, 50, 20, 10, places[size_t(at[0])])), 0.0);
+    // With every place crossed by some line, a crossing is still preferred to covering a label.
+    std::vector<LabelSegment> many;
+    for (const LabelPlace& pl : places) {
+        const LabelBox b = LabelBoxAt(50, 50, 20, 10, pl);
+        many.push_back({b.x0, (b.y0 + b.y1) / 2, b.x1, (b.y0 + b.y1) / 2});
+    }
+    at = PlaceLabels({{50, 50, 20}}, 10, places, {first}, frame, many);
+    EXPECT_NE(at[0], 0);
 }
 
 TEST(BenchPlot, EmptyRunStillAValidSvg) {

@@ -630,14 +630,14 @@ FigureResult BuildTimeError(const Lesson& lesson, const FigureSpec& spec, const 
         double g = gouraud_ms[ref];
         out.values.push_back({"gouraud_ref_ms", g});
         DrawVMarker(out.drawing, a, g, "gouraud @" + std::to_string(ref), kGrey, false);
-        DrawVMarker(out.drawing, a, 2.0 * g, "lecture: fast Phong ~2x", kOrange, true);
+        DrawVMarker(out.drawing, a, 2.0 * g, "lecture: fast Phong ~2x", kOrange, true, 1);  // below Gouraud's
         Vec2 p6 = a.Map(6.0 * g, a.y0), p7 = a.Map(7.0 * g, a.y0);
         if (6.0 * g >= a.x0 && 7.0 * g <= a.x1) {
             out.drawing.Rect(Vec2(p6.x, a.lo.y), Vec2(p7.x, a.hi.y), Fill(kRed, 0.12f));
             TextStyle t;
             t.size = 9.0f;
             t.color = kRed;
-            out.drawing.Text(Vec2(p7.x + 3.0f, a.lo.y + 26.0f), "lecture: Phong 6-7x", t);
+            out.drawing.Text(Vec2(p7.x + 3.0f, a.lo.y + 36.0f), "lecture: Phong 6-7x", t);  // the third row
         }
     }
     DrawSeries(out.drawing, a, series);

@@ -73,9 +73,14 @@ void FitAxes(PlotAxes& a, const std::vector<PlotSeries>& series, bool include_ze
     if (ymin > ymax) ymin = a.log_y ? 1 : 0, ymax = a.log_y ? 10 : 1;
     if (include_zero_y && !a.log_y) ymin = std::min(ymin, 0.0), ymax = std::max(ymax, 0.0);
     auto fit = [](double& lo, double& hi, bool log, bool pad) {
+        const double data_lo = lo, data_hi = hi;
         if (log) {
             lo = std::pow(10.0, std::floor(std::log10(lo) + 1e-9));
             hi = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9));
+            // Padded (the y axis): a point within 5% of the bounding decade would sit on the
+            // frame, so that bound moves half a decade out (to 5 below it, or 2 above).
+            if (pad && lo * 1.05 > data_lo) lo *= 0.5;
+            if (pad && hi / 1.05 < data_hi) hi *= 2.0;
             if (hi <= lo) hi = lo * 10;
         } else {
             if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
@@ -180,6 +185,7 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
         Color color;
     };
     std::vector<LabelBox> markers;
+    std::vector<LabelSegment> segments;
     std::vector<PlotLabel> labels;
     std::vector<Label> text;
     constexpr float kSize = 9.0f;
@@ -187,6 +193,7 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
         std::vector<Vec2> run;
         auto flush = [&] {
             if (run.size() >= 2) d.Polyline(run, Stroke(s.color, s.width, s.dashed));
+            for (size_t i = 1; i < run.size(); ++i) segments.push_back({run[i - 1].x, run[i - 1].y, run[i].x, run[i].y});
             run.clear();
         };
         for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -207,7 +214,7 @@ void DrawSeries(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
             }
     }
     const std::vector<LabelPlace> places = DefaultLabelPlaces(kSize, 4);
-    const std::vector<int> at = PlaceLabels(labels, kSize, places, markers, {a.lo.x, a.lo.y, a.hi.x, a.hi.y});
+    const std::vector<int> at = PlaceLabels(labels, kSize, places, markers, {a.lo.x, a.lo.y, a.hi.x, a.hi.y}, segments);
     for (size_t i = 0; i < labels.size(); ++i) {
         const LabelPlace& pl = places[size_t(at[i])];
         TextStyle t;
@@ -237,7 +244,7 @@ void DrawLegend(Drawing& d, const PlotAxes& a, const std::vector<PlotSeries>& se
     }
 }
 
-void DrawVMarker(Drawing& d, const PlotAxes& a, double x, const std::string& label, Color color, bool dashed) {
+void DrawVMarker(Drawing& d, const PlotAxes& a, double x, const std::string& label, Color color, bool dashed, int row) {
     if (x < std::min(a.x0, a.x1) || x > std::max(a.x0, a.x1)) return;
     Vec2 p = a.Map(x, a.y0);
     d.Line(Vec2(p.x, a.lo.y), Vec2(p.x, a.hi.y), Stroke(color, 1.0f, dashed));
@@ -245,7 +252,7 @@ void DrawVMarker(Drawing& d, const PlotAxes& a, double x, const std::string& lab
         TextStyle t;
         t.size = 9.0f;
         t.color = color;
-        d.Text(Vec2(p.x + 3, a.lo.y + 12), label, t);
+        d.Text(Vec2(p.x + 3, a.lo.y + 12 + 12 * float(row)), label, t);
     }
 }
 

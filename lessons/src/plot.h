@@ -37,9 +37,10 @@ void DrawAxes(Drawing& d, const PlotAxes& axes);
 void DrawSeries(Drawing& d, const PlotAxes& axes, const std::vector<PlotSeries>& series);
 // A legend box in the plot's top-right (or top-left) corner.
 void DrawLegend(Drawing& d, const PlotAxes& axes, const std::vector<PlotSeries>& series, bool left = false);
-// A vertical marker line at data x with a label.
+// A vertical marker line at data x with a label, in text row `row` from the top (markers close
+// to each other put their labels in different rows).
 void DrawVMarker(Drawing& d, const PlotAxes& axes, double x, const std::string& label, Color color,
-                 bool dashed = true);
+                 bool dashed = true, int row = 0);
 
 std::vector<double> NiceTicks(double lo, double hi, int target);
 

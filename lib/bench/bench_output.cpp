@@ -356,6 +356,7 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
     // One line per method, then the points' labels (their slices), each where it covers no point
     // and no label placed before it (PlaceLabels), with a white halo over the lines.
     std::vector<LabelBox> points;
+    std::vector<LabelSegment> segments;
     std::vector<PlotLabel> labels;
     std::vector<std::pair<int, std::string>> label_text;  // slices, colour
     double legend_y = top + 20;
@@ -367,6 +368,8 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
         s << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"3\" points=\"";
         for (const Point& p : pts) s << X(p.ms) << "," << Y(p.err) << " ";
         s << "\"/>\n";
+        for (size_t i = 1; i < pts.size(); ++i)
+            segments.push_back({X(pts[i - 1].ms), Y(pts[i - 1].err), X(pts[i].ms), Y(pts[i].err)});
         for (const Point& p : pts) {
             s << "<circle cx=\"" << X(p.ms) << "\" cy=\"" << Y(p.err) << "\" r=\"6\" fill=\"" << colour
               << "\"/>\n";
@@ -385,7 +388,7 @@ std::string BenchPlotSvg(const std::vector<BenchRecord>& records) {
     }
     constexpr double kFont = 15;
     const std::vector<LabelPlace> places = DefaultLabelPlaces(kFont, 8);
-    const std::vector<int> at = PlaceLabels(labels, kFont, places, points, {left, top, left + pw, top + ph});
+    const std::vector<int> at = PlaceLabels(labels, kFont, places, points, {left, top, left + pw, top + ph}, segments);
     for (size_t i = 0; i < labels.size(); ++i) {
         const LabelPlace& pl = places[size_t(at[i])];
         s << "<text x=\"" << labels[i].x + pl.dx << "\" y=\"" << labels[i].y + pl.dy << "\" font-size=\"" << kFont

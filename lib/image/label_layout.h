@@ -25,7 +25,8 @@ struct LabelPlace {
 };
 
 // The places tried, in order of preference: right above, right below, left above, left below,
-// above, below, for a font of `size` whose labels keep `gap` from the point.
+// above, below, then right and left of the point, for a font of `size` whose labels keep `gap`
+// from the point.
 std::vector<LabelPlace> DefaultLabelPlaces(double size, double gap);
 
 // The box a label of `width` and font `size` covers at place `pl` from point (x, y).
@@ -36,10 +37,21 @@ struct PlotLabel {
     double width;  // the label's text width
 };
 
+// A piece of a plotted line, which a label should not cross where it can help it.
+struct LabelSegment {
+    double x0, y0, x1, y1;
+};
+// The length of segment `s` inside box `b` (0 when it misses it).
+double ClippedLength(const LabelSegment& s, const LabelBox& b);
+
 // For each label in turn, the index in `places` of the first place whose box covers nothing
-// already taken (the `obstacles`, then the labels placed before it) and lies inside `frame`;
-// where none is free, the one covering the least. Labels are placed in the order given.
+// already taken (the `obstacles`, then the labels placed before it), crosses none of the
+// `lines` and lies inside `frame`; where none is free, the one that covers the least (a line
+// crossing the box counts kLineCost per unit of its length inside, a fraction of covering
+// another label). Labels are placed in the order given.
+inline constexpr double kLineCost = 3.0;
 std::vector<int> PlaceLabels(const std::vector<PlotLabel>& labels, double size, const std::vector<LabelPlace>& places,
-                             std::vector<LabelBox> obstacles, const LabelBox& frame);
+                             std::vector<LabelBox> obstacles, const LabelBox& frame,
+                             const std::vector<LabelSegment>& lines = {});
 
 }  // namespace shadelab
