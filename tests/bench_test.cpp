@@ -90,6 +90,7 @@ TEST(BenchJson, RecordsCarryTheDesignFields) {
     BenchRecord fast = Rec("bench-sphere", 64, "fast-phong", 5.0, 0.02, 0.2);
     fast.rms_vs_phong = 0.001;
     fast.max_vs_phong = 0.004;
+    fast.setup_ms = 1.5, fast.clear_ms = 1.0, fast.scan_ms = 2.25;
     recs.push_back(fast);
 
     const auto j = nlohmann::json::parse(BenchJson(recs));
@@ -113,6 +114,27 @@ TEST(BenchJson, RecordsCarryTheDesignFields) {
     EXPECT_EQ(j[1]["available"], false);
     EXPECT_EQ(j[1]["note"], "ray tracing is not implemented yet");
     EXPECT_DOUBLE_EQ(j[2]["max_error_vs_phong"].get<double>(), 0.004);
+    // The frame's phases, for the scanline methods.
+    EXPECT_DOUBLE_EQ(j[2]["setup_ms_median"].get<double>(), 1.5);
+    EXPECT_DOUBLE_EQ(j[2]["clear_ms_median"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(j[2]["scan_ms_median"].get<double>(), 2.25);
+    EXPECT_FALSE(j[1].contains("setup_ms_median"));
+}
+
+// The phase table: each method's set-up, clear and scan beside Gouraud's, differences by hand.
+TEST(BenchPhases, TableGivesEachPartAndItsDifferenceFromGouraud) {
+    BenchRecord g = Rec("bench-sphere", 64, "gouraud", 2.0, 0.01, 0.1);
+    g.setup_ms = 0.25, g.clear_ms = 0.75, g.scan_ms = 1.0;
+    BenchRecord f = Rec("bench-sphere", 64, "fast-phong", 3.0, 0.001, 0.01);
+    f.setup_ms = 0.75, f.clear_ms = 0.75, f.scan_ms = 1.5;
+    const std::string t = FormatPhaseTable({g, f}, "bench-sphere", 64);
+    EXPECT_NE(t.find("bench-sphere 64"), std::string::npos) << t;
+    const size_t row = t.find("fast-phong");
+    ASSERT_NE(row, std::string::npos) << t;
+    const std::string line = t.substr(row, t.find('\n', row) - row);
+    for (const char* cell : {"3.00", "0.75", "1.50", "+0.50", "+0.00"})
+        EXPECT_NE(line.find(cell), std::string::npos) << cell << " in: " << line;
+    EXPECT_EQ(FormatPhaseTable({f}, "bench-sphere", 64), "");  // no Gouraud to compare with
 }
 
 TEST(BenchJson, SkipsCarryBothSidesAndTheRatio) {

@@ -522,6 +522,20 @@ TEST(RasterFastPhong, CloseToPhong) {
     }
 }
 
+// RenderStats' phases are nested parts of the frame's own time (one thread: set-up, then each
+// band's clear and scan), whatever their sizes; a structural check, not a timing one.
+TEST(RasterStats, PhasesArePartsOfTheFrame) {
+    Scene scene = BenchSphere(16);
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        const RenderStats st = Render(scene, Opts(s, 256, 256)).stats;
+        EXPECT_GE(st.setup_ms, 0.0);
+        EXPECT_GE(st.clear_ms, 0.0);
+        EXPECT_GE(st.scan_ms, 0.0);
+        EXPECT_LE(st.setup_ms + st.clear_ms + st.scan_ms, st.ms * (1.0 + 1e-9)) << ShadingName(s);
+        EXPECT_GT(st.setup_ms + st.clear_ms + st.scan_ms, 0.0);
+    }
+}
+
 // Where fast Phong makes no set-up or does not subdivide, by screen area (setup.cpp,
 // kFastPhongMinArea = 160 px^2): one right triangle at a time, legs in pixels.
 TEST(RasterFastPhong, SetUpAndSubdivisionOnlyWhereTheyPay) {

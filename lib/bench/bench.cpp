@@ -177,6 +177,7 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
             r.height = config.height;
             r.threads = config.threads;
             r.rms_error = r.max_error = r.psnr = kNaN;
+            r.setup_ms = r.clear_ms = r.scan_ms = kNaN;
             r.rms_vs_phong = r.max_vs_phong = kNaN;
             return r;
         };
@@ -209,6 +210,8 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
         const size_t first = records.size();
         std::vector<RenderOptions> options;
         std::vector<std::vector<double>> times(config.methods.size()), cpu(config.methods.size());
+        std::vector<std::vector<double>> setup(config.methods.size()), clear(config.methods.size()),
+            scan(config.methods.size());
         for (Shading s : config.methods) {
             report(label + ": " + std::string(ShadingName(s)) + " (warm-up)");
             BenchRecord rec = make_record(s);
@@ -245,6 +248,9 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
                         RenderResult r = Render(scene, options[m]);
                         cpu[m].push_back(ProcessCpuMs() - c0);
                         times[m].push_back(r.stats.ms);
+                        setup[m].push_back(r.stats.setup_ms);
+                        clear[m].push_back(r.stats.clear_ms);
+                        scan[m].push_back(r.stats.scan_ms);
                         rec.stats = r.stats;
                     } catch (const std::exception& e) {  // should not happen after a good warm-up
                         rec.available = false;
@@ -258,6 +264,10 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
             BenchRecord& rec = records[first + m];
             rec.timing = SummarizeTimes(times[m]);
             rec.cpu = SummarizeTimes(cpu[m]);
+            const bool phases = !IsRayMethod(config.methods[m]) && !setup[m].empty();
+            rec.setup_ms = phases ? SummarizeTimes(setup[m]).median : kNaN;
+            rec.clear_ms = phases ? SummarizeTimes(clear[m]).median : kNaN;
+            rec.scan_ms = phases ? SummarizeTimes(scan[m]).median : kNaN;
             if (config.methods[m] == Shading::FastPhong && phong && fast_phong) {
                 const ErrorStats e = CompareToReference(*fast_phong, *phong, scene.background);
                 rec.rms_vs_phong = e.rms;

@@ -103,6 +103,9 @@ struct BenchRecord {
     double rms_vs_phong = 0.0, max_vs_phong = 0.0;
     int max_vs_phong_x = -1, max_vs_phong_y = -1;  // where that maximum is
     RenderStats stats;                  // the last timed run's statistics
+    // Scanline methods: medians over the timed runs of the frame's phases (RenderStats::setup_ms,
+    // clear_ms, scan_ms; NaN for the ray methods).
+    double setup_ms = 0.0, clear_ms = 0.0, scan_ms = 0.0;
 
     // rms_error ... only_reference from a comparison against the reference.
     void SetError(const ErrorStats& e) {
@@ -166,6 +169,9 @@ std::string FormatRayThroughput(const std::vector<RayThroughput>& rows);
 std::string FormatBenchTable(const std::vector<BenchRecord>& records);
 // Each method's median time over Gouraud's on the same scene, next to the lecture's claims.
 std::string FormatRatioTable(const std::vector<BenchRecord>& records);
+// Where each scanline method's frame goes on one scene (set-up, clear, scan: medians), beside
+// Gouraud's, from the same run.
+std::string FormatPhaseTable(const std::vector<BenchRecord>& records, const std::string& scene, int slices);
 std::string FormatSkipTable(const std::vector<SkipRecord>& skips);
 
 // The targets of issue 7, checked against the records and skips (PASS / MISS / n/a per line).

@@ -130,6 +130,26 @@ std::string FormatRatioTable(const std::vector<BenchRecord>& records) {
     return out.str();
 }
 
+std::string FormatPhaseTable(const std::vector<BenchRecord>& records, const std::string& scene, int slices) {
+    const BenchRecord* g = Find(records, scene, slices, "gouraud");
+    if (!g || !(g->timing.median > 0)) return "";
+    std::ostringstream out;
+    out << "Where the frame goes, " << scene << " " << slices
+        << " (medians of the same runs; set-up: transform, vertex shading, polygon set-up;\n"
+           "clear: the framebuffer's rows; scan: edges, spans and pixels), and each part less Gouraud's:\n";
+    out << Pad("method", 12, false) << Pad("ms", 8) << Pad("set-up", 9) << Pad("clear", 9) << Pad("scan", 9)
+        << "   " << Pad("- gouraud:", 11, false) << Pad("set-up", 9) << Pad("clear", 9) << Pad("scan", 9) << "\n";
+    for (const std::string m : {"flat", "gouraud", "phong", "fast-phong"}) {
+        const BenchRecord* r = Find(records, scene, slices, m);
+        if (!r || !r->available || std::isnan(r->setup_ms)) continue;
+        out << Pad(m, 12, false) << Pad(Ms(r->timing.median), 8) << Pad(Ms(r->setup_ms), 9) << Pad(Ms(r->clear_ms), 9)
+            << Pad(Ms(r->scan_ms), 9) << "   " << Pad("", 11, false) << Pad(Format("%+.2f", r->setup_ms - g->setup_ms), 9)
+            << Pad(Format("%+.2f", r->clear_ms - g->clear_ms), 9) << Pad(Format("%+.2f", r->scan_ms - g->scan_ms), 9)
+            << "\n";
+    }
+    return out.str();
+}
+
 std::string FormatSkipTable(const std::vector<SkipRecord>& skips) {
     std::ostringstream out;
     out << "Each skip: median wall ms doing the work (before) and skipping it (after), same run,\n"

@@ -157,6 +157,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::atomic<size_t> next_vertex_block{0}, next_face_block{0};
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
+    // Phase times (RenderStats::setup_ms, clear_ms, scan_ms): per thread, in the bands.
+    struct PhaseTime {
+        double clear = 0.0, bands = 0.0;
+    };
+    std::vector<PhaseTime> phase_time(static_cast<size_t>(threads));
+    auto ms_since = [](Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
+    Clock::time_point bands_start;
     std::atomic<int> next_band{0};
 
     auto vertices_phase = [&](int) {
@@ -258,9 +265,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         Scanner<Rec> scanner{f, target, counters_t, rec};
         NullRecorder no_recorder;
         Scanner<NullRecorder> plain{f, target, counters_t, no_recorder};
+        PhaseTime& time_t = phase_time[size_t(t)];
+        const auto band_phase_start = Clock::now();
         for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
+            const auto clear_start = Clock::now();
             ClearBand(fb, y0, y1, scene.background);
+            time_t.clear += ms_since(clear_start);
             // Trace mode: a band with no selected row has nothing to record; it runs the plain
             // scanner, the very code of a frame without a recorder.
             const bool recorded_band = rec.WantsRows(y0, y1);
@@ -312,6 +323,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             scanner.FlushPhong();
             if constexpr (Rec::kEnabled) plain.FlushPhong();
         }
+        time_t.bands = ms_since(band_phase_start);
     };
 
     // The blocks' polygons in face order: they stay in their blocks, given pointers to their
@@ -363,6 +375,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         polygon_pixels.assign(f.polygons.size(), 0);
         event_owner.assign(rec.trace().events.size(), -1);  // set-up events (skipped polygons) first
         end_event.assign(f.polygons.size(), -1);
+        bands_start = Clock::now();
         band_phase(0);
         for (size_t pi = 0; pi < f.polygons.size(); ++pi)
             if (end_event[pi] >= 0) rec.trace().events[size_t(end_event[pi])].result = double(polygon_pixels[pi]);
@@ -382,6 +395,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             sync.arrive_and_wait();
             if (t == 0) gather();
             sync.arrive_and_wait();
+            if (t == 0) bands_start = Clock::now();
             band_phase(t);
         });
     }
@@ -389,6 +403,11 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
 
     RenderStats& st = result.stats;
     st.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    st.setup_ms = std::chrono::duration<double, std::milli>(bands_start - start).count();
+    for (const PhaseTime& p : phase_time) {
+        st.clear_ms += p.clear;
+        st.scan_ms += p.bands - p.clear;
+    }
     st.shading = std::string(ShadingName(options.shading));
     st.width = f.width;
     st.height = f.height;

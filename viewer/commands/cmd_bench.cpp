@@ -141,6 +141,8 @@ int RunBench(const BenchArgs& args) {
     bar.Clear();
     std::fputs(FormatBenchTable(records).c_str(), stdout);
     std::printf("\n%s\n", FormatRatioTable(records).c_str());
+    if (const std::string phases = FormatPhaseTable(records, "bench-sphere", 64); !phases.empty())
+        std::printf("%s\n", phases.c_str());
     std::fflush(stdout);
 
     const std::vector<SkipRecord> skips =

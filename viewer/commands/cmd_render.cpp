@@ -44,6 +44,9 @@ std::string StatsJson(const RenderStats& s, const std::string& scene, const Rend
     field("pixels_shaded", std::to_string(s.pixels_shaded));
     field("pixels_tested", std::to_string(s.pixels_tested));
     field("ms", num(s.ms));
+    field("setup_ms", num(s.setup_ms));
+    field("clear_ms", num(s.clear_ms));
+    field("scan_ms", num(s.scan_ms));
     field("polygons_culled", std::to_string(s.polygons_culled));
     field("polygons_outside", std::to_string(s.polygons_outside));
     field("polygons_clipped", std::to_string(s.polygons_clipped));
