@@ -334,10 +334,14 @@ TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
             ++children;
             EXPECT_GE(a, 159.9) << "a piece of a subdivision under 160 px²";
         }
-        if (refused && depth < double(kFastPhongMaxDepth)) {
+        const bool is_unsplit = refused && depth < double(kFastPhongMaxDepth);
+        if (!is_unsplit) {
+            EXPECT_EQ(e.Find("unsplit")->value[0], 0.0) << e.label;
+        } else {
             EXPECT_EQ(e.label, "fallback");
             EXPECT_LT(a / 4.0, 160.0) << "refused, large enough to subdivide, and not subdivided";
             EXPECT_NE(std::string(e.note).find("too small to subdivide"), std::string::npos) << e.note;
+            EXPECT_EQ(e.Find("unsplit")->value[0], 1.0);
             ++small_refused;
         }
     }

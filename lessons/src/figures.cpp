@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <set>
 #include <string>
-#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -298,7 +297,8 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
         int cls = e.label == "fallback" ? 2 : (depth && depth->value[0] > 0) ? 1 : 0;
         if (e.label == "subdivide") continue;
         ++counts[cls];
-        if (cls == 2 && std::string_view(e.note).find("too small to subdivide") != std::string_view::npos) ++too_small;
+        const Operand* unsplit = e.Find("unsplit");
+        if (cls == 2 && unsplit && unsplit->value[0] > 0.0) ++too_small;
         const Color colors[3] = {Color(0.1f, 0.75f, 0.25f), Color(0.2f, 0.45f, 1.0f), Color(1.0f, 0.2f, 0.15f)};
         std::vector<Vec2> q;
         for (const Vec3& v : tp.screen) q.push_back(Vec2(v.x, v.y));
