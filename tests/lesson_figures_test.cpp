@@ -2,11 +2,15 @@
 // behave as the illumination model says, the Mach-band profile is piecewise linear where
 // Gouraud's theory says, and exports are byte-identical from run to run.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "export.h"
 #include "figures.h"
 #include "lesson.h"
@@ -180,6 +184,47 @@ TEST(LessonFigures, ForwardDifferenceTableAddsUp) {
         EXPECT_NEAR(v[b + "delta"], v[a + "delta"] + v[a + "2T5"], 1e-7) << "row " << r;
     }
     for (int r = 0; r < rows; ++r) EXPECT_NEAR(v["step[" + std::to_string(r) + "].f"], v["step[" + std::to_string(r) + "].exact"], 0.05);
+}
+
+// Lesson 07's frame-phases bars carry the bench file's own medians, and a bench file from before
+// the phases were measured is refused with a one-line error naming it.
+TEST(LessonFigures, FramePhasesAreTheBenchFilesMedians) {
+    Lesson l = LoadLesson("07-speed-vs-error");
+    const FigureSpec& spec = Figure(l, "frame-phases");
+    FigureOptions o;
+    o.quick = true;
+    const FigureResult fig = BuildFigure(l, spec, o);
+    const std::string path = (std::filesystem::path(l.path).parent_path() / spec.bench).string();
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    int checked = 0;
+    for (const auto& r : j) {
+        if (r.value("scene", "") != "bench-sphere" || r.value("slices", 0) != 64 || !r.contains("setup_ms_median")) continue;
+        const std::string m = r["method"];
+        EXPECT_DOUBLE_EQ(ValueOf(fig, m + ".setup_ms"), r["setup_ms_median"].get<double>()) << m;
+        EXPECT_DOUBLE_EQ(ValueOf(fig, m + ".clear_ms"), r["clear_ms_median"].get<double>()) << m;
+        EXPECT_DOUBLE_EQ(ValueOf(fig, m + ".scan_ms"), r["scan_ms_median"].get<double>()) << m;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 4);  // flat, gouraud, phong, fast-phong
+    // A file without the phases.
+    const std::string old = (std::filesystem::temp_directory_path() / "shadelab_bench_no_phases.json").string();
+    {
+        std::ofstream out(old);
+        out << R"([{"scene": "bench-sphere", "slices": 64, "method": "gouraud", "ms_median": 2.0, "rms_error": 0.01}])";
+    }
+    FigureSpec s = spec;
+    s.bench = old;
+    try {
+        BuildFigure(l, s, o);
+        ADD_FAILURE() << "a bench file without phases was accepted";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind(old + ": ", 0), 0u) << what;
+        EXPECT_NE(what.find("setup_ms_median"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+    std::filesystem::remove(old);
 }
 
 // Every figure of every lesson builds, and twice gives the same bytes (PNG and SVG).

@@ -11,14 +11,6 @@
 namespace shadelab::lessons::detail {
 namespace {
 
-TextStyle Label(float size = 11.0f, Color color = kInk, Anchor anchor = Anchor::Start, bool bold = false) {
-    TextStyle t;
-    t.size = size;
-    t.color = color;
-    t.anchor = anchor;
-    t.bold = bold;
-    return t;
-}
 
 // Maps a set of screen points into a target rectangle, uniform scale, centred.
 struct Fit {

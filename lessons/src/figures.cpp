@@ -560,11 +560,11 @@ FigureResult BuildProfile(const FigureSpec& spec, const FigureOptions& o) {
 // plot: time against error (bench JSON)
 // -------------------------------------------------------------------------------------------
 
-FigureResult BuildTimeError(const Lesson& lesson, const FigureSpec& spec, const FigureOptions& o) {
-    FigureResult out;
+// A plot figure's `shadelab bench --json` records (its `bench` file, relative to the lesson).
+nlohmann::json ReadBenchRecords(const Lesson& lesson, const FigureSpec& spec, std::string& path) {
     if (spec.bench.empty())
         throw InputError(lesson.path, spec.name + ": bench: a `shadelab bench --json` file is required");
-    std::string path = RelativeToLesson(lesson, spec.bench);
+    path = RelativeToLesson(lesson, spec.bench);
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(ReadWholeFile(path));
@@ -572,6 +572,84 @@ FigureResult BuildTimeError(const Lesson& lesson, const FigureSpec& spec, const 
         throw InputError(path, std::string("not a bench JSON file: ") + e.what());
     }
     if (!j.is_array()) throw InputError(path, "expected a list of bench records");
+    return j;
+}
+
+// plot: where each scanline method's frame goes (bench JSON: set-up, clear, scan medians), one
+// stacked bar a method, on bench-sphere at the figure's slices (default 64).
+FigureResult BuildFramePhases(const Lesson& lesson, const FigureSpec& spec, const FigureOptions& o) {
+    FigureResult out;
+    std::string path;
+    const nlohmann::json j = ReadBenchRecords(lesson, spec, path);
+    const int slices = spec.scene_options.slices.value_or(64);
+    struct Bar {
+        std::string method;
+        double part[3];  // set-up, clear, scan
+    };
+    std::vector<Bar> bars;
+    for (const std::string m : {"flat", "gouraud", "phong", "fast-phong"}) {
+        if (!spec.series.empty() && std::find(spec.series.begin(), spec.series.end(), m) == spec.series.end()) continue;
+        for (const auto& r : j) {
+            if (r.value("scene", "") != "bench-sphere" || r.value("method", "") != m || r.value("slices", 0) != slices)
+                continue;
+            const char* keys[3] = {"setup_ms_median", "clear_ms_median", "scan_ms_median"};
+            Bar b{m, {0, 0, 0}};
+            bool ok = true;
+            for (int k = 0; k < 3; ++k) {
+                auto it = r.find(keys[k]);
+                ok = ok && it != r.end() && it->is_number() && it->get<double>() >= 0.0;
+                if (ok) b.part[k] = it->get<double>();
+            }
+            if (ok) bars.push_back(b);
+        }
+    }
+    if (bars.empty())
+        throw InputError(path, "no bench-sphere " + std::to_string(slices) +
+                                   " records with setup_ms_median, clear_ms_median and scan_ms_median (a bench run"
+                                   " from before the phases were measured?)");
+    double longest = 0.0;
+    for (const Bar& b : bars) longest = std::max(longest, b.part[0] + b.part[1] + b.part[2]);
+    const int W = Scaled(spec.width, o), H = Scaled(spec.height, o);
+    out.drawing = Drawing(W, H, Color(1.0f));
+    Drawing& d = out.drawing;
+    const float left = 78.0f, right = float(W) - 60.0f, top = 34.0f, bottom = float(H) - 40.0f;
+    const float row = (bottom - top) / float(bars.size());
+    const float scale = float((right - left) / longest);
+    const Color colors[3] = {Color(0.95f, 0.6f, 0.15f), Color(0.6f, 0.6f, 0.65f), Color(0.2f, 0.45f, 0.85f)};
+    const char* names[3] = {"set-up", "clear", "scan"};
+    TextStyle label = Label(10.0f, kInk, Anchor::End, true), value = Label(9.0f, Color(1.0f), Anchor::Middle, false),
+              total = Label(9.5f, kInk, Anchor::Start, false);
+    for (size_t i = 0; i < bars.size(); ++i) {
+        const Bar& b = bars[i];
+        const float y0 = top + row * float(i) + row * 0.2f, y1 = top + row * float(i + 1) - row * 0.2f;
+        d.Text(Vec2(left - 6.0f, 0.5f * (y0 + y1) + 3.5f), b.method, label);
+        float x = left;
+        for (int k = 0; k < 3; ++k) {
+            const float w = float(b.part[k]) * scale;
+            d.Rect(Vec2(x, y0), Vec2(x + w, y1), Fill(colors[k]));
+            if (w > 30.0f) d.Text(Vec2(x + 0.5f * w, 0.5f * (y0 + y1) + 3.0f), FormatNumber(b.part[k], 2), value);
+            x += w;
+            out.values.push_back({b.method + "." + std::string(k == 0 ? "setup" : k == 1 ? "clear" : "scan") + "_ms", b.part[k]});
+        }
+        d.Text(Vec2(x + 4.0f, 0.5f * (y0 + y1) + 3.5f), FormatNumber(b.part[0] + b.part[1] + b.part[2], 2) + " ms", total);
+    }
+    // Legend along the top, axis note along the bottom.
+    float lx = left;
+    for (int k = 0; k < 3; ++k) {
+        d.Rect(Vec2(lx, 12.0f), Vec2(lx + 12.0f, 22.0f), Fill(colors[k]));
+        d.Text(Vec2(lx + 16.0f, 21.0f), names[k], Label(10.0f, kInk, Anchor::Start, false));
+        lx += 16.0f + TextWidth(names[k], 10.0f) + 18.0f;
+    }
+    d.Text(Vec2(left, float(H) - 16.0f),
+           "ms per frame, medians, bench-sphere " + std::to_string(slices) + " (shadelab bench --json)",
+           Label(9.0f, kGrey, Anchor::Start, false));
+    return out;
+}
+
+FigureResult BuildTimeError(const Lesson& lesson, const FigureSpec& spec, const FigureOptions& o) {
+    FigureResult out;
+    std::string path;
+    const nlohmann::json j = ReadBenchRecords(lesson, spec, path);
     struct Pt {
         int slices;
         double ms, err;
@@ -652,6 +730,7 @@ FigureResult BuildFigure(const Lesson& lesson, const FigureSpec& spec, const Fig
     if (spec.kind == "render") r = BuildRender(spec, options);
     else if (spec.kind == "grid") r = BuildGrid(spec, options);
     else if (spec.kind == "plot" && spec.plot == "profile") r = BuildProfile(spec, options);
+    else if (spec.kind == "plot" && spec.plot == "frame-phases") r = BuildFramePhases(lesson, spec, options);
     else if (spec.kind == "plot") r = BuildTimeError(lesson, spec, options);
     else r = BuildDiagram(lesson, spec, options);
     r.title = spec.title;

@@ -46,6 +46,16 @@ inline const Color kGreen{0.1f, 0.55f, 0.2f};
 inline const Color kOrange{0.9f, 0.5f, 0.05f};
 inline const Color kPurple{0.5f, 0.2f, 0.65f};
 inline const Color kGrey{0.55f};
+
+// A text style in one call.
+inline TextStyle Label(float size = 11.0f, Color color = kInk, Anchor anchor = Anchor::Start, bool bold = false) {
+    TextStyle t;
+    t.size = size;
+    t.color = color;
+    t.anchor = anchor;
+    t.bold = bold;
+    return t;
+}
 Color SeriesColor(size_t i);
 
 FigureResult BuildDiagram(const Lesson& lesson, const FigureSpec& spec, const FigureOptions& options);

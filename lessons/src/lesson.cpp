@@ -362,7 +362,7 @@ FigureSpec ReadFigure(const Reader& r, const json& j, const std::string& field) 
         r.Fail(Reader::Join(field, "diagram"), "only diagram figures have a diagram");
     f.plot = r.String(j, "plot", field, f.kind == "plot");
     if (f.kind == "plot")
-        r.OneOf(f.plot, Reader::Join(field, "plot"), {"profile", "time-vs-error"}, "plot");
+        r.OneOf(f.plot, Reader::Join(field, "plot"), {"profile", "time-vs-error", "frame-phases"}, "plot");
     else if (!f.plot.empty())
         r.Fail(Reader::Join(field, "plot"), "only plot figures have a plot");
 

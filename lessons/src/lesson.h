@@ -81,7 +81,8 @@ struct FigureSpec {
     // "incremental-step" (Fig 14-46), "normal-interpolation" (Fig 14-48),
     // "forward-differences" (fast Phong's table), "ray-paths", "ray-tree", "raster-vs-ray"
     std::string diagram;
-    // plot: "profile" (intensity along a scanline, with its derivative), "time-vs-error"
+    // plot: "profile" (intensity along a scanline, with its derivative), "time-vs-error",
+    // "frame-phases" (each method's frame as set-up, clear and scan, from a bench JSON file)
     std::string plot;
 
     std::optional<int> scanline;   // diagrams and profile plots: the scanline
