@@ -11,7 +11,6 @@
 namespace shadelab::lessons::detail {
 namespace {
 
-
 // Maps a set of screen points into a target rectangle, uniform scale, centred.
 struct Fit {
     Vec2 src_lo{0.0f}, dst_lo{0.0f};

@@ -33,7 +33,7 @@ std::string BenchJson(const std::vector<BenchRecord>& records) {
         j["repeats"] = r.timing.runs;
         j["cpu_ms_median"] = r.available && r.cpu.runs ? Number(r.cpu.median) : json(nullptr);
         j["cpu_ms_min"] = r.available && r.cpu.runs ? Number(r.cpu.min) : json(nullptr);
-        if (r.available && r.method != "raytrace" && r.method != "reference") {  // the frame's phases, medians
+        if (r.available && !std::isnan(r.setup_ms)) {  // the frame's phases, medians (scanline methods)
             j["setup_ms_median"] = Number(r.setup_ms);
             j["clear_ms_median"] = Number(r.clear_ms);
             j["scan_ms_median"] = Number(r.scan_ms);

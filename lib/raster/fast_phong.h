@@ -83,6 +83,8 @@ struct FastPhongSetupInfo {
     double spread_deg = 0.0;    // largest angle between two vertex normals
     FastPhongDecision decision = FastPhongDecision::Accept;
     int depth = 0;
+    bool unsplit = false;       // refused, but its four pieces would be too small to pay for their
+                                // set-ups: exact Phong instead (set by the rasterizer)
     float tolerance = 0.0f;
     // Vertex / Centroid: per light (first kFastPhongInfoLights lights).
     int lights = 0;

@@ -265,13 +265,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         Scanner<Rec> scanner{f, target, counters_t, rec};
         NullRecorder no_recorder;
         Scanner<NullRecorder> plain{f, target, counters_t, no_recorder};
-        PhaseTime& time_t = phase_time[size_t(t)];
+        PhaseTime& phase = phase_time[size_t(t)];
         const auto band_phase_start = Clock::now();
         for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
             const auto clear_start = Clock::now();
             ClearBand(fb, y0, y1, scene.background);
-            time_t.clear += ms_since(clear_start);
+            phase.clear += ms_since(clear_start);
             // Trace mode: a band with no selected row has nothing to record; it runs the plain
             // scanner, the very code of a frame without a recorder.
             const bool recorded_band = rec.WantsRows(y0, y1);
@@ -323,7 +323,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             scanner.FlushPhong();
             if constexpr (Rec::kEnabled) plain.FlushPhong();
         }
-        time_t.bands = ms_since(band_phase_start);
+        phase.bands = ms_since(band_phase_start);
     };
 
     // The blocks' polygons in face order: they stay in their blocks, given pointers to their
@@ -402,7 +402,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     for (const Counters& c : band_counters) counters.Add(c);
 
     RenderStats& st = result.stats;
-    st.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    st.ms = ms_since(start);
     st.setup_ms = std::chrono::duration<double, std::milli>(bands_start - start).count();
     for (const PhaseTime& p : phase_time) {
         st.clear_ms += p.clear;

@@ -1291,11 +1291,8 @@ struct Scanner {
             g.result = in.est_error;
             g.note = std::string(FastPhongDecisionName(ft.decision)) + ": estimated error " +
                      std::to_string(in.est_error);
-            // Refused before the depth limit and not split: its pieces would not pay for their set-ups.
-            const bool unsplit = ft.decision == FastPhongDecision::Fallback && in.est_error > in.tolerance &&
-                                 p.fast_depth < kFastPhongMaxDepth;
-            g.operands.emplace_back("unsplit", unsplit ? 1.0 : 0.0);
-            if (unsplit) g.note += " (too small to subdivide)";
+            g.operands.emplace_back("unsplit", in.unsplit ? 1.0 : 0.0);
+            if (in.unsplit) g.note += " (too small to subdivide)";
         }
         // The edge table.
         const Edge* table = p.edges;

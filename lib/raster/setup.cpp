@@ -174,14 +174,6 @@ void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n)
 // 0.91-0.95, 64 slices unchanged (its triangles are larger).
 constexpr float kFastPhongMinArea = 160.0f;
 
-namespace {
-// Twice a screen triangle's area (pixels).
-float ScreenArea2(const FastPhongVertex tri[3]) {
-    return std::fabs((tri[1].p.x - tri[0].p.x) * (tri[2].p.y - tri[0].p.y) -
-                     (tri[2].p.x - tri[0].p.x) * (tri[1].p.y - tri[0].p.y));
-}
-}  // namespace
-
 // Fast Phong for one screen triangle: accept its quadratics, subdivide at edge midpoints, or
 // fall back to exact Phong.
 void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], const ScreenVertex sv[3],
@@ -190,7 +182,7 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
     // Skip the set-up where it cannot pay: fitting the quadratics and the guard's checks cost
     // about as much as exact Phong on kFastPhongMinArea pixels, so a smaller triangle is
     // shaded by exact Phong directly (counted as a fallback; the trace's note says why).
-    if (depth == 0 && 0.5f * ScreenArea2(tri) < kFastPhongMinArea) {
+    if (depth == 0 && 0.5 * std::fabs(SignedArea2(sv, 3)) < kFastPhongMinArea) {
         ++out.counters.fp_fallback;
         ++out.counters.fp_small;
         RasterPolygon p = proto;
@@ -213,8 +205,9 @@ void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri
     // shaded that way (a fallback before the depth limit: the trace's note says why). Measured,
     // frame harness, bench-sphere 64: 68 -> 38 subdivisions, fast Phong / Gouraud paired medians
     // 1.27-1.34 -> 1.23-1.28.
-    if (t.decision == FastPhongDecision::Subdivide && 0.125f * ScreenArea2(tri) < kFastPhongMinArea) {
+    if (t.decision == FastPhongDecision::Subdivide && 0.125 * std::fabs(SignedArea2(sv, 3)) < kFastPhongMinArea) {
         t.decision = t.info.decision = FastPhongDecision::Fallback;
+        t.info.unsplit = true;
         ++out.counters.fp_unsplit;
     }
     if (t.decision == FastPhongDecision::Subdivide && depth < kFastPhongMaxDepth) {

@@ -54,6 +54,7 @@ struct RenderStats {
     // gathering into bands; wall clock until the bands start), then in the bands the clear of
     // their rows and the scanning of their polygons (thread time, summed over the threads: with
     // one thread setup_ms + clear_ms + scan_ms <= ms, the rest being the frame's own allocation).
+    double setup_ms = 0.0, clear_ms = 0.0, scan_ms = 0.0;
     // Rasterizer
     size_t polygons_culled = 0, polygons_outside = 0, polygons_clipped = 0, degenerate_skipped = 0;
     // Fast Phong's guard, in polygons: accepted (of which quads fitted as one: fast_phong_quads),
@@ -63,7 +64,6 @@ struct RenderStats {
     // at the depth limit, or degenerate.
     size_t fast_phong_accepted = 0, fast_phong_subdivided = 0, fast_phong_fallback = 0, fast_phong_quads = 0;
     size_t fast_phong_small = 0, fast_phong_unsplit = 0;
-    double setup_ms = 0.0, clear_ms = 0.0, scan_ms = 0.0;
     // Ray tracer
     double bvh_build_ms = 0.0;
     size_t primary_rays = 0, shadow_rays = 0, secondary_rays = 0, shadow_rays_skipped = 0;
