@@ -31,7 +31,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <bit>
 #include <chrono>
 #include <cstdint>
@@ -154,6 +153,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             vertex_blocks.push_back({o, v, std::min(n, v + kVertexBlock)});
     const size_t face_block = std::max(kMinFaceBlock, total_faces / kFaceBlocksPerFrame + 1);
     std::vector<SetupChunk> chunks(std::max<size_t>(1, (total_faces + face_block - 1) / face_block));
+    const size_t n_face_blocks = chunks.size();  // (the gathering moves `chunks` into the frame)
     std::atomic<size_t> next_vertex_block{0}, next_face_block{0};
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
@@ -166,8 +166,10 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     Clock::time_point bands_start;
     std::atomic<int> next_band{0};
 
-    auto vertices_phase = [&](int) {
-        for (size_t blk = next_vertex_block.fetch_add(1); blk < vertex_blocks.size(); blk = next_vertex_block.fetch_add(1)) {
+    // Each phase claims its blocks one by one and counts each one it finishes in `done`.
+    auto vertices_phase = [&](int, std::atomic<size_t>& done) {
+        for (size_t blk = next_vertex_block.fetch_add(1); blk < vertex_blocks.size();
+             blk = next_vertex_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
             const size_t o = vertex_blocks[blk].object;
             const Object& obj = scene.objects[o];
             const Mesh& mesh = obj.mesh;
@@ -226,10 +228,11 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             }
         }
     };
-    auto faces_phase = [&](int) {
+    auto faces_phase = [&](int, std::atomic<size_t>& done) {
         std::vector<ClipVertex> poly, scratch;  // scratch buffers, from block to block
         std::vector<ScreenVertex> screen;
-        for (size_t blk = next_face_block.fetch_add(1); blk < chunks.size(); blk = next_face_block.fetch_add(1)) {
+        for (size_t blk = next_face_block.fetch_add(1); blk < n_face_blocks;
+             blk = next_face_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
             SetupChunk& out = chunks[blk];
             Setup block{f, out, std::move(poly), std::move(scratch), std::move(screen), Rec::kEnabled};
             const size_t b = blk * face_block, e = std::min(total_faces, b + face_block);
@@ -365,8 +368,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     };
 
     if constexpr (Rec::kEnabled) {
-        vertices_phase(0);
-        faces_phase(0);
+        std::atomic<size_t> blocks_done{0};  // (one thread: nobody waits on it)
+        vertices_phase(0, blocks_done);
+        faces_phase(0, blocks_done);
         gather();
         // Trace mode: the same bands in the same order on one thread; then each polygon's events
         // are brought together (in polygon order, each polygon's scanlines top to bottom) and
@@ -386,16 +390,24 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             StableSortByOwner(rec.trace().polygons, polygon_owner);
     } else {
         // One parallel region: transform and vertex shading, polygon set-up, (one thread) the
-        // gathering into bands, then the bands; each phase waits for the one before.
-        std::barrier sync(threads);
-        RunOnThreads(threads, [&](int t) {
-            vertices_phase(t);
-            sync.arrive_and_wait();
-            faces_phase(t);
-            sync.arrive_and_wait();
-            if (t == 0) gather();
-            sync.arrive_and_wait();
-            if (t == 0) bands_start = Clock::now();
+        // gathering into bands, then the bands. Each phase waits for the pieces of the one before
+        // to be finished, not for the threads: a pool thread that wakes late (30-100 us on these
+        // machines) finds the blocks taken and does not hold the frame up (core/worker_pool.h).
+        std::atomic<size_t> vertex_blocks_done{0}, face_blocks_done{0};
+        std::atomic<int> gather_state{0};  // 0: not started, 1: a thread is gathering, 2: gathered
+        ShareWork(threads, [&](int t) {
+            vertices_phase(t, vertex_blocks_done);
+            SpinUntil([&] { return vertex_blocks_done.load(std::memory_order_acquire) == vertex_blocks.size(); });
+            faces_phase(t, face_blocks_done);
+            SpinUntil([&] { return face_blocks_done.load(std::memory_order_acquire) == n_face_blocks; });
+            int idle = 0;
+            if (gather_state.compare_exchange_strong(idle, 1, std::memory_order_acq_rel)) {
+                gather();
+                bands_start = Clock::now();
+                gather_state.store(2, std::memory_order_release);
+            } else {
+                SpinUntil([&] { return gather_state.load(std::memory_order_acquire) == 2; });
+            }
             band_phase(t);
         });
     }
