@@ -141,7 +141,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
 
     // Each phase's work is claimed block by block (atomic counters) rather than split in equal
     // parts: a thread that starts late (woken from the pool) or is preempted on these shared
-    // machines takes fewer blocks instead of holding the others at the next barrier. Set-up
+    // machines takes fewer blocks, and the next phase waits for the blocks, not for it. Set-up
     // blocks keep their own output (SetupChunk), gathered in block order: the frame is the same
     // whatever the thread count and whoever took which block.
     struct VertexBlock {
