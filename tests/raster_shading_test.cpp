@@ -255,6 +255,43 @@ TEST(RasterDeterminism, BitIdenticalForAnyThreadCountAndWithRecorder) {
     }
 }
 
+// RenderStats::threads_used / threads_in_setup: the caller's thread always takes part; a pool
+// thread only if it comes in time (core/worker_pool.h), so with two threads it is one or two. The
+// second thread must take part in some of many back-to-back frames (each long enough for it to
+// wake even on a loaded machine), or the two-thread frames would be one thread's.
+TEST(RasterThreads, TheStatsSayWhichThreadsTookPart) {
+    Scene scene = BenchSphere(16);
+    RenderOptions o = Opts(Shading::Gouraud, 1024, 1024);
+    o.threads = 1;
+    RenderResult one = Render(scene, o);
+    EXPECT_EQ(one.stats.threads, 1);
+    EXPECT_EQ(one.stats.threads_used, 1);
+    EXPECT_EQ(one.stats.threads_in_setup, 1);
+    o.threads = 2;
+    int both = 0;
+    for (int i = 0; i < 50; ++i) {
+        const RenderResult two = Render(scene, o);
+        EXPECT_EQ(two.stats.threads, 2);
+        EXPECT_GE(two.stats.threads_used, 1);
+        EXPECT_LE(two.stats.threads_used, 2);
+        EXPECT_GE(two.stats.threads_in_setup, 1);
+        EXPECT_LE(two.stats.threads_in_setup, two.stats.threads_used);
+        both += two.stats.threads_used == 2;
+        if (i == 0) {
+            EXPECT_TRUE(SameFramebuffer(one.framebuffer, two.framebuffer));
+        }
+    }
+    EXPECT_GT(both, 0) << "the second thread took part in none of 50 frames";
+    RenderResult traced;
+    RenderTrace(scene, o, Selection::Scanline(512), &traced);  // trace mode runs on one thread
+    EXPECT_EQ(traced.stats.threads_used, 1);
+    o.shading = Shading::Raytrace;
+    o.width = o.height = 64;
+    const RenderResult rays = Render(scene, o);
+    EXPECT_EQ(rays.stats.threads_used, 2);
+    EXPECT_EQ(rays.stats.threads_in_setup, 2);
+}
+
 // The plain render takes the lane loops (four pixels at a time, the Phong shader on four or eight
 // lanes) and a recorded pixel the scalar loop: recording every pixel of the frame must give the
 // same bits. The sphere overfills an odd-sized frame, so spans end at the right edge (where the

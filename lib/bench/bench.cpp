@@ -310,8 +310,10 @@ SkipRun Traced(const Scene& scene, const RenderOptions& options, const Selection
 
 // Times both runs interleaved (before, after, before, after ...) so drifting clocks and other
 // processes hit both alike. `note` receives statistics of the last runs.
+// `after_timed` receives the stats of every timed `after` run.
 void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warmups, SkipRecord& rec,
-              RenderStats* before_stats = nullptr, RenderStats* after_stats = nullptr) {
+              RenderStats* before_stats = nullptr, RenderStats* after_stats = nullptr,
+              std::vector<RenderStats>* after_timed = nullptr) {
     std::vector<double> b, a, bc, ac;
     auto once = [](const SkipRun& run, RenderStats* stats, std::vector<double>* cpu) {
         const double c0 = ProcessCpuMs();
@@ -326,7 +328,10 @@ void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warm
     for (int i = 0; i < warmups + repeats; ++i) {
         const bool timed = i >= warmups;
         const double tb = once(before, before_stats, timed ? &bc : nullptr);
-        const double ta = once(after, after_stats, timed ? &ac : nullptr);
+        RenderStats sa;
+        const double ta = once(after, &sa, timed ? &ac : nullptr);
+        if (after_stats) *after_stats = sa;
+        if (timed && after_timed) after_timed->push_back(sa);
         if (i >= warmups) {
             b.push_back(tb);
             a.push_back(ta);
@@ -446,8 +451,19 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                          [&, s](SkipRecord& r) {
                              RenderOptions one = with(s), two = one;
                              two.threads = 2;
+                             std::vector<RenderStats> frames;
                              TimePair(Plain(sphere, one), Plain(sphere, two),
-                                      s == Shading::Raytrace ? ray_reps : reps, warm, r);
+                                      s == Shading::Raytrace ? ray_reps : reps, warm, r, nullptr, nullptr, &frames);
+                             if (s != Shading::Raytrace) {
+                                 // How often the pool's thread came in time (core/worker_pool.h).
+                                 size_t in_setup = 0, in_frame = 0;
+                                 for (const RenderStats& st : frames) {
+                                     in_setup += st.threads_in_setup >= 2;
+                                     in_frame += st.threads_used >= 2;
+                                 }
+                                 r.note = "2nd thread: set-up " + std::to_string(in_setup) + "/" +
+                                          std::to_string(frames.size()) + ", frame " + std::to_string(in_frame);
+                             }
                          }});
     }
     items.push_back({"directional light (phong)", "point light", "directional light", [&](SkipRecord& r) {

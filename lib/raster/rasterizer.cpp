@@ -162,14 +162,19 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         double clear = 0.0, bands = 0.0;
     };
     std::vector<PhaseTime> phase_time(static_cast<size_t>(threads));
+    // Per thread, what it took part in (RenderStats::threads_used, threads_in_setup): a pool
+    // thread that comes late takes no set-up block, or nothing at all (core/worker_pool.h).
+    constexpr uint8_t kInSetup = 1, kInBands = 2;
+    std::vector<uint8_t> took_part(static_cast<size_t>(threads), 0);
     auto ms_since = [](Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
     Clock::time_point bands_start;
     std::atomic<int> next_band{0};
 
     // Each phase claims its blocks one by one and counts each one it finishes in `done`.
-    auto vertices_phase = [&](int, std::atomic<size_t>& done) {
+    auto vertices_phase = [&](int t, std::atomic<size_t>& done) {
         for (size_t blk = next_vertex_block.fetch_add(1); blk < vertex_blocks.size();
              blk = next_vertex_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
+            took_part[size_t(t)] |= kInSetup;
             const size_t o = vertex_blocks[blk].object;
             const Object& obj = scene.objects[o];
             const Mesh& mesh = obj.mesh;
@@ -228,11 +233,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             }
         }
     };
-    auto faces_phase = [&](int, std::atomic<size_t>& done) {
+    auto faces_phase = [&](int t, std::atomic<size_t>& done) {
         std::vector<ClipVertex> poly, scratch;  // scratch buffers, from block to block
         std::vector<ScreenVertex> screen;
         for (size_t blk = next_face_block.fetch_add(1); blk < n_face_blocks;
              blk = next_face_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
+            took_part[size_t(t)] |= kInSetup;
             SetupChunk& out = chunks[blk];
             Setup block{f, out, std::move(poly), std::move(scratch), std::move(screen), Rec::kEnabled};
             const size_t b = blk * face_block, e = std::min(total_faces, b + face_block);
@@ -271,6 +277,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         PhaseTime& phase = phase_time[size_t(t)];
         const auto band_phase_start = Clock::now();
         for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
+            took_part[size_t(t)] |= kInBands;
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
             const auto clear_start = Clock::now();
             ClearBand(fb, y0, y1, scene.background);
@@ -424,6 +431,10 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     st.width = f.width;
     st.height = f.height;
     st.threads = threads;
+    for (uint8_t part : took_part) {
+        st.threads_used += part != 0;
+        st.threads_in_setup += (part & kInSetup) != 0;
+    }
     st.triangles = scene.TriangleCount();
     st.polygons = scene.PolygonCount();
     st.pixels_shaded = counters.pixels_shaded;

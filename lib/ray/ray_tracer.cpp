@@ -538,7 +538,7 @@ RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOp
     st.shading = std::string(ShadingName(o.shading));
     st.width = o.width;
     st.height = o.height;
-    st.threads = threads;
+    st.threads = st.threads_used = st.threads_in_setup = threads;  // every thread takes its tiles
     st.triangles = scene.TriangleCount();
     st.polygons = scene.PolygonCount();
     st.pixels_shaded = shaded.load();

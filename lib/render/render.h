@@ -46,6 +46,11 @@ struct RenderOptions {
 struct RenderStats {
     std::string shading;
     int width = 0, height = 0, threads = 1;
+    // Of `threads`, how many took part in the frame, and how many in its set-up (the scanline
+    // renderers): the caller's thread always; a pool thread that came too late, none of it
+    // (core/worker_pool.h). The ray tracer's threads all take their tiles: it reports `threads`
+    // in both.
+    int threads_used = 0, threads_in_setup = 0;
     size_t triangles = 0, polygons = 0;
     size_t pixels_shaded = 0;          // pixels written (after the depth test)
     size_t pixels_tested = 0;          // samples that reached the depth test

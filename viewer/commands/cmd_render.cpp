@@ -37,6 +37,8 @@ std::string StatsJson(const RenderStats& s, const std::string& scene, const Rend
     field("width", std::to_string(s.width));
     field("height", std::to_string(s.height));
     field("threads", std::to_string(s.threads));
+    field("threads_used", std::to_string(s.threads_used));
+    field("threads_in_setup", std::to_string(s.threads_in_setup));
     field("interpolation", o.interpolation == Interpolation::Perspective ? "\"perspective\"" : "\"screen\"");
     field("span", o.span_eval == SpanEval::Incremental ? "\"incremental\"" : "\"direct\"");
     field("triangles", std::to_string(s.triangles));
