@@ -174,6 +174,7 @@ struct FrameData {
     // Per object: first global polygon id, per-vertex clip coordinates and Gouraud intensities.
     std::vector<int32_t> first_id;
     std::vector<std::vector<DVec4>> clip;
+    std::vector<std::vector<uint8_t>> vertex_code;  // per vertex: VertexCode (raster/setup.h)
     std::vector<std::vector<Color>> vertex_I;
     const Selection* selection = nullptr;  // trace mode
     bool avx512 = false;  // the span loops' sixteen-lane path (ProcessorHasAvx512)

@@ -122,6 +122,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     const size_t objects = scene.objects.size();
     f.first_id.resize(objects);
     f.clip.resize(objects);
+    f.vertex_code.resize(objects);
     f.vertex_I.resize(objects);
     int32_t next_id = 0;
     size_t total_vertices = 0, total_faces = 0;
@@ -130,6 +131,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         f.first_id[o] = next_id;
         next_id += int32_t(obj.mesh.FaceCount());
         f.clip[o].resize(obj.mesh.VertexCount());
+        f.vertex_code[o].resize(obj.mesh.VertexCount());
         if (options.shading == Shading::Gouraud || options.shading == Shading::FastPhong)
             f.vertex_I[o].resize(obj.mesh.VertexCount());
         f.shaders.push_back(std::make_unique<PixelShader>(scene, obj.material));
@@ -213,6 +215,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             }
             for (size_t v = b; v < e; ++v) {
                 f.clip[o][v] = Transform(f.vp, mesh.positions[v]);
+                f.vertex_code[o][v] = VertexCode(f.clip[o][v], mesh.normals.empty() ? nullptr : &mesh.normals[v]);
                 if (options.shading == Shading::Gouraud && !gouraud_lanes) {
                     // Gouraud step 2: the illumination model at each vertex, with its
                     // [Eq 14-37] unit vertex normal.

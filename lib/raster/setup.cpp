@@ -76,6 +76,13 @@ unsigned Outcode(const DVec4& c) {
 
 }  // namespace
 
+uint8_t VertexCode(const DVec4& c, const Vec3* normal) {
+    uint8_t code = uint8_t(Outcode(c));
+    if (!Finite(c) || (normal && !IsFinite(*normal))) code |= kNotFinite;
+    if (c.z + c.w < 0.0) code |= kBehindNear;  // ClipNear's test
+    return code;
+}
+
 // ---------------------------------------------------------------------------------------------
 // 4. Set-up
 // ---------------------------------------------------------------------------------------------
@@ -370,17 +377,17 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
 
     if (n < 3 || n > kMaxPolygonVertices) { ++out.counters.degenerate; note("degenerate: fewer than 3 corners"); return; }
 
-    // 1. Transform; reject polygons wholly outside one frustum plane.
+    // 1. Transform (done per vertex: f.clip, f.vertex_code); reject polygons wholly outside one
+    // frustum plane.
     const std::vector<DVec4>& clip = f.clip[object];
-    unsigned all_out = ~0u;
-    bool finite = true;
+    const uint8_t* code = f.vertex_code[object].data();
+    unsigned all_codes = ~0u, any_code = 0;
     for (int i = 0; i < n; ++i) {
-        const DVec4& c = clip[idx[i]];
-        finite = finite && Finite(c) && IsFinite(mesh.normals.empty() ? Vec3(0.0f) : mesh.normals[idx[i]]);
-        all_out &= Outcode(c);
+        all_codes &= code[idx[i]];
+        any_code |= code[idx[i]];
     }
-    if (!finite) { ++out.counters.degenerate; note("degenerate: non-finite vertex"); return; }
-    if (all_out) { ++out.counters.outside; note("outside the view volume"); return; }
+    if (any_code & kNotFinite) { ++out.counters.degenerate; note("degenerate: non-finite vertex"); return; }
+    if (all_codes & kOutsideBits) { ++out.counters.outside; note("outside the view volume"); return; }
 
     // Zero-area and (when culling) back-facing polygons, by the signed area of the screen
     // polygon: true when it rejected the polygon.
@@ -394,11 +401,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     // coordinates alone: reject by area before copying any per-vertex value (half the polygons of
     // a closed mesh). Step 3 computes the same positions (ViewportXY), so the decision is the one
     // step 4 would make.
-    bool near_clip = false;
-    for (int i = 0; i < n; ++i) {
-        const DVec4& c = clip[idx[i]];
-        if (c.z + c.w < 0.0) { near_clip = true; break; }  // ClipNear's test
-    }
+    const bool near_clip = (any_code & kBehindNear) != 0;
     if (!near_clip) {
         screen.resize(size_t(n));
         for (int i = 0; i < n; ++i) {

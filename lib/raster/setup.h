@@ -13,6 +13,14 @@ inline DVec4 Transform(const DVec4 m[4], const Vec3& p) {
     return m[0] * double(p.x) + m[1] * double(p.y) + m[2] * double(p.z) + m[3];
 }
 
+// What a face needs to know of each of its corners before any per-face work, computed once per
+// mesh vertex (a vertex of a quad mesh is a corner of four faces; per corner, these tests were a
+// fifth of the set-up at 1024 slices): the frustum planes the vertex is outside of (bits 0-5, the
+// outcode), whether its clip coordinates or its normal are not finite, and whether it is behind
+// the near plane (the polygon must be clipped).
+inline constexpr uint8_t kOutsideBits = 63, kNotFinite = 64, kBehindNear = 128;
+uint8_t VertexCode(const DVec4& clip, const Vec3* normal);
+
 // Sets polygons up into a SetupChunk (one per worker, over a contiguous range of faces).
 struct Setup {
     const FrameData& f;
