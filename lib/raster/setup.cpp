@@ -353,19 +353,13 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     const int32_t id = f.first_id[object] + int32_t(face);
     const Shading shading = f.options.shading;
 
-    RasterPolygon proto;
-    proto.id = id;
-    proto.object = int32_t(object);
-    proto.face = int32_t(face);
-    proto.material = &obj.material;
-    proto.kind = shading == Shading::Flat      ? Kind::Flat
-                 : shading == Shading::Gouraud ? Kind::Gouraud
-                                               : Kind::Phong;
-    const int K = AttrCount(proto.kind);
-    proto.wanted = wanted;
+    const Kind kind = shading == Shading::Flat      ? Kind::Flat
+                      : shading == Shading::Gouraud ? Kind::Gouraud
+                                                    : Kind::Phong;
+    const int K = AttrCount(kind);
 
     auto note = [&](const char* what) {  // trace: why a polygon was skipped
-        if (proto.wanted && f.selection && !f.selection->polygons.empty()) {
+        if (wanted && f.selection && !f.selection->polygons.empty()) {
             Event e;
             e.kind = EventKind::PolygonEnd;
             e.polygon = id;
@@ -410,6 +404,15 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
         }
         if (rejected_by_area(SignedArea2(screen.data(), n))) return;
     }
+
+    // The polygon (made only for those not rejected yet: half of a closed mesh's are culled).
+    RasterPolygon proto;
+    proto.id = id;
+    proto.object = int32_t(object);
+    proto.face = int32_t(face);
+    proto.material = &obj.material;
+    proto.kind = kind;
+    proto.wanted = wanted;
 
     // Per-vertex values: Gouraud intensity (computed once per mesh vertex), Phong N and P.
     poly.resize(size_t(n));
