@@ -5,6 +5,8 @@
 // recorder on.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -372,6 +374,63 @@ TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
             if (!cull) {
                 EXPECT_GT(wide.stats.pixels_tested, wide.stats.pixels_shaded) << "back faces fail the z test";
             }
+        }
+    }
+}
+
+// The Phong shader's one-pass path (one light, fused, an integer exponent, no unit normals asked
+// for: bench-sphere's case) does the passes' arithmetic group by group in registers: the same
+// bits as the passes (taken when the caller asks for the unit normals), on every lane width, for
+// a point light with and without attenuation, a directional light and an orthographic view, with
+// lanes whose normal is zero, whose point is on the light or on the eye, and lanes in highlight.
+TEST(RasterDeterminism, PhongOnePassEqualsThePassesBitForBit) {
+    constexpr int n = raster::PixelShader::kChunk;
+    for (int variant = 0; variant < 4; ++variant) {
+        Scene scene = BenchSphere(8);
+        if (variant == 1) scene.lights[0].attenuation = Attenuation{true, 0.5f, 0.3f, 0.1f};
+        if (variant == 2) {
+            scene.lights[0].kind = LightKind::Directional;
+            scene.lights[0].direction = -glm::normalize(scene.lights[0].position);
+        }
+        if (variant == 3) {
+            scene.camera.projection = Projection::Orthographic;
+            scene.camera.ortho_height = 2.5f;
+        }
+        const raster::PixelShader base(scene, scene.objects[0].material);
+        ASSERT_TRUE(base.fused && base.lights.size() == 1 && base.k_s != 0.0f && base.int_n > 0)
+            << "bench-sphere must take the one-pass path";
+        alignas(64) float attr[6][n];
+        for (int j = 0; j < n; ++j) {
+            const float t = float(j) / n;
+            Vec3 N = glm::normalize(Vec3(std::cos(5.0f * t), std::sin(5.0f * t), 0.3f + t));
+            Vec3 P = 0.97f * N;
+            if (j % 16 == 3) N = Vec3(0.0f);                       // a zero normal stays zero
+            if (j % 16 == 7) P = scene.lights[0].position;         // on the light: it lights nothing
+            if (j % 16 == 11) P = scene.camera.eye;                // on the eye: V falls back
+            if (j % 16 == 13) N = 3.0f * glm::normalize(scene.lights[0].position + scene.camera.eye);  // highlight, not unit
+            attr[0][j] = N.x; attr[1][j] = N.y; attr[2][j] = N.z;
+            attr[3][j] = P.x; attr[4][j] = P.y; attr[5][j] = P.z;
+        }
+        raster::PixelShader::Input in;
+        for (int k = 0; k < 6; ++k) in.attr[k] = attr[k];
+        for (int width : {16, 8, 4}) {
+            raster::PixelShader s = base;
+            s.avx512 = width == 16 && base.avx512;
+            s.avx2 = width == 8 && base.avx2;
+            if ((width == 16 && !base.avx512) || (width == 8 && !base.avx2)) continue;
+            alignas(64) float r1[n], g1[n], b1[n], rgb1[3 * n], r2[n], g2[n], b2[n], rgb2[3 * n], nx[n], ny[n], nz[n];
+            s.ShadeChunk(n, in, nullptr, nullptr, nullptr, r1, g1, b1, rgb1);  // one pass
+            s.ShadeChunk(n, in, nx, ny, nz, r2, g2, b2, rgb2);                 // the passes
+            EXPECT_EQ(std::memcmp(r1, r2, sizeof r1), 0) << "variant " << variant << ", " << width << " lanes";
+            EXPECT_EQ(std::memcmp(g1, g2, sizeof g1), 0) << "variant " << variant << ", " << width << " lanes";
+            EXPECT_EQ(std::memcmp(b1, b2, sizeof b1), 0) << "variant " << variant << ", " << width << " lanes";
+            EXPECT_EQ(std::memcmp(rgb1, rgb2, sizeof rgb1), 0) << "variant " << variant << ", " << width << " lanes";
+            int lit = 0;
+            for (int j = 0; j < n; ++j) {
+                EXPECT_TRUE(std::isfinite(r1[j]) && std::isfinite(g1[j]) && std::isfinite(b1[j])) << j;
+                lit += r1[j] > base.ambient.r + 0.05f;
+            }
+            EXPECT_GT(lit, n / 4) << "the light reaches a quarter of the lanes";
         }
     }
 }

@@ -102,7 +102,10 @@ struct PixelShader {
     // With Phong's V.R and at most two lights (`fused`) N, V and L are not normalized one by one:
     // N.L and V.R come from dot products of the unnormalized vectors, two square roots and one
     // division a pixel and a light instead of three and two (within 1.5e-5 of the general passes
-    // on bench-sphere; Phong frame 3% faster).
+    // on bench-sphere; Phong frame 3% faster). With one such light, an integer exponent and no
+    // unit normals asked for (bench-sphere's case) the passes run as one, group by group in
+    // registers, instead of keeping a dozen arrays of the chunk in memory between them: the same
+    // operations, the same bits (BM_PhongShaderBatch/128 264 -> 230 ns; Phong frame 3% faster).
     // `lanes` is a multiple of LaneGroup(), at most kChunk; every array holds kChunk floats.
     // 128: the Phong queue (raster/scan.h) is shaded when it cannot take sixteen more pixels, so
     // with 32 a quarter of the shader's lanes idled and every batch of about 24 pixels paid the

@@ -26,6 +26,85 @@
         // two square roots a pixel and a light, and the three reciprocals from one division of
         // their product (as below for N and V; lanes far from 1 divide three times). The general
         // passes take three square roots and two divisions a pixel and a light.
+        // One light, fused, specular by repeated squaring, no unit normals wanted (bench-sphere's
+        // case): the passes below in one, group by group, every value in registers (the passes
+        // keep a dozen arrays of the chunk in memory between them). The same operations in the
+        // same order, lane by lane: the same bits.
+        if (fused && lights.size() == 1 && !Nux && k_s != 0.0f && int_n > 0) {
+            const PointLight& l = lights[0];
+            for (int j = 0; j < lanes; j += W) {
+                // 1'.
+                const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
+                const F4 px = L::Load(in.attr[3] + j), py = L::Load(in.attr[4] + j), pz = L::Load(in.attr[5] + j);
+                const F4 n2r = nx * nx + ny * ny + nz * nz;
+                const F4 n2 = L::Select(n2r > zero, n2r, one);
+                F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z), v2 = one;
+                if (!ortho) {
+                    const F4 dx = L::Splat(eye.x) - px, dy = L::Splat(eye.y) - py, dz = L::Splat(eye.z) - pz;
+                    const F4 d2 = dx * dx + dy * dy + dz * dz;
+                    const I4 ok = d2 > zero;
+                    vx = L::Select(ok, dx, vx); vy = L::Select(ok, dy, vy); vz = L::Select(ok, dz, vz);
+                    v2 = L::Select(ok, d2, one);
+                }
+                const F4 nv_dot = nx * vx + ny * vy + nz * vz;
+                F4 cr = L::Splat(ambient.r), cg = L::Splat(ambient.g), cb = L::Splat(ambient.b);
+                // 2'.
+                F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), l2 = one, f = one;
+                I4 reach = one == one;
+                if (!l.directional) {
+                    lx = L::Splat(l.position.x) - px;
+                    ly = L::Splat(l.position.y) - py;
+                    lz = L::Splat(l.position.z) - pz;
+                    const F4 d2 = lx * lx + ly * ly + lz * lz;
+                    reach = d2 > zero;
+                    l2 = L::Select(reach, d2, one);
+                    if (l.att.enabled) {
+                        const F4 dd = L::Select(reach, L::Sqrt(l2), zero);
+                        const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
+                        f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
+                    }
+                }
+                const F4 nl = nx * lx + ny * ly + nz * lz;
+                const F4 a = L::Sqrt(n2 * l2);
+                const F4 bb = L::Sqrt(l2 * v2);
+                const F4 abn = a * bb * n2;
+                const I4 safe = (abn > L::Splat(kMinReciprocalProduct)) & (abn < L::Splat(kMaxReciprocalProduct));
+                const F4 q = one / abn;
+                F4 inv_a = bb * n2 * q, inv_b = a * n2 * q, inv_n2 = a * bb * q;
+                if (L::Any(~safe)) {
+                    inv_a = L::Select(safe, inv_a, one / a);
+                    inv_b = L::Select(safe, inv_b, one / bb);
+                    inv_n2 = L::Select(safe, inv_n2, one / n2);
+                }
+                const F4 NdotL = L::Select(reach, nl * inv_a, zero);
+                const I4 lit = NdotL > zero;
+                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
+                const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
+                cr = cr + Ir * diff * L::Splat(kd_Od.r);
+                cg = cg + Ig * diff * L::Splat(kd_Od.g);
+                cb = cb + Ib * diff * L::Splat(kd_Od.b);
+                const F4 lv = lx * vx + ly * vy + lz * vz;
+                const F4 base = L::Select(reach, (L::Splat(2.0f) * nl * nv_dot * inv_n2 - lv) * inv_b, zero);
+                const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
+                // 3., 4. (skipped where no lane of the group has a highlight: every term is 0)
+                if (L::Any(visible & lit)) {
+                    F4 square = L::Select(visible, base, zero), power = one;
+                    for (unsigned e = unsigned(int_n); e;) {
+                        if (e & 1u) power *= square;
+                        e >>= 1u;
+                        if (e) square *= square;
+                    }
+                    const F4 ks = L::Select(lit, L::Splat(k_s) * power, zero);
+                    cr = cr + Ir * ks * L::Splat(ks_Os.r);
+                    cg = cg + Ig * ks * L::Splat(ks_Os.g);
+                    cb = cb + Ib * ks * L::Splat(ks_Os.b);
+                }
+                L::Store(r + j, cr); L::Store(g + j, cg); L::Store(b + j, cb);
+                // 5.
+                if (rgb) InterleaveRGB(cr, cg, cb, rgb + 3 * j);
+            }
+            return;
+        }
         float N2[kChunk], NV[kChunk], V2[kChunk];
         if (fused) {
             // 1'. n2, v (unnormalized; on the eye: the view direction), v2, n.v; ambient.
