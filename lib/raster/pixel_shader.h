@@ -137,6 +137,21 @@ struct PixelShader {
 #endif
         ShadeChunkLanes<F4>(lanes, in, Nux, Nuy, Nuz, r, g, b, rgb);
     }
+    // What the fused passes compute per lane group (pixel_shader_lanes.inc's View and Light
+    // helpers, shared by the passes and the one-pass path, so that the two do the same arithmetic).
+    template <class F4>
+    struct FusedView {
+        F4 n2, vx, vy, vz, v2, nv;  // n.n, v (unnormalized), v.v, n.v
+    };
+    template <class F4>
+    struct FusedLight {
+        F4 f, Ir, Ig, Ib;    // attenuation, and I_l f per channel
+        F4 dr, dg, db;       // the diffuse term, per channel
+        F4 base;             // the specular base V.R where visible, else 0
+        typename LaneOps<F4>::I lit, visible;
+    };
+#define SHADELAB_LANES_CAT_(a, b) a##b
+#define SHADELAB_LANES_CAT(a, b) SHADELAB_LANES_CAT_(a, b)
     // ShadeChunkLanes<F4>, ShadeChunkLanesAvx2<F8>, ShadeChunkLanesAvx512<F16>: the same passes.
 #define SHADELAB_LANES_NAME ShadeChunkLanes
 #define SHADELAB_LANES_TARGET

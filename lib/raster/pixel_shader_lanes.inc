@@ -9,6 +9,89 @@
 // function of the right target, the compares stay in mask registers.
 //
 // The arithmetic is Illuminate()'s (shade/illumination.cpp), lane by lane: see PixelShader.
+    // The fused terms of one lane group (1'.): n.n (a zero normal as 1), v toward the eye
+    // unnormalized (on the eye: the view direction), v.v, n.v.
+    template <class F4>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline FusedView<F4> SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(
+        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz) const {
+        using L = LaneOps<F4>;
+        using I4 = typename L::I;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        FusedView<F4> v;
+        const F4 n2r = nx * nx + ny * ny + nz * nz;
+        v.n2 = L::Select(n2r > zero, n2r, one);  // a zero normal stays zero
+        v.vx = L::Splat(ortho_V.x), v.vy = L::Splat(ortho_V.y), v.vz = L::Splat(ortho_V.z), v.v2 = one;
+        if (!ortho) {
+            const F4 dx = L::Splat(eye.x) - px, dy = L::Splat(eye.y) - py, dz = L::Splat(eye.z) - pz;
+            const F4 d2 = dx * dx + dy * dy + dz * dz;
+            const I4 ok = d2 > zero;
+            v.vx = L::Select(ok, dx, v.vx); v.vy = L::Select(ok, dy, v.vy); v.vz = L::Select(ok, dz, v.vz);
+            v.v2 = L::Select(ok, d2, one);
+        }
+        v.nv = nx * v.vx + ny * v.vy + nz * v.vz;
+        return v;
+    }
+    // One light's fused terms of one lane group (2'.): l and f; N.L = (n.l) / sqrt(n2 l2) and the
+    // diffuse term added to the colour; with k_s > 0 the specular base
+    // V.R = (2 (n.l)(n.v) / n2 - l.v) / sqrt(l2 v2), the three reciprocals from one division.
+    template <class F4>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline FusedLight<F4> SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(
+        const PointLight& l, F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, const FusedView<F4>& v) const {
+        using L = LaneOps<F4>;
+        using I4 = typename L::I;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        FusedLight<F4> t;
+        F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), l2 = one, f = one;
+        I4 reach = one == one;  // a light exactly on the surface lights nothing
+        if (!l.directional) {
+            lx = L::Splat(l.position.x) - px;
+            ly = L::Splat(l.position.y) - py;
+            lz = L::Splat(l.position.z) - pz;
+            const F4 d2 = lx * lx + ly * ly + lz * lz;
+            reach = d2 > zero;
+            l2 = L::Select(reach, d2, one);
+            if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
+                const F4 dd = L::Select(reach, L::Sqrt(l2), zero);
+                const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
+                f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
+            }
+        }
+        const F4 nl = nx * lx + ny * ly + nz * lz;
+        const F4 a = L::Sqrt(v.n2 * l2);  // |n| |l|
+        F4 inv_a, inv_b = zero, inv_n2 = zero;
+        if (k_s == 0.0f) {
+            inv_a = one / a;
+        } else {
+            const F4 b = L::Sqrt(l2 * v.v2);  // |l| |v|
+            const F4 abn = a * b * v.n2;
+            const I4 safe = (abn > L::Splat(kMinReciprocalProduct)) & (abn < L::Splat(kMaxReciprocalProduct));
+            const F4 q = one / abn;
+            inv_a = b * v.n2 * q;
+            inv_b = a * v.n2 * q;
+            inv_n2 = a * b * q;
+            if (L::Any(~safe)) {
+                inv_a = L::Select(safe, inv_a, one / a);
+                inv_b = L::Select(safe, inv_b, one / b);
+                inv_n2 = L::Select(safe, inv_n2, one / v.n2);
+            }
+        }
+        const F4 NdotL = L::Select(reach, nl * inv_a, zero);
+        t.lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
+        t.f = f;
+        t.Ir = L::Splat(l.I_l.r) * f, t.Ig = L::Splat(l.I_l.g) * f, t.Ib = L::Splat(l.I_l.b) * f;
+        const F4 diff = L::Select(t.lit, L::Splat(k_d) * NdotL, zero);
+        t.dr = t.Ir * diff * L::Splat(kd_Od.r);
+        t.dg = t.Ig * diff * L::Splat(kd_Od.g);
+        t.db = t.Ib * diff * L::Splat(kd_Od.b);
+        t.base = zero;
+        t.visible = t.lit & ~t.lit;
+        if (k_s == 0.0f) return t;
+        const F4 lv = lx * v.vx + ly * v.vy + lz * v.vz;
+        const F4 base = L::Select(reach, (L::Splat(2.0f) * nl * v.nv * inv_n2 - lv) * inv_b, zero);
+        t.visible = (base >= L::Splat(min_base)) & (base > zero);
+        t.base = L::Select(t.visible, base, zero);
+        return t;
+    }
     template <class F4>  // the lane type: F4, F8 or F16
     SHADELAB_LANES_TARGET void SHADELAB_LANES_NAME(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz,
                                                    float* r, float* g, float* b, float* rgb) const {
@@ -33,75 +116,26 @@
         if (fused && lights.size() == 1 && !Nux && k_s != 0.0f && int_n > 0) {
             const PointLight& l = lights[0];
             for (int j = 0; j < lanes; j += W) {
-                // 1'.
                 const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
                 const F4 px = L::Load(in.attr[3] + j), py = L::Load(in.attr[4] + j), pz = L::Load(in.attr[5] + j);
-                const F4 n2r = nx * nx + ny * ny + nz * nz;
-                const F4 n2 = L::Select(n2r > zero, n2r, one);
-                F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z), v2 = one;
-                if (!ortho) {
-                    const F4 dx = L::Splat(eye.x) - px, dy = L::Splat(eye.y) - py, dz = L::Splat(eye.z) - pz;
-                    const F4 d2 = dx * dx + dy * dy + dz * dz;
-                    const I4 ok = d2 > zero;
-                    vx = L::Select(ok, dx, vx); vy = L::Select(ok, dy, vy); vz = L::Select(ok, dz, vz);
-                    v2 = L::Select(ok, d2, one);
-                }
-                const F4 nv_dot = nx * vx + ny * vy + nz * vz;
-                F4 cr = L::Splat(ambient.r), cg = L::Splat(ambient.g), cb = L::Splat(ambient.b);
-                // 2'.
-                F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), l2 = one, f = one;
-                I4 reach = one == one;
-                if (!l.directional) {
-                    lx = L::Splat(l.position.x) - px;
-                    ly = L::Splat(l.position.y) - py;
-                    lz = L::Splat(l.position.z) - pz;
-                    const F4 d2 = lx * lx + ly * ly + lz * lz;
-                    reach = d2 > zero;
-                    l2 = L::Select(reach, d2, one);
-                    if (l.att.enabled) {
-                        const F4 dd = L::Select(reach, L::Sqrt(l2), zero);
-                        const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
-                        f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
-                    }
-                }
-                const F4 nl = nx * lx + ny * ly + nz * lz;
-                const F4 a = L::Sqrt(n2 * l2);
-                const F4 bb = L::Sqrt(l2 * v2);
-                const F4 abn = a * bb * n2;
-                const I4 safe = (abn > L::Splat(kMinReciprocalProduct)) & (abn < L::Splat(kMaxReciprocalProduct));
-                const F4 q = one / abn;
-                F4 inv_a = bb * n2 * q, inv_b = a * n2 * q, inv_n2 = a * bb * q;
-                if (L::Any(~safe)) {
-                    inv_a = L::Select(safe, inv_a, one / a);
-                    inv_b = L::Select(safe, inv_b, one / bb);
-                    inv_n2 = L::Select(safe, inv_n2, one / n2);
-                }
-                const F4 NdotL = L::Select(reach, nl * inv_a, zero);
-                const I4 lit = NdotL > zero;
-                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
-                const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
-                cr = cr + Ir * diff * L::Splat(kd_Od.r);
-                cg = cg + Ig * diff * L::Splat(kd_Od.g);
-                cb = cb + Ib * diff * L::Splat(kd_Od.b);
-                const F4 lv = lx * vx + ly * vy + lz * vz;
-                const F4 base = L::Select(reach, (L::Splat(2.0f) * nl * nv_dot * inv_n2 - lv) * inv_b, zero);
-                const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
+                const FusedView<F4> v = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(nx, ny, nz, px, py, pz);     // 1'.
+                const FusedLight<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(l, nx, ny, nz, px, py, pz, v);  // 2'.
+                F4 cr = L::Splat(ambient.r) + t.dr, cg = L::Splat(ambient.g) + t.dg, cb = L::Splat(ambient.b) + t.db;
                 // 3., 4. (skipped where no lane of the group has a highlight: every term is 0)
-                if (L::Any(visible & lit)) {
-                    F4 square = L::Select(visible, base, zero), power = one;
+                if (L::Any(t.visible & t.lit)) {
+                    F4 square = t.base, power = one;
                     for (unsigned e = unsigned(int_n); e;) {
                         if (e & 1u) power *= square;
                         e >>= 1u;
                         if (e) square *= square;
                     }
-                    const F4 ks = L::Select(lit, L::Splat(k_s) * power, zero);
-                    cr = cr + Ir * ks * L::Splat(ks_Os.r);
-                    cg = cg + Ig * ks * L::Splat(ks_Os.g);
-                    cb = cb + Ib * ks * L::Splat(ks_Os.b);
+                    const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, zero);
+                    cr = cr + t.Ir * ks * L::Splat(ks_Os.r);
+                    cg = cg + t.Ig * ks * L::Splat(ks_Os.g);
+                    cb = cb + t.Ib * ks * L::Splat(ks_Os.b);
                 }
                 L::Store(r + j, cr); L::Store(g + j, cg); L::Store(b + j, cb);
-                // 5.
-                if (rgb) InterleaveRGB(cr, cg, cb, rgb + 3 * j);
+                if (rgb) InterleaveRGB(cr, cg, cb, rgb + 3 * j);  // 5.
             }
             return;
         }
@@ -110,22 +144,13 @@
             // 1'. n2, v (unnormalized; on the eye: the view direction), v2, n.v; ambient.
             for (int j = 0; j < lanes; j += W) {
                 const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
-                const F4 n2r = nx * nx + ny * ny + nz * nz;
-                const F4 n2 = L::Select(n2r > zero, n2r, one);  // a zero normal stays zero
-                F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z), v2 = one;
-                if (!ortho) {
-                    const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
-                             dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
-                    const F4 d2 = dx * dx + dy * dy + dz * dz;
-                    const I4 ok = d2 > zero;
-                    vx = L::Select(ok, dx, vx); vy = L::Select(ok, dy, vy); vz = L::Select(ok, dz, vz);
-                    v2 = L::Select(ok, d2, one);
-                }
-                L::Store(N2 + j, n2); L::Store(V2 + j, v2); L::Store(NV + j, nx * vx + ny * vy + nz * vz);
-                L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
+                const FusedView<F4> v = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(
+                    nx, ny, nz, L::Load(in.attr[3] + j), L::Load(in.attr[4] + j), L::Load(in.attr[5] + j));
+                L::Store(N2 + j, v.n2); L::Store(V2 + j, v.v2); L::Store(NV + j, v.nv);
+                L::Store(Vx + j, v.vx); L::Store(Vy + j, v.vy); L::Store(Vz + j, v.vz);
                 L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
                 if (Nux) {  // the unit normals, when asked for (the trace shows them)
-                    const F4 inv = one / L::Sqrt(n2);
+                    const F4 inv = one / L::Sqrt(v.n2);
                     L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
                 }
             }
@@ -171,57 +196,20 @@
             I4 highlight = I4{} != I4{};  // some lit lane has a positive specular base
             // 2'. Fused: l, f; N.L and the diffuse term; the specular base V.R.
             for (int j = 0; fused && j < lanes; j += W) {
-                const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
-                const F4 n2 = L::Load(N2 + j);
-                F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), l2 = one, f = one;
-                I4 reach = one == one;  // a light exactly on the surface lights nothing
-                if (!l.directional) {
-                    lx = L::Splat(l.position.x) - L::Load(in.attr[3] + j);
-                    ly = L::Splat(l.position.y) - L::Load(in.attr[4] + j);
-                    lz = L::Splat(l.position.z) - L::Load(in.attr[5] + j);
-                    const F4 d2 = lx * lx + ly * ly + lz * lz;
-                    reach = d2 > zero;
-                    l2 = L::Select(reach, d2, one);
-                    if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
-                        const F4 dd = L::Select(reach, L::Sqrt(l2), zero);
-                        const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
-                        f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
-                    }
-                }
-                const F4 nl = nx * lx + ny * ly + nz * lz;
-                const F4 a = L::Sqrt(n2 * l2);  // |n| |l|
-                F4 inv_a, inv_b = zero, inv_n2 = zero;
-                if (k_s == 0.0f) {
-                    inv_a = one / a;
-                } else {
-                    const F4 b = L::Sqrt(l2 * L::Load(V2 + j));  // |l| |v|
-                    const F4 abn = a * b * n2;
-                    const I4 safe = (abn > L::Splat(kMinReciprocalProduct)) & (abn < L::Splat(kMaxReciprocalProduct));
-                    const F4 q = one / abn;
-                    inv_a = b * n2 * q;
-                    inv_b = a * n2 * q;
-                    inv_n2 = a * b * q;
-                    if (L::Any(~safe)) {
-                        inv_a = L::Select(safe, inv_a, one / a);
-                        inv_b = L::Select(safe, inv_b, one / b);
-                        inv_n2 = L::Select(safe, inv_n2, one / n2);
-                    }
-                }
-                const F4 NdotL = L::Select(reach, nl * inv_a, zero);
-                const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
-                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
-                const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
-                L::Store(r + j, L::Load(r + j) + Ir * diff * L::Splat(kd_Od.r));
-                L::Store(g + j, L::Load(g + j) + Ig * diff * L::Splat(kd_Od.g));
-                L::Store(b + j, L::Load(b + j) + Ib * diff * L::Splat(kd_Od.b));
+                FusedView<F4> v;
+                v.n2 = L::Load(N2 + j), v.v2 = L::Load(V2 + j), v.nv = L::Load(NV + j);
+                v.vx = L::Load(Vx + j), v.vy = L::Load(Vy + j), v.vz = L::Load(Vz + j);
+                const FusedLight<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(
+                    l, L::Load(in.attr[0] + j), L::Load(in.attr[1] + j), L::Load(in.attr[2] + j),
+                    L::Load(in.attr[3] + j), L::Load(in.attr[4] + j), L::Load(in.attr[5] + j), v);
+                L::Store(r + j, L::Load(r + j) + t.dr);
+                L::Store(g + j, L::Load(g + j) + t.dg);
+                L::Store(b + j, L::Load(b + j) + t.db);
                 if (k_s == 0.0f) continue;
-                const F4 lv = lx * L::Load(Vx + j) + ly * L::Load(Vy + j) + lz * L::Load(Vz + j);
-                const F4 base = L::Select(reach, (L::Splat(2.0f) * nl * L::Load(NV + j) * inv_n2 - lv) * inv_b, zero);
-                const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
-                L::Store(Base + j, L::Select(visible, base, zero));
-                L::Store(Fa + j, f);
-                L::Store(Lit + j, L::Select(lit, one, zero));
-                highlight |= visible & lit;
+                L::Store(Base + j, t.base);
+                L::Store(Fa + j, t.f);
+                L::Store(Lit + j, L::Select(t.lit, one, zero));
+                highlight |= t.visible & t.lit;
             }
             // 2. L and the attenuation f; N.L and the diffuse term; the specular base.
             for (int j = 0; !fused && j < lanes; j += W) {
