@@ -431,7 +431,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     }
 
     // 2. Near-plane clipping.
-    const bool clipped = ClipNear(poly, scratch, K);
+    const bool clipped = near_clip && ClipNear(poly, scratch, K);  // (near_clip: a corner is behind it)
     if (clipped) {
         ++out.counters.clipped;
         if (poly.size() < 3) { ++out.counters.outside; note("clipped away by the near plane"); return; }
