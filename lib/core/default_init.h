@@ -7,6 +7,7 @@
 #include <memory>
 #include <new>
 #include <utility>
+#include <vector>
 
 namespace shadelab {
 
@@ -26,5 +27,9 @@ struct DefaultInitAllocator : Base {
         std::allocator_traits<Base>::construct(static_cast<Base&>(*this), p, std::forward<Args>(args)...);
     }
 };
+
+// A vector whose sized constructor and resize() leave the values unwritten.
+template <class T>
+using UninitVector = std::vector<T, DefaultInitAllocator<T>>;
 
 }  // namespace shadelab

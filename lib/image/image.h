@@ -12,10 +12,6 @@
 
 namespace shadelab {
 
-// Buffers whose sized constructor leaves the values unwritten (core/default_init.h).
-template <class T>
-using UninitVector = std::vector<T, DefaultInitAllocator<T>>;
-
 struct Image {
     int width = 0, height = 0;
     UninitVector<Color> pixels;  // row-major, top row first

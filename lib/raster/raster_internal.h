@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/default_init.h"
 #include "raster/fast_phong.h"
 #include "raster/lanes.h"
 #include "raster/pixel_shader.h"
@@ -77,14 +78,18 @@ struct RasterPolygon {
     int fast = -1;           // fast Phong: index into its set-up block's `fast` (-1: none)
     int fast_depth = 0;
     bool wanted = false;     // the recorder wants this polygon (trace mode)
-    // Where the scanner finds them, set when the blocks are gathered (their arrays stay where the
-    // set-up made them: FrameData::setup): the screen vertices, the edge table, and for fast
+    // Where the scanner finds them, set when their block is done (their arrays stay where the
+    // set-up made them, in its SetupChunk): the screen vertices, the edge table, and for fast
     // Phong the quadratics and (trace mode) the full set-up.
     const ScreenVertex* vertices = nullptr;
     const Edge* edges = nullptr;
     const FastQuads* quads = nullptr;
     const FastPhongTriangle* fast_info = nullptr;
 };
+
+// The bands (kBandRows rows each) that polygon p's scanlines touch: FirstBand(p) .. LastBand(p).
+inline int FirstBand(const RasterPolygon& p) { return p.y_begin / kBandRows; }
+inline int LastBand(const RasterPolygon& p) { return (p.y_end - 1) / kBandRows; }
 
 // What a fast-Phong span needs of its triangle's set-up (FastPhongTriangle without the trace's
 // FastPhongSetupInfo, which is kept only in trace mode: 300 bytes a triangle instead of 2 KB).
@@ -153,6 +158,12 @@ struct SetupChunk {
     std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
     std::vector<Event> events;     // trace mode: polygon-level events (culled, degenerate)
     Counters counters;
+    // Filled when the block is done (by the thread that made it): per band, how many of its
+    // polygons touch it; then, when the frame is gathered, where in each band's list its first
+    // one goes, and where in FrameData::polygons.
+    std::vector<uint32_t> band_count;
+    std::vector<uint32_t> band_at;
+    size_t first_polygon = 0;
 };
 
 
@@ -165,17 +176,20 @@ struct FrameData {
     bool incremental = false;      // SpanEval::Incremental
     DVec4 vp[4];                   // view-projection matrix columns (double)
     // Set up polygons, in global polygon order. They, their vertices, edges and fast-Phong
-    // set-ups stay in the set-up blocks that made them (RasterPolygon::vertices ...).
-    std::vector<const RasterPolygon*> polygons;
-    std::vector<SetupChunk> setup;
-    std::vector<std::vector<uint32_t>> bands;  // per band: indices of polygons touching it
+    // set-ups stay in the set-up blocks that made them (RasterPolygon::vertices ...), which the
+    // frame keeps until it is done. (Both lists sized unwritten: the threads write every element,
+    // block by block.)
+    UninitVector<const RasterPolygon*> polygons;
+    std::vector<UninitVector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
     std::vector<std::shared_ptr<const PowTable>> pow_tables;   // per object (fast Phong specular)
     // Per object: first global polygon id, per-vertex clip coordinates and Gouraud intensities.
+    // Sized unwritten: the vertex phase writes every element before any is read (zero-filling
+    // them first was 7 us of serial work a bench-sphere 64 frame, 20 MB at 1024 slices).
     std::vector<int32_t> first_id;
-    std::vector<std::vector<DVec4>> clip;
-    std::vector<std::vector<uint8_t>> vertex_code;  // per vertex: VertexCode (raster/setup.h)
-    std::vector<std::vector<Color>> vertex_I;
+    std::vector<UninitVector<DVec4>> clip;
+    std::vector<UninitVector<uint8_t>> vertex_code;  // per vertex: VertexCode (raster/setup.h)
+    std::vector<UninitVector<Color>> vertex_I;
     const Selection* selection = nullptr;  // trace mode
     bool avx512 = false;  // the span loops' sixteen-lane path (ProcessorHasAvx512)
 };

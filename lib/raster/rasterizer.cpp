@@ -155,7 +155,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             vertex_blocks.push_back({o, v, std::min(n, v + kVertexBlock)});
     const size_t face_block = std::max(kMinFaceBlock, total_faces / kFaceBlocksPerFrame + 1);
     std::vector<SetupChunk> chunks(std::max<size_t>(1, (total_faces + face_block - 1) / face_block));
-    const size_t n_face_blocks = chunks.size();  // (the gathering moves `chunks` into the frame)
+    const size_t n_face_blocks = chunks.size();
     std::atomic<size_t> next_vertex_block{0}, next_face_block{0};
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
@@ -258,6 +258,18 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                 }
                 base += nf;
             }
+            // The block's polygons are final: point them at their vertices, edges and fast-Phong
+            // set-ups (the block's arrays stay where they are from now on), and count them by band.
+            out.band_count.assign(size_t(nbands), 0);
+            for (RasterPolygon& p : out.polygons) {
+                p.vertices = out.vertices.data() + p.first_vertex;
+                p.edges = out.edges.data() + p.first_edge;
+                if (p.fast >= 0) {
+                    p.quads = &out.fast[size_t(p.fast)];
+                    if (!out.fast_info.empty()) p.fast_info = &out.fast_info[size_t(p.fast)];
+                }
+                for (int b = FirstBand(p); b <= LastBand(p); ++b) ++out.band_count[size_t(b)];
+            }
             poly = std::move(block.poly);
             scratch = std::move(block.scratch);
             screen = std::move(block.screen);
@@ -340,48 +352,53 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     };
 
     // The blocks' polygons in face order: they stay in their blocks, given pointers to their
-    // vertices, edges and fast-Phong set-ups there, and the frame lists them (a million polygons
-    // at 1024 slices: copying them together took 4 ms); bucket them by band.
+    // vertices, edges and fast-Phong set-ups there (by the face phase), and the frame lists them
+    // (a million polygons at 1024 slices: copying them together took 4 ms), bucketed by band.
+    // One thread plans where each block's polygons go, from the blocks' counts (a few thousand
+    // additions); then the threads write the lists, block by block (at 1024 slices one thread
+    // listing them took 3.8 ms, 10% of a two-thread frame). Each band lists its polygons in face
+    // order, whoever wrote which block.
     Counters counters;
-    auto gather = [&] {
-    {
+    auto plan = [&] {
         size_t np = 0;
-        for (const SetupChunk& c : chunks) np += c.polygons.size();
-        f.polygons.reserve(np);
-    }
-    for (SetupChunk& c : chunks) {
-        for (RasterPolygon& p : c.polygons) {
-            p.vertices = c.vertices.data() + p.first_vertex;
-            p.edges = c.edges.data() + p.first_edge;
-            if (p.fast >= 0) {
-                p.quads = &c.fast[size_t(p.fast)];
-                if (!c.fast_info.empty()) p.fast_info = &c.fast_info[size_t(p.fast)];
+        std::vector<size_t> band_total(size_t(nbands), 0);
+        for (SetupChunk& c : chunks) {
+            c.first_polygon = np;
+            np += c.polygons.size();
+            c.band_at.resize(size_t(nbands));
+            for (size_t b = 0; b < size_t(nbands); ++b) {
+                c.band_at[b] = uint32_t(band_total[b]);
+                band_total[b] += c.band_count[b];
             }
-            f.polygons.push_back(&p);
+            if constexpr (Rec::kEnabled)
+                for (Event& e : c.events) rec.Add(std::move(e));
+            counters.Add(c.counters);
         }
-        if constexpr (Rec::kEnabled)
-            for (Event& e : c.events) rec.Add(std::move(e));
-        counters.Add(c.counters);
-    }
-    f.setup = std::move(chunks);  // (moving the vector keeps every block's arrays where they are)
-    f.bands.resize(size_t(nbands));
-    {
-        std::vector<uint32_t> count(size_t(nbands), 0);  // counted first: one allocation per band
-        for (const RasterPolygon* p : f.polygons)
-            for (int b = p->y_begin / kBandRows; b <= (p->y_end - 1) / kBandRows; ++b) ++count[size_t(b)];
-        for (int b = 0; b < nbands; ++b) f.bands[size_t(b)].reserve(count[size_t(b)]);
-    }
-    for (uint32_t i = 0; i < f.polygons.size(); ++i) {
-        const RasterPolygon& p = *f.polygons[i];
-        for (int b = p.y_begin / kBandRows; b <= (p.y_end - 1) / kBandRows; ++b) f.bands[size_t(b)].push_back(i);
-    }
+        f.polygons.resize(np);
+        f.bands.resize(size_t(nbands));
+        for (size_t b = 0; b < size_t(nbands); ++b) f.bands[b].resize(band_total[b]);
+    };
+    std::atomic<size_t> next_list_block{0};
+    auto list_phase = [&](std::atomic<size_t>& done) {
+        for (size_t blk = next_list_block.fetch_add(1); blk < n_face_blocks;
+             blk = next_list_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
+            SetupChunk& c = chunks[blk];
+            uint32_t* at = c.band_at.data();  // (this block's own cursors)
+            uint32_t i = uint32_t(c.first_polygon);
+            for (const RasterPolygon& p : c.polygons) {
+                f.polygons[i] = &p;
+                for (int b = FirstBand(p); b <= LastBand(p); ++b) f.bands[size_t(b)][at[b]++] = i;
+                ++i;
+            }
+        }
     };
 
     if constexpr (Rec::kEnabled) {
         std::atomic<size_t> blocks_done{0};  // (one thread: nobody waits on it)
         vertices_phase(0, blocks_done);
         faces_phase(0, blocks_done);
-        gather();
+        plan();
+        list_phase(blocks_done);
         // Trace mode: the same bands in the same order on one thread; then each polygon's events
         // are brought together (in polygon order, each polygon's scanlines top to bottom) and
         // closed by its pixel count. The image is the banded render's.
@@ -400,24 +417,30 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             StableSortByOwner(rec.trace().polygons, polygon_owner);
     } else {
         // One parallel region: transform and vertex shading, polygon set-up, (one thread) the
-        // gathering into bands, then the bands. Each phase waits for the pieces of the one before
-        // to be finished, not for the threads: a pool thread that wakes late (30-100 us on these
-        // machines) finds the blocks taken and does not hold the frame up (core/worker_pool.h).
-        std::atomic<size_t> vertex_blocks_done{0}, face_blocks_done{0};
-        std::atomic<int> gather_state{0};  // 0: not started, 1: a thread is gathering, 2: gathered
+        // plan of the polygon lists, the lists, then the bands. Each phase waits for the pieces of
+        // the one before to be finished, not for the threads: a pool thread that wakes late
+        // (30-100 us on these machines) finds the blocks taken and does not hold the frame up
+        // (core/worker_pool.h).
+        std::atomic<size_t> vertex_blocks_done{0}, face_blocks_done{0}, list_blocks_done{0};
+        std::atomic<int> plan_state{0};  // 0: not started, 1: a thread is planning, 2: planned
+        std::atomic<bool> listed{false};
         ShareWork(threads, [&](int t) {
             vertices_phase(t, vertex_blocks_done);
             SpinUntil([&] { return vertex_blocks_done.load(std::memory_order_acquire) == vertex_blocks.size(); });
             faces_phase(t, face_blocks_done);
             SpinUntil([&] { return face_blocks_done.load(std::memory_order_acquire) == n_face_blocks; });
             int idle = 0;
-            if (gather_state.compare_exchange_strong(idle, 1, std::memory_order_acq_rel)) {
-                gather();
-                bands_start = Clock::now();
-                gather_state.store(2, std::memory_order_release);
+            if (plan_state.compare_exchange_strong(idle, 1, std::memory_order_acq_rel)) {
+                plan();
+                plan_state.store(2, std::memory_order_release);
             } else {
-                SpinUntil([&] { return gather_state.load(std::memory_order_acquire) == 2; });
+                SpinUntil([&] { return plan_state.load(std::memory_order_acquire) == 2; });
             }
+            list_phase(list_blocks_done);
+            SpinUntil([&] { return list_blocks_done.load(std::memory_order_acquire) == n_face_blocks; });
+            // (The first thread through notes when the bands began.)
+            bool no = false;
+            if (listed.compare_exchange_strong(no, true, std::memory_order_acq_rel)) bands_start = Clock::now();
             band_phase(t);
         });
     }

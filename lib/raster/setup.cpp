@@ -96,7 +96,9 @@ uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edg
         if (v[i1].y > v[i2].y) std::swap(i1, i2);  // i1 = upper end point (smaller y)
         const ScreenVertex& a = v[i1];
         const ScreenVertex& b = v[i2];
-        Edge e;
+        // Made in place, zeroed (the unused attributes stay 0): a copied-in Edge and the zeroing
+        // of a variable count of attributes were two calls into the C library an edge.
+        Edge& e = edges.emplace_back();
         e.y_top = a.y;
         e.y_bot = b.y;
         e.x_top = a.x;
@@ -110,10 +112,8 @@ uint32_t BuildEdgeTable(const ScreenVertex* v, int n, int attrs, std::vector<Edg
             // [Eq 14-41] the increment per scanline: (I2 - I1) / (y2 - y1), y down
             e.dady[k] = tall ? float((double(b.a[k]) - a.a[k]) / dy) : 0.0f;
         }
-        for (int k = attrs; k < kMaxAttr; ++k) e.a_top[k] = e.dady[k] = 0.0f;
         e.v_top = i1;
         e.v_bot = i2;
-        edges.push_back(e);
     }
     // By y_top, stable. A polygon has a handful of edges: an insertion sort in place (std::
     // stable_sort allocates a buffer for every call, a tenth of a 1024-slice frame's set-up).
@@ -151,11 +151,6 @@ double SignedArea2(const ScreenVertex* v, int n) {  // shoelace, y down
 
 void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n) {
     RasterPolygon p = proto;
-    p.first_vertex = uint32_t(out.vertices.size());
-    p.vertex_count = uint32_t(n);
-    out.vertices.insert(out.vertices.end(), v, v + n);
-    p.first_edge = uint32_t(out.edges.size());
-    p.edge_count = BuildEdgeTable(v, n, p.attrs, out.edges);
     double y0 = v[0].y, y1 = v[0].y;
     p.x_min = p.x_max = v[0].x;
     for (int i = 1; i < n; ++i) {
@@ -165,11 +160,14 @@ void Setup::AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n)
     // Scanline y is covered when y_top <= y + 0.5 < y_bot.
     p.y_begin = int(std::clamp(std::ceil(y0 - 0.5), 0.0, double(f.height)));
     p.y_end = int(std::clamp(std::ceil(y1 - 0.5), 0.0, double(f.height)));
-    if (p.y_begin >= p.y_end || p.x_max < -1.0 || p.x_min > f.width + 1.0) {
-        out.vertices.resize(p.first_vertex);
-        out.edges.resize(p.first_edge);
-        return;  // covers no scanline centre of the image
-    }
+    // Covering no scanline centre of the image, it has nothing to draw: no vertices kept, no edge
+    // table built (at 1024 slices, 3% of the polygons that get this far).
+    if (p.y_begin >= p.y_end || p.x_max < -1.0 || p.x_min > f.width + 1.0) return;
+    p.first_vertex = uint32_t(out.vertices.size());
+    p.vertex_count = uint32_t(n);
+    out.vertices.insert(out.vertices.end(), v, v + n);
+    p.first_edge = uint32_t(out.edges.size());
+    p.edge_count = BuildEdgeTable(v, n, p.attrs, out.edges);
     out.polygons.push_back(p);
 }
 
@@ -373,7 +371,7 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
 
     // 1. Transform (done per vertex: f.clip, f.vertex_code); reject polygons wholly outside one
     // frustum plane.
-    const std::vector<DVec4>& clip = f.clip[object];
+    const UninitVector<DVec4>& clip = f.clip[object];
     const uint8_t* code = f.vertex_code[object].data();
     unsigned all_codes = ~0u, any_code = 0;
     for (int i = 0; i < n; ++i) {
