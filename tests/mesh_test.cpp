@@ -33,6 +33,24 @@ TEST(Mesh, FaceTable) {
     EXPECT_EQ(Mesh().TriangleCount(), 0u);
 }
 
+TEST(Mesh, FanTriangulateKeepsTheVerticesAndFansFromTheFirstCorner) {
+    Mesh m = QuadAndTriangle();
+    m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 1, 0}, {1, 0, 0}, {0, -1, 0}};
+    const Mesh t = FanTriangulate(m);
+    EXPECT_EQ(t.FaceCount(), m.TriangleCount());
+    EXPECT_EQ(t.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 0, 4, 1}));
+    EXPECT_EQ(t.face_start, (std::vector<uint32_t>{0, 3, 6, 9}));
+    EXPECT_EQ(t.positions, m.positions);
+    EXPECT_EQ(t.normals, m.normals);
+    // Each triangle's own face normal: the quad's two halves lie in z = 0 (normal +z), the
+    // triangle (0, 4, 1) in y = 0: (p4 - p0) x (p1 - p0) = (0, 0, 1) x (1, 0, 0) = (0, 1, 0).
+    ASSERT_EQ(t.face_normals.size(), 3u);
+    EXPECT_EQ(t.face_normals[0], Vec3(0, 0, 1));
+    EXPECT_EQ(t.face_normals[1], Vec3(0, 0, 1));
+    EXPECT_EQ(t.face_normals[2], Vec3(0, 1, 0));
+    EXPECT_EQ(FanTriangulate(Mesh()).FaceCount(), 0u);
+}
+
 TEST(Mesh, Bounds) {
     Mesh m = QuadAndTriangle();
     m.positions.push_back({-2, 5, 0.5f});

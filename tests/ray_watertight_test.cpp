@@ -35,7 +35,7 @@ struct Triangles {
 };
 
 // The same fan triangulation as the tracer: (c0, ck, ck+1).
-Triangles FanTriangulate(const Mesh& m) {
+Triangles TracerTriangles(const Mesh& m) {
     Triangles t;
     for (size_t f = 0; f < m.FaceCount(); ++f) {
         const uint32_t* c = m.FaceBegin(f);
@@ -78,7 +78,7 @@ size_t CountLeaks(const Mesh& mesh, uint32_t seed, size_t* fired) {
     o.closed = true;
     scene.objects.push_back(o);
     const TraceGeometry geo(scene, GeometryMode::Raytrace);
-    const Triangles t = FanTriangulate(mesh);
+    const Triangles t = TracerTriangles(mesh);
     const std::vector<Target> targets = EdgesAndVertices(mesh, t);
     Bounds b = ComputeBounds(mesh);
     const float radius = glm::length(b.max - b.min);

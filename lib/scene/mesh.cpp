@@ -74,6 +74,19 @@ Vec3 FaceNormal(const Mesh& mesh, size_t face) {
     return len > 0.0f ? n / len : Vec3(0.0f);
 }
 
+Mesh FanTriangulate(const Mesh& mesh) {
+    Mesh t;
+    t.positions = mesh.positions;
+    t.face_start.push_back(0);
+    for (size_t f = 0; f < mesh.FaceCount(); ++f) {
+        const uint32_t* c = mesh.FaceBegin(f);
+        for (uint32_t k = 1; k + 1 < mesh.FaceSize(f); ++k) t.AddFace({c[0], c[k], c[k + 1]});
+    }
+    ComputeFaceNormals(t);
+    t.normals = mesh.normals;
+    return t;
+}
+
 void ComputeFaceNormals(Mesh& mesh) {
     mesh.face_normals.assign(mesh.FaceCount(), Vec3(0.0f));
     for (size_t f = 0; f < mesh.FaceCount(); ++f)

@@ -45,6 +45,11 @@ Vec3 FaceNormal(const Mesh& mesh, size_t face);
 // Recomputes face_normals (unit; zero for degenerate faces).
 void ComputeFaceNormals(Mesh& mesh);
 
+// The mesh with each polygon fanned into triangles from its first corner (corners 0, k, k + 1),
+// as a GL rasterizer draws it: the same vertices and vertex normals; each triangle's face
+// normal its own.
+Mesh FanTriangulate(const Mesh& mesh);
+
 // Recomputes per-vertex normals from the face normals. [Eq 14-37] for Unweighted.
 // A vertex with no non-degenerate face gets (0, 0, 1).
 void ComputeVertexNormals(Mesh& mesh, NormalWeighting weighting = NormalWeighting::Unweighted);

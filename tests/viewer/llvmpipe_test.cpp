@@ -135,6 +135,34 @@ TEST_F(Llvmpipe, GouraudIsCloseToShadelabsAndTheSameInCoverage) {
     EXPECT_GT(a.rms, 1e-5);  // triangles are not the polygon's scanlines
 }
 
+// Drawing llvmpipe's own triangles (the polygons fanned, as it gets them), shadelab interpolates
+// over the same triangles: Gouraud perspective-correct and Phong screen-space then agree with
+// llvmpipe to float rounding, so the differences above are the polygon's scanlines against its
+// triangles, not precision (the bench's "on GL's triangles" column, docs/bench.md).
+TEST_F(Llvmpipe, OnItsOwnTrianglesShadelabDrawsLlvmpipesImage) {
+    Scene scene = BenchSphere(24);
+    Scene triangles = scene;
+    triangles.objects[0].mesh = FanTriangulate(scene.objects[0].mesh);
+    gl_->Load(scene, Shading::Gouraud);
+    gl_->DrawFrame();
+    const Agreement g = Compare(gl_->ReadBack(),
+                                Render(triangles, Opts(Shading::Gouraud, Interpolation::Perspective)).framebuffer);
+    gl_->Load(scene, Shading::Phong, /*screen_space=*/true);
+    gl_->DrawFrame();
+    const Agreement p = Compare(gl_->ReadBack(), Render(triangles, Opts(Shading::Phong, Interpolation::Screen)).framebuffer);
+    for (const Agreement& a : {g, p}) {
+        EXPECT_TRUE(a.finite);
+        EXPECT_GT(a.both, 10000u);
+        EXPECT_LT(a.only_one, a.both / 100);
+        EXPECT_LT(a.rms, 2e-5);
+        EXPECT_LT(a.max_diff, 1e-3);
+    }
+    // (Against the polygons the same comparisons are far apart: see the two tests above.)
+    const Agreement quads =
+        Compare(gl_->ReadBack(), Render(scene, Opts(Shading::Phong, Interpolation::Screen)).framebuffer);
+    EXPECT_GT(quads.rms, 10.0 * p.rms);
+}
+
 TEST_F(Llvmpipe, RefusesWhatItsModelDoesNotCover) {
     Scene scene = BenchSphere(12);
     EXPECT_THROW(gl_->Load(scene, Shading::FastPhong), InputError);

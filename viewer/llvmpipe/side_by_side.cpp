@@ -11,6 +11,13 @@ namespace shadelab::llvmpipe {
 
 namespace {
 constexpr int kBlock = 7;  // timed frames of one renderer in a row
+
+// The scene with its mesh's polygons fanned into the triangles llvmpipe draws (llvmpipe.cpp).
+Scene FanTriangles(const Scene& scene) {
+    Scene out = scene;
+    out.objects[0].mesh = FanTriangulate(scene.objects[0].mesh);
+    return out;
+}
 }  // namespace
 
 SideBySide RunSideBySide(const SideBySideConfig& config, const Progress& progress) {
@@ -30,6 +37,7 @@ SideBySide RunSideBySide(const SideBySideConfig& config, const Progress& progres
         ref_options.height = config.height;
         ref_options.threads = 1;
         const Framebuffer reference = Render(scene, ref_options).framebuffer;
+        const Scene triangles = FanTriangles(scene);
         for (Shading method : config.methods) {
             if (progress)
                 progress(double(done) / double(total), label + ": " + std::string(ShadingName(method)));
@@ -51,6 +59,12 @@ SideBySide RunSideBySide(const SideBySideConfig& config, const Progress& progres
             persp.interpolation = Interpolation::Perspective;
             const RenderResult ours_persp = Render(scene, persp);
             row.ours_perspective_error = CompareToReference(ours_persp.framebuffer, reference, scene.background);
+            if (method != Shading::Flat) {
+                row.has_triangles = true;
+                row.ours_triangles_error = CompareToReference(Render(triangles, o).framebuffer, reference, scene.background);
+                row.ours_triangles_perspective_error =
+                    CompareToReference(Render(triangles, persp).framebuffer, reference, scene.background);
+            }
 
             // The timed pairs: shadelab's default against llvmpipe's default, frame by frame.
             gl.Load(scene, method);
@@ -111,21 +125,26 @@ std::string FormatSideBySide(const SideBySide& r, const SideBySideConfig& config
     s += "shadelab: RenderStats::ms. llvmpipe: glClear + draw + glFinish into an RGBA32F framebuffer (the image\n"
          "compared) and into an RGBA8 one (timed only). RMS against --shading reference over the pixels both\n"
          "cover; shadelab screen-space (its default) | perspective-correct; llvmpipe perspective-correct (GL's\n"
-         "default) | noperspective; gl-ours: llvmpipe against shadelab, both perspective-correct.\n\n";
-    std::snprintf(line, sizeof line, "%6s  %-8s %9s  %15s  %15s  %15s  %9s  %19s  %19s  %9s\n", "slices", "method",
-                  "triangles", "shadelab ms", "llvmpipe f32", "llvmpipe rgba8", "rgba8/ours", "RMS shadelab",
-                  "RMS llvmpipe", "gl-ours");
+         "default) | noperspective; gl-ours: llvmpipe against shadelab, both perspective-correct; on GL's\n"
+         "triangles: shadelab's RMS when it draws llvmpipe's fan triangles instead of the polygons (screen |\n"
+         "perspective; not timed).\n\n";
+    std::snprintf(line, sizeof line, "%6s  %-8s %9s  %15s  %15s  %15s  %9s  %21s  %21s  %9s  %21s\n", "slices",
+                  "method", "triangles", "shadelab ms", "llvmpipe f32", "llvmpipe rgba8", "rgba8/ours",
+                  "RMS shadelab", "RMS llvmpipe", "gl-ours", "on GL's triangles");
     s += line;
     for (const SideBySideRow& row : r.rows) {
-        char ours[64], gl[64], gl8[64], rs[64], rg[64];
+        char ours[64], gl[64], gl8[64], rs[64], rg[64], rt[64] = "-";
         std::snprintf(ours, sizeof ours, "%.2f (%.2f)", row.ours.min, row.ours.median);
         std::snprintf(gl, sizeof gl, "%.2f (%.2f)", row.gl.min, row.gl.median);
         std::snprintf(gl8, sizeof gl8, "%.2f (%.2f)", row.gl8.min, row.gl8.median);
-        std::snprintf(rs, sizeof rs, "%.3g | %.3g", row.ours_error.rms, row.ours_perspective_error.rms);
-        std::snprintf(rg, sizeof rg, "%.3g | %.3g", row.gl_error.rms, row.gl_screen_error.rms);
-        std::snprintf(line, sizeof line, "%6d  %-8s %9zu  %15s  %15s  %15s  %8.2fx  %19s  %19s  %9.3g\n", row.slices,
-                      std::string(ShadingName(row.method)).c_str(), row.triangles, ours, gl, gl8,
-                      row.ours.min > 0 ? row.gl8.min / row.ours.min : 0.0, rs, rg, row.gl_vs_ours.rms);
+        std::snprintf(rs, sizeof rs, "%.4g | %.4g", row.ours_error.rms, row.ours_perspective_error.rms);
+        std::snprintf(rg, sizeof rg, "%.4g | %.4g", row.gl_error.rms, row.gl_screen_error.rms);
+        if (row.has_triangles)
+            std::snprintf(rt, sizeof rt, "%.4g | %.4g", row.ours_triangles_error.rms,
+                          row.ours_triangles_perspective_error.rms);
+        std::snprintf(line, sizeof line, "%6d  %-8s %9zu  %15s  %15s  %15s  %8.2fx  %21s  %21s  %9.3g  %21s\n",
+                      row.slices, std::string(ShadingName(row.method)).c_str(), row.triangles, ours, gl, gl8,
+                      row.ours.min > 0 ? row.gl8.min / row.ours.min : 0.0, rs, rg, row.gl_vs_ours.rms, rt);
         s += line;
     }
     return s;

@@ -28,6 +28,12 @@ struct SideBySideRow {
     ErrorStats gl_error;               // llvmpipe's default (perspective-correct "smooth")
     ErrorStats gl_screen_error;        // llvmpipe with `noperspective` (flat: the same as gl_error)
     ErrorStats gl_vs_ours;             // llvmpipe (smooth) against shadelab perspective-correct
+    // shadelab on the very triangles llvmpipe draws (the polygons fanned, as llvmpipe gets them),
+    // screen-space and perspective-correct: with these its errors are llvmpipe's, so what differs
+    // in the default columns is interpolating over the whole polygon (Gouraud and Phong only;
+    // flat is the same either way).
+    bool has_triangles = false;
+    ErrorStats ours_triangles_error, ours_triangles_perspective_error;
 };
 
 struct SideBySide {
