@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
     c_render->add_option("--interpolation", render.interpolation, "screen (textbook) or perspective");
     c_render->add_option("--span", render.span_eval, "direct (Eq 14-39) or incremental (Eq 14-41 style)");
     c_render->add_option("--fast-phong", render.fast_phong, "vertex (textbook), centroid or quadratic");
+    c_render->add_option("--guard-tolerance", render.guard_tolerance,
+                         "Fast Phong: the guard's tolerance in 8-bit levels (default 1 = 1/255)");
     c_render->add_option("--supersample", render.supersample, "Ray tracer: n x n samples per pixel");
     c_render->add_flag("--coverage", render.coverage, "Scanline: write hit counts per pixel instead of colour");
     c_render->add_flag("--no-progress", render.no_progress, "No progress bar");
@@ -76,6 +78,8 @@ int main(int argc, char** argv) {
     c_trace->add_option("--interpolation", trace.interpolation, "screen or perspective");
     c_trace->add_option("--span", trace.span_eval, "direct or incremental");
     c_trace->add_option("--fast-phong", trace.fast_phong, "vertex, centroid or quadratic");
+    c_trace->add_option("--guard-tolerance", trace.guard_tolerance,
+                        "Fast Phong: the guard's tolerance in 8-bit levels (default 1 = 1/255)");
     c_trace->add_option("--out", trace.out, "Output FILE.json")->required();
     c_trace->footer(BuiltinList());
 

@@ -1,5 +1,6 @@
 #include "render/render.h"
 
+#include <cstdio>
 #include <thread>
 
 #include "core/error.h"
@@ -20,6 +21,16 @@ std::optional<Shading> ShadingFromName(std::string_view name) {
     for (size_t i = 0; i < std::size(kShadingNames); ++i)
         if (kShadingNames[i] == name) return Shading(i);
     return std::nullopt;
+}
+
+float GuardToleranceFromLevels(double levels, const std::string& what) {
+    if (!(levels > 0.0 && levels <= 255.0)) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", levels);
+        throw InputError(what, std::string("guard tolerance ") + text +
+                                   " is out of range: (0, 255] 8-bit levels (1 = 1/255, the default)");
+    }
+    return float(levels / 255.0);
 }
 
 RenderOptions ResolveOptions(const Scene& scene, RenderOptions o, const std::string& what) {

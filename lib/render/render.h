@@ -90,4 +90,9 @@ Trace RenderTrace(const Scene& scene, const RenderOptions& options, const Select
 // Resolves width/height/threads defaults and checks ranges (InputError naming `what`).
 RenderOptions ResolveOptions(const Scene& scene, RenderOptions options, const std::string& what);
 
+// Fast Phong's guard tolerance given in 8-bit levels (1 = 1/255, the default), as the CLI's
+// --guard-tolerance and the viewer take it: the value for RenderOptions::fast_phong_tolerance.
+// Throws InputError naming `what` outside (0, 255].
+float GuardToleranceFromLevels(double levels, const std::string& what);
+
 }  // namespace shadelab

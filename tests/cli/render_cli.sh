@@ -21,6 +21,24 @@ check "render incremental perspective" 0 "$bin" render bench-sphere --shading go
 check "render fast-phong vertex" 0 "$bin" render bench-sphere --shading fast-phong --fast-phong vertex --size 64x64 --out "$tmp/fv.png"
 check "render coverage" 0 "$bin" render bench-sphere --shading flat --coverage --size 64x64 --out "$tmp/cov.pfm"
 
+# Fast Phong's guard tolerance (8-bit levels): a tighter guard refuses more triangles, a loose one
+# none (bench-sphere 64 at 1024x1024: 38 subdivided and 30 too small to split at the default).
+stat() { sed -n "s/.*\"$2\": \([0-9]*\).*/\1/p" "$1"; }
+for t in 0.25 1 100; do
+    check "guard tolerance $t" 0 "$bin" render bench-sphere --shading fast-phong --size 1024x1024 --guard-tolerance "$t" --out "$tmp/g$t.pfm" --stats "$tmp/g$t.json"
+done
+sub_tight=$(stat "$tmp/g0.25.json" fast_phong_subdivided); sub=$(stat "$tmp/g1.json" fast_phong_subdivided)
+sub_loose=$(stat "$tmp/g100.json" fast_phong_subdivided); uns_loose=$(stat "$tmp/g100.json" fast_phong_unsplit)
+{ [ -n "$sub" ] && [ "$sub" -gt 0 ] && [ "$sub_tight" -gt "$sub" ] && [ "$sub_loose" -eq 0 ] && [ "$uns_loose" -eq 0 ]; } ||
+    { echo "FAIL guard tolerance: subdivided $sub_tight / $sub / $sub_loose, unsplit at 100 levels $uns_loose"; fail=1; }
+cmp -s "$tmp/g1.pfm" "$tmp/g100.pfm" && { echo "FAIL guard tolerance: 1 and 100 levels drew the same image"; fail=1; }
+for t in 0 -1 300 nan; do
+    check "bad guard tolerance $t" 1 "$bin" render bench-sphere --shading fast-phong --guard-tolerance "$t" --out "$tmp/x.png"
+    one_line_naming "bad guard tolerance $t" "--guard-tolerance"
+done
+check "trace bad guard tolerance" 1 "$bin" trace bench-sphere --shading fast-phong --guard-tolerance 0 --scanline 3 --out "$tmp/y.json"
+one_line_naming "trace bad guard tolerance" "--guard-tolerance"
+
 # Strict values: exit 1 with one line naming the option.
 check "bad interpolation" 1 "$bin" render bench-sphere --shading gouraud --interpolation linear --out "$tmp/x.png"
 one_line_naming "bad interpolation" "--interpolation"

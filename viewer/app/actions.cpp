@@ -344,6 +344,9 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         else if (t == "quadratic") s.options.fast_phong = FastPhongForm::Quadratic;
         else throw InputError("set fast-phong", "vertex, centroid or quadratic");
         MarkSceneChanged(s);
+    } else if (key == "guard-tolerance") {  // set guard-tolerance LEVELS (1 = 1/255)
+        s.options.fast_phong_tolerance = GuardToleranceFromLevels(ParseFloat(key, one()), "set guard-tolerance");
+        MarkSceneChanged(s);
     } else if (key == "light") {  // set light I X Y Z
         NeedValues(key, v, 4);
         const int i = ParseInt(key, v[0]);

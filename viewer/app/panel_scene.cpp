@@ -78,6 +78,30 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
     if (ImGui::RadioButton("Phong V.R", &spec, 0)) TrySet(s, "specular", {"phong"});
     ImGui::SameLine();
     if (ImGui::RadioButton("Blinn N.H", &spec, 1)) TrySet(s, "specular", {"blinn"});
+    if (s.options.shading == Shading::FastPhong) {
+        // Fast Phong: the form of the quadratic (Eq 14-48) and the guard that refuses it.
+        const char* forms[] = {"vertex", "centroid", "quadratic"};
+        const char* form_labels[] = {"vertex (textbook)", "centroid", "quadratic"};
+        int form = int(s.options.fast_phong);
+        ImGui::SetNextItemWidth(150);
+        if (ImGui::Combo("form", &form, form_labels, 3)) TrySet(s, "fast-phong", {forms[form]});
+        HelpMarker("Where the Taylor series of Eq 14-46 is expanded: about vertex 0 (the textbook) or the "
+                   "centroid; or the quadratic through six exact samples (vertices and edge midpoints).");
+        float levels = s.options.fast_phong_tolerance * 255.0f;
+        ImGui::SetNextItemWidth(150);
+        if (ImGui::SliderFloat("guard", &levels, 0.25f, 16.0f, "%.2f / 255", ImGuiSliderFlags_Logarithmic))
+            TrySet(s, "guard-tolerance", {std::to_string(levels)});
+        HelpMarker("The guard's tolerance: a triangle whose quadratic it estimates to be further than this from "
+                   "exact Phong is subdivided, or shaded by exact Phong (the trace's guard events say why).");
+        if (s.frame && s.frame->stats.shading == "fast-phong") {
+            // What the guard decided in the frame on screen (RenderStats).
+            const RenderStats& st = s.frame->stats;
+            ImGui::TextDisabled("accepted %zu (%zu quads), subdivided %zu,", st.fast_phong_accepted, st.fast_phong_quads,
+                                st.fast_phong_subdivided);
+            ImGui::TextDisabled("exact Phong %zu (%zu small, %zu unsplit)", st.fast_phong_fallback, st.fast_phong_small,
+                                st.fast_phong_unsplit);
+        }
+    }
 
     // Geometry
     SectionTitle("Mesh");

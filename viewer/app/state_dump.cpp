@@ -29,6 +29,24 @@ std::string DumpState(const AppState& s) {
     j["height"] = s.options.height;
     j["scanline"] = s.scanline;
     j["render_error"] = s.render_error;
+    {
+        // Fast Phong's form and guard, and what the guard decided in the frame on screen.
+        json fp;
+        fp["form"] = s.options.fast_phong == FastPhongForm::Vertex     ? "vertex"
+                     : s.options.fast_phong == FastPhongForm::Centroid ? "centroid"
+                                                                       : "quadratic";
+        fp["guard_tolerance_levels"] = double(s.options.fast_phong_tolerance) * 255.0;
+        if (s.frame && s.frame->stats.shading == "fast-phong") {
+            const RenderStats& st = s.frame->stats;
+            fp["accepted"] = st.fast_phong_accepted;
+            fp["quads"] = st.fast_phong_quads;
+            fp["subdivided"] = st.fast_phong_subdivided;
+            fp["fallback"] = st.fast_phong_fallback;
+            fp["small"] = st.fast_phong_small;
+            fp["unsplit"] = st.fast_phong_unsplit;
+        }
+        j["fast_phong"] = fp;
+    }
 
     if (const Event* e = s.replay.current()) {
         json st;

@@ -76,6 +76,7 @@ int RunRender(const RenderArgs& args) {
         o.interpolation = ParseInterpolation(args.interpolation);
         o.span_eval = ParseSpanEval(args.span_eval);
         o.fast_phong = ParseFastPhongForm(args.fast_phong);
+        o.fast_phong_tolerance = GuardToleranceFromLevels(args.guard_tolerance, "--guard-tolerance");
         if (!args.size.empty()) ParseSize(args.size, "--size", o.width, o.height);
         o.threads = args.threads;
         o.supersample = args.supersample;

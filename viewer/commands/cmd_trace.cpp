@@ -41,6 +41,7 @@ int RunTrace(const TraceArgs& args) {
         o.interpolation = ParseInterpolation(args.interpolation);
         o.span_eval = ParseSpanEval(args.span_eval);
         o.fast_phong = ParseFastPhongForm(args.fast_phong);
+        o.fast_phong_tolerance = GuardToleranceFromLevels(args.guard_tolerance, "--guard-tolerance");
         if (!args.size.empty()) ParseSize(args.size, "--size", o.width, o.height);
         const int chosen = int(args.scanline.has_value()) + int(!args.pixel.empty()) + int(!args.rect.empty());
         if (chosen != 1) throw InputError("trace", "give exactly one of --scanline, --pixel, --rect");

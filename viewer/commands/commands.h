@@ -29,6 +29,7 @@ struct RenderArgs {
     std::string interpolation = "screen";
     std::string span_eval = "direct";
     std::string fast_phong = "quadratic";
+    double guard_tolerance = 1.0;  // fast Phong's guard, 8-bit levels
     int supersample = 1;
     bool coverage = false;
     bool no_progress = false;
@@ -45,6 +46,7 @@ struct TraceArgs {
     std::string interpolation = "screen";
     std::string span_eval = "direct";
     std::string fast_phong = "quadratic";
+    double guard_tolerance = 1.0;  // fast Phong's guard, 8-bit levels
     std::string out;
 };
 
