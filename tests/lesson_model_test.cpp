@@ -65,6 +65,28 @@ TEST(LessonModel, GoodMinimalLesson) {
     EXPECT_EQ(l.figures[0].shading, "gouraud");
 }
 
+// A step's fast-Phong form and guard tolerance (for the live view): read when given, checked, and
+// unset otherwise (the viewer then applies the defaults).
+TEST(LessonModel, StepFastPhongFormAndGuard) {
+    auto step = [](const std::string& keys) {
+        return R"({"title": "t", "steps": [{"title": "s", "text": "x")" + keys + R"(}], "figures": [{)" +
+               std::string(kGoodFigure) + "}]}";
+    };
+    Lesson l = ParseLesson(step(R"(, "fast_phong": "vertex", "guard_tolerance": 1)"), "x.json");
+    EXPECT_EQ(l.steps[0].fast_phong, "vertex");
+    ASSERT_TRUE(l.steps[0].guard_tolerance.has_value());
+    EXPECT_EQ(*l.steps[0].guard_tolerance, 1.0);
+    Lesson d = ParseLesson(step(""), "x.json");
+    EXPECT_EQ(d.steps[0].fast_phong, "");
+    EXPECT_FALSE(d.steps[0].guard_tolerance.has_value());
+    EXPECT_EQ(ErrorOf(step(R"(, "fast_phong": "cubic")"), "a.json"),
+              "a.json: steps[0].fast_phong: unknown form 'cubic' (vertex, centroid, quadratic)");
+    EXPECT_EQ(ErrorOf(step(R"(, "guard_tolerance": 2)"), "a.json"),
+              "a.json: steps[0].guard_tolerance: 2 is out of range [0.000001, 1]");
+    EXPECT_EQ(ErrorOf(step(R"(, "guard_tolerance": "loose")"), "a.json"),
+              "a.json: steps[0].guard_tolerance: expected a number, found string");
+}
+
 TEST(LessonModel, BadJsonNamesFileAndLine) {
     std::string e = ErrorOf("{\n  \"title\": \"t\",\n  \"steps\": [\n", "/x/bad.json");
     EXPECT_EQ(e.rfind("/x/bad.json:4: not valid JSON", 0), 0u) << e;

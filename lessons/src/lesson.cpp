@@ -285,7 +285,7 @@ std::optional<GridAxis> ReadAxis(const Reader& r, const json& j, const char* key
 LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     r.RequireObject(j, field);
     r.CheckKeys(j, field, {"title", "text", "scene", "slices", "weighting", "shading", "scanline", "pixel",
-                           "equation", "width", "height", "figure"});
+                           "equation", "width", "height", "figure", "fast_phong", "guard_tolerance"});
     LessonStep s;
     s.title = r.String(j, "title", field, true);
     s.text = r.String(j, "text", field, true);
@@ -301,6 +301,11 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     if (auto w = r.OptInt(j, "width", field, 16, 4096)) s.width = *w;
     if (auto h = r.OptInt(j, "height", field, 16, 4096)) s.height = *h;
     s.figure = r.String(j, "figure", field, false);
+    s.fast_phong = r.String(j, "fast_phong", field, false);
+    if (!s.fast_phong.empty() && s.fast_phong != "vertex" && s.fast_phong != "centroid" && s.fast_phong != "quadratic")
+        r.Fail(Reader::Join(field, "fast_phong"), "unknown form '" + s.fast_phong + "' (vertex, centroid, quadratic)");
+    if (const json* g = r.Find(j, "guard_tolerance"))
+        s.guard_tolerance = r.Number(*g, Reader::Join(field, "guard_tolerance"), 1e-6, 1.0);
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

@@ -175,6 +175,12 @@ void ApplyLessonStep(AppState& s, int step) {
         s.options.shading = *sh;
     }
     DefaultSize(s, st.width, st.height);
+    // Fast Phong's form and guard as the step says (the defaults where it says nothing), so that
+    // the live view is the one its text describes.
+    s.options.fast_phong = st.fast_phong == "vertex"     ? FastPhongForm::Vertex
+                           : st.fast_phong == "centroid" ? FastPhongForm::Centroid
+                                                         : FastPhongForm::Quadratic;
+    s.options.fast_phong_tolerance = float(st.guard_tolerance.value_or(RenderOptions{}.fast_phong_tolerance));
     s.equation_focus = st.equation;
     s.scanline = std::clamp(st.scanline.value_or(st.pixel ? (*st.pixel)[1] : s.options.height / 2), 0,
                             s.options.height - 1);
