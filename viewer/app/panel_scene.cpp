@@ -89,10 +89,11 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
                    "centroid; or the quadratic through six exact samples (vertices and edge midpoints).");
         float levels = s.options.fast_phong_tolerance * 255.0f;
         ImGui::SetNextItemWidth(150);
-        if (ImGui::SliderFloat("guard", &levels, 0.25f, 16.0f, "%.2f / 255", ImGuiSliderFlags_Logarithmic))
+        if (ImGui::SliderFloat("guard", &levels, 0.25f, 255.0f, "%.2f / 255", ImGuiSliderFlags_Logarithmic))
             TrySet(s, "guard-tolerance", {std::to_string(levels)});
         HelpMarker("The guard's tolerance: a triangle whose quadratic it estimates to be further than this from "
-                   "exact Phong is subdivided, or shaded by exact Phong (the trace's guard events say why).");
+                   "exact Phong is subdivided, or shaded by exact Phong (the trace's guard events say why). "
+                   "255 / 255 lets every triangle through: the raw approximation error.");
         if (s.frame && s.frame->stats.shading == "fast-phong") {
             // What the guard decided in the frame on screen (RenderStats).
             const RenderStats& st = s.frame->stats;
