@@ -73,11 +73,11 @@ TEST(LessonModel, StepFastPhongFormAndGuard) {
                std::string(kGoodFigure) + "}]}";
     };
     Lesson l = ParseLesson(step(R"(, "fast_phong": "vertex", "guard_tolerance": 1)"), "x.json");
-    EXPECT_EQ(l.steps[0].fast_phong, "vertex");
+    EXPECT_EQ(l.steps[0].fast_phong, FastPhongForm::Vertex);
     ASSERT_TRUE(l.steps[0].guard_tolerance.has_value());
     EXPECT_EQ(*l.steps[0].guard_tolerance, 1.0);
     Lesson d = ParseLesson(step(""), "x.json");
-    EXPECT_EQ(d.steps[0].fast_phong, "");
+    EXPECT_FALSE(d.steps[0].fast_phong.has_value());
     EXPECT_FALSE(d.steps[0].guard_tolerance.has_value());
     EXPECT_EQ(ErrorOf(step(R"(, "fast_phong": "cubic")"), "a.json"),
               "a.json: steps[0].fast_phong: unknown form 'cubic' (vertex, centroid, quadratic)");

@@ -173,9 +173,7 @@ PanelSetup SetupPanel(const FigureSpec& spec, const Params& params, int width, i
     if (const ParamValue* v = Get(params, "guard_tolerance")) out.options.fast_phong_tolerance = float(v->number);
     if (const ParamValue* v = Get(params, "fast_phong_quads")) out.options.fast_phong_quads = v->text == "on";
     if (const ParamValue* v = Get(params, "fast_phong"))
-        out.options.fast_phong = v->text == "vertex"     ? FastPhongForm::Vertex
-                                 : v->text == "centroid" ? FastPhongForm::Centroid
-                                                         : FastPhongForm::Quadratic;
+        out.options.fast_phong = FastPhongFormFromName(v->text).value_or(FastPhongForm::Quadratic);  // (checked when read)
     if (out.shading != "wireframe") out.options.shading = ToShading(out.shading);
     s.width = width;
     s.height = height;

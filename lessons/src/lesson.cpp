@@ -301,11 +301,14 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     if (auto w = r.OptInt(j, "width", field, 16, 4096)) s.width = *w;
     if (auto h = r.OptInt(j, "height", field, 16, 4096)) s.height = *h;
     s.figure = r.String(j, "figure", field, false);
-    s.fast_phong = r.String(j, "fast_phong", field, false);
-    if (!s.fast_phong.empty() && s.fast_phong != "vertex" && s.fast_phong != "centroid" && s.fast_phong != "quadratic")
-        r.Fail(Reader::Join(field, "fast_phong"), "unknown form '" + s.fast_phong + "' (vertex, centroid, quadratic)");
+    if (const std::string form = r.String(j, "fast_phong", field, false); !form.empty()) {
+        s.fast_phong = FastPhongFormFromName(form);
+        if (!s.fast_phong)
+            r.Fail(Reader::Join(field, "fast_phong"), "unknown form '" + form + "' (vertex, centroid, quadratic)");
+    }
+    // (The figures' guard_tolerance parameter: the same range and messages.)
     if (const json* g = r.Find(j, "guard_tolerance"))
-        s.guard_tolerance = r.Number(*g, Reader::Join(field, "guard_tolerance"), 1e-6, 1.0);
+        s.guard_tolerance = r.Param("guard_tolerance", *g, Reader::Join(field, "guard_tolerance")).number;
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

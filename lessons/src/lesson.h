@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "render/render.h"
 #include "scene/scene_loader.h"
 
 namespace shadelab::lessons {
@@ -28,9 +29,9 @@ struct LessonStep {
     std::string equation;         // the equation to highlight: "14-38", "illumination", ... or ""
     int width = 0, height = 0;    // render size; 0: the scene's
     std::string figure;           // name of a figure of this lesson shown beside the step, or ""
-    // Fast Phong, for the live view: the form ("vertex", "centroid", "quadratic") and the guard's
-    // tolerance (1e-6..1; 1 lets every triangle through). Unset: the defaults (quadratic, 1/255).
-    std::string fast_phong;
+    // Fast Phong, for the live view: the form and the guard's tolerance (1e-6..1; 1 lets every
+    // triangle through). Unset: the defaults (quadratic, 1/255).
+    std::optional<FastPhongForm> fast_phong;
     std::optional<double> guard_tolerance;
 };
 

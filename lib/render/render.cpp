@@ -13,6 +13,15 @@ namespace shadelab {
 namespace {
 constexpr std::string_view kShadingNames[] = {"flat",       "gouraud",  "phong",
                                               "fast-phong", "raytrace", "reference"};
+constexpr std::string_view kFastPhongFormNames[] = {"vertex", "centroid", "quadratic"};
+}
+
+std::string_view FastPhongFormName(FastPhongForm f) { return kFastPhongFormNames[size_t(f)]; }
+
+std::optional<FastPhongForm> FastPhongFormFromName(std::string_view name) {
+    for (size_t i = 0; i < std::size(kFastPhongFormNames); ++i)
+        if (kFastPhongFormNames[i] == name) return FastPhongForm(i);
+    return std::nullopt;
 }
 
 std::string_view ShadingName(Shading s) { return kShadingNames[size_t(s)]; }

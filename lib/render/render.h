@@ -25,6 +25,8 @@ enum class FastPhongForm {
     Centroid,   // Taylor series about the triangle's centroid
     Quadratic   // the quadratic through six exact samples (vertices and edge midpoints)
 };
+std::string_view FastPhongFormName(FastPhongForm f);          // "vertex", "centroid", "quadratic"
+std::optional<FastPhongForm> FastPhongFormFromName(std::string_view name);
 
 struct RenderOptions {
     Shading shading = Shading::Gouraud;

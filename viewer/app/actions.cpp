@@ -177,9 +177,7 @@ void ApplyLessonStep(AppState& s, int step) {
     DefaultSize(s, st.width, st.height);
     // Fast Phong's form and guard as the step says (the defaults where it says nothing), so that
     // the live view is the one its text describes.
-    s.options.fast_phong = st.fast_phong == "vertex"     ? FastPhongForm::Vertex
-                           : st.fast_phong == "centroid" ? FastPhongForm::Centroid
-                                                         : FastPhongForm::Quadratic;
+    s.options.fast_phong = st.fast_phong.value_or(RenderOptions{}.fast_phong);
     s.options.fast_phong_tolerance = float(st.guard_tolerance.value_or(RenderOptions{}.fast_phong_tolerance));
     s.equation_focus = st.equation;
     s.scanline = std::clamp(st.scanline.value_or(st.pixel ? (*st.pixel)[1] : s.options.height / 2), 0,
@@ -345,10 +343,9 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         MarkSceneChanged(s);
     } else if (key == "fast-phong") {
         const std::string t = one();
-        if (t == "vertex") s.options.fast_phong = FastPhongForm::Vertex;
-        else if (t == "centroid") s.options.fast_phong = FastPhongForm::Centroid;
-        else if (t == "quadratic") s.options.fast_phong = FastPhongForm::Quadratic;
-        else throw InputError("set fast-phong", "vertex, centroid or quadratic");
+        const std::optional<FastPhongForm> form = FastPhongFormFromName(t);
+        if (!form) throw InputError("set fast-phong", "vertex, centroid or quadratic");
+        s.options.fast_phong = *form;
         MarkSceneChanged(s);
     } else if (key == "guard-tolerance") {  // set guard-tolerance LEVELS (1 = 1/255)
         s.options.fast_phong_tolerance = GuardToleranceFromLevels(ParseFloat(key, one()), "set guard-tolerance");

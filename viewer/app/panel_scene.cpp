@@ -80,11 +80,11 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
     if (ImGui::RadioButton("Blinn N.H", &spec, 1)) TrySet(s, "specular", {"blinn"});
     if (s.options.shading == Shading::FastPhong) {
         // Fast Phong: the form of the quadratic (Eq 14-48) and the guard that refuses it.
-        const char* forms[] = {"vertex", "centroid", "quadratic"};
-        const char* form_labels[] = {"vertex (textbook)", "centroid", "quadratic"};
+        const char* form_labels[] = {"vertex (textbook)", "centroid", "quadratic"};  // FastPhongForm order
         int form = int(s.options.fast_phong);
         ImGui::SetNextItemWidth(150);
-        if (ImGui::Combo("form", &form, form_labels, 3)) TrySet(s, "fast-phong", {forms[form]});
+        if (ImGui::Combo("form", &form, form_labels, 3))
+            TrySet(s, "fast-phong", {std::string(FastPhongFormName(FastPhongForm(form)))});
         HelpMarker("Where the Taylor series of Eq 14-46 is expanded: about vertex 0 (the textbook) or the "
                    "centroid; or the quadratic through six exact samples (vertices and edge midpoints).");
         float levels = s.options.fast_phong_tolerance * 255.0f;

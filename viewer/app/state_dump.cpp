@@ -32,9 +32,7 @@ std::string DumpState(const AppState& s) {
     {
         // Fast Phong's form and guard, and what the guard decided in the frame on screen.
         json fp;
-        fp["form"] = s.options.fast_phong == FastPhongForm::Vertex     ? "vertex"
-                     : s.options.fast_phong == FastPhongForm::Centroid ? "centroid"
-                                                                       : "quadratic";
+        fp["form"] = std::string(FastPhongFormName(s.options.fast_phong));
         fp["guard_tolerance_levels"] = double(s.options.fast_phong_tolerance) * 255.0;
         if (s.frame && s.frame->stats.shading == "fast-phong") {
             const RenderStats& st = s.frame->stats;

@@ -30,9 +30,7 @@ inline SpanEval ParseSpanEval(const std::string& text) {
 }
 
 inline FastPhongForm ParseFastPhongForm(const std::string& text) {
-    if (text == "vertex") return FastPhongForm::Vertex;
-    if (text == "centroid") return FastPhongForm::Centroid;
-    if (text == "quadratic") return FastPhongForm::Quadratic;
+    if (auto f = FastPhongFormFromName(text)) return *f;
     throw InputError("--fast-phong", "unknown fast-phong form '" + text + "' (vertex, centroid, quadratic)");
 }
 
