@@ -404,6 +404,64 @@ TEST(FastPhongGuard, SeesTheTerminatorKink) {
     EXPECT_EQ(t.decision, FastPhongDecision::Subdivide);
 }
 
+// A smaller triangle across the terminator (half-angle 15 deg, the light 85 deg off the axis: N.L
+// from about cos 70 = 0.34 to cos 100 = -0.17). One quadratic through the six samples misses the kink by
+// more than the tolerance; with the light's diffuse split off and clamped per pixel,
+// I = R + I_l k_d O_d max(D, 0), the form is exact at the six samples, within the tolerance
+// everywhere, and the guard's estimate bounds its true error.
+TEST(FastPhongGuard, ClampsTheDiffuseAtTheTerminatorInsteadOfSubdividing) {
+    FastPhongVertex v[3];
+    Scene s;
+    Material m;
+    MakeSpreadTriangle(15.0, v, s, m, 85.0, 0.0);
+    const float tol = 1.0f / 255;
+    const FastPhongTriangle t = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0);
+    ASSERT_EQ(t.info.clamped_light, 0);
+    EXPECT_EQ(t.decision, FastPhongDecision::Accept);
+    EXPECT_TRUE(t.has_spec);
+    EXPECT_EQ(t.n, 1.0f);
+    const Color scale = s.lights[0].intensity * m.k_d * m.color;  // I_l k_d O_d (k_a = k_s = 0 here)
+    EXPECT_LT(MaxDiff(t.spec_scale, scale), 1e-7);
+    // Exact at the six samples (vertices, edge midpoints): R and D are their P2 interpolants.
+    const float nodes[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5f, 0.5f, 0}, {0, 0.5f, 0.5f}, {0.5f, 0, 0.5f}};
+    for (const auto& w : nodes) {
+        const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+        EXPECT_LT(MaxDiff(t.Evaluate(p.x, p.y), ExactPhongAt(v, s, m, p.x, p.y)), 2e-6);
+    }
+    // Over a dense grid: N.L takes both signs, the clamped form stays within the tolerance and
+    // its estimate, and the plain P2 interpolant of the same samples does not.
+    auto p2 = [&](float l0, float l1, float l2) {
+        const Color* f = t.info.sample_I;
+        return f[0] * (l0 * (2 * l0 - 1)) + f[1] * (l1 * (2 * l1 - 1)) + f[2] * (l2 * (2 * l2 - 1)) +
+               f[3] * (4 * l0 * l1) + f[4] * (4 * l1 * l2) + f[5] * (4 * l2 * l0);
+    };
+    const Vec3 L = -s.lights[0].direction;
+    double truth = 0.0, plain = 0.0, min_NL = 1.0, max_NL = -1.0;
+    const int G = 60;
+    for (int i = 0; i <= G; ++i) {
+        for (int j = 0; i + j <= G; ++j) {
+            const float l1 = float(i) / G, l2 = float(j) / G, l0 = 1.0f - l1 - l2;
+            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+            const Color exact = ExactPhongAt(v, s, m, p.x, p.y);
+            truth = std::max(truth, MaxDiff(t.Evaluate(p.x, p.y), exact));
+            plain = std::max(plain, MaxDiff(p2(l0, l1, l2), exact));
+            const double NL = glm::dot(glm::normalize(l0 * v[0].N + l1 * v[1].N + l2 * v[2].N), L);
+            min_NL = std::min(min_NL, NL);
+            max_NL = std::max(max_NL, NL);
+        }
+    }
+    EXPECT_LT(min_NL, -0.05);
+    EXPECT_GT(max_NL, 0.2);
+    EXPECT_GT(plain, tol) << "one quadratic would have been refused";
+    EXPECT_LE(truth, tol);
+    EXPECT_GE(t.info.est_error * 1.05 + 1e-6, truth) << "estimate " << t.info.est_error << " true " << truth;
+    // Without a terminator on the triangle nothing is clamped.
+    MakeSpreadTriangle(15.0, v, s, m, 40.0, 0.0);
+    const FastPhongTriangle lit = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0);
+    EXPECT_EQ(lit.info.clamped_light, -1);
+    EXPECT_FALSE(lit.has_spec);
+}
+
 }  // namespace
 }  // namespace shadelab
 

@@ -351,6 +351,61 @@ TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
     EXPECT_LE(r.stats.fast_phong_small + r.stats.fast_phong_unsplit, r.stats.fast_phong_fallback);
 }
 
+// bench-sphere's terminator crosses the visible half: triangles there are clamped (that light's
+// diffuse split off and clamped per pixel) instead of subdivided. Each recorded pixel of a clamped
+// triangle is its set-up's form recomputed from the recorded operands,
+// I_c = R_c(dx, dy) + spec_scale_c max(S(dx, dy), 0) (n = 1), and stays within the guard's
+// tolerance of exact Phong's pixel.
+TEST(RasterTrace, ClampedTerminatorTrianglesRecordTheirFormAndStayNearPhong) {
+    Scene scene = BenchSphere(64);
+    RenderOptions o;
+    o.width = o.height = 1024;
+    o.shading = Shading::Phong;
+    const RenderResult phong = Render(scene, o);
+    o.shading = Shading::FastPhong;
+    size_t clamped = 0, pixels = 0;
+    for (int y : {700, 900}) {
+        RenderResult r;
+        const Trace t = RenderTrace(scene, o, Selection::Scanline(y), &r);
+        EXPECT_GT(r.stats.fast_phong_clamped, 0u);
+        EXPECT_LE(r.stats.fast_phong_clamped, r.stats.fast_phong_accepted);
+        // A face's triangles share its polygon id; each one's events follow its own header
+        // (PolygonBegin, then its FastPhongSetup).
+        const Event* form = nullptr;  // the current triangle's set-up, when clamped
+        for (const Event& e : t.events) {
+            if (e.kind == EventKind::PolygonBegin || e.kind == EventKind::FastPhongSetup) form = nullptr;
+            if (e.kind == EventKind::FastPhongSetup && e.Find("clamped_light")) {
+                EXPECT_EQ(Scalar(e, "clamped_light"), 0.0);  // bench-sphere's one light
+                EXPECT_EQ(Scalar(e, "n"), 1.0);
+                EXPECT_LE(e.result[0], double(o.fast_phong_tolerance));
+                EXPECT_NE(std::string(e.note).find("clamped"), std::string::npos) << e.note;
+                form = &e;
+                ++clamped;
+            }
+            if (e.kind != EventKind::FastPhongStep || !form) continue;
+            const Event& f = *form;
+            const double dx = e.x + 0.5 - Scalar(f, "ox"), dy = e.y + 0.5 - Scalar(f, "oy");
+            const double m[6] = {1.0, dy, dx, dy * dy, dx * dy, dx * dx};
+            auto quadratic = [&](const std::string& stem) {
+                double v = 0.0;
+                for (int k = 0; k < 6; ++k) v += Scalar(f, (stem + std::to_string(k)).c_str()) * m[k];
+                return v;
+            };
+            const double D = std::max(quadratic("S_T"), 0.0);
+            const DVec3 scale = Vector(f, "spec_scale");
+            const DVec3 expect(quadratic("Ir_T") + scale.x * D, quadratic("Ig_T") + scale.y * D,
+                               quadratic("Ib_T") + scale.z * D);
+            EXPECT_LT(MaxDiff(AsVec(e.result), expect), 2e-5) << "(" << e.x << ", " << e.y << ")";
+            const Color exact = phong.framebuffer.color.at(e.x, e.y);
+            EXPECT_LT(MaxDiff(AsVec(e.result), DVec3(exact)), double(o.fast_phong_tolerance) + 1e-5)
+                << "(" << e.x << ", " << e.y << ")";
+            ++pixels;
+        }
+    }
+    EXPECT_GT(clamped, 0u);
+    EXPECT_GT(pixels, 20u);
+}
+
 // Each recorded depth test names the depth the pixel held when the test ran: replaying the
 // events in order (per pixel they come in drawing order) must give the same z-buffer. Culling is
 // off, so back faces are drawn and every covered pixel is tested more than once.

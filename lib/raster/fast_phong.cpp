@@ -288,6 +288,112 @@ void ExactAtMany(const FastPhongVertex v[3], const Scene& scene, const Material&
     }
 }
 
+// The Quadratic form's guard checks: one per edge where a P2 interpolant's residual is largest
+// (t = 1/2 +- 1/(2 sqrt 3)), the centroid, then the mirror points (see SetupFastPhong).
+constexpr float kQ = 0.78867513f;  // 1/2 + 1/(2 sqrt 3)
+constexpr float kQuadraticChecks[7][3] = {
+    {kQ, 1 - kQ, 0}, {0, kQ, 1 - kQ}, {1 - kQ, 0, kQ}, {1.0f / 3, 1.0f / 3, 1.0f / 3},
+    {1 - kQ, kQ, 0}, {0, 1 - kQ, kQ}, {kQ, 0, 1 - kQ}};
+// The cubic t (t - 1/2) (t - 1) at the first check of an edge.
+constexpr double kEdge = double(kQ) * (1.0 - kQ) * (2.0 * kQ - 1.0);
+
+// The cubic part of a P2 interpolant's residual, from its residuals r at the seven checks:
+// c01 l0 l1 (l0 - l1) + c12 l1 l2 (l1 - l2) + c20 l2 l0 (l2 - l0) + cb l0 l1 l2, at (l0, l1).
+struct CubicResidual {
+    Color c[3], cb;
+    explicit CubicResidual(const Color r[7]) : cb(r[3] * 27.0f) {
+        for (int e = 0; e < 3; ++e) c[e] = (r[e] - r[e + 4]) / float(2.0 * kEdge);
+    }
+    Color At(float l0, float l1) const {
+        const float l2 = 1.0f - l0 - l1;
+        return c[0] * (l0 * l1 * (l0 - l1)) + c[1] * (l1 * l2 * (l1 - l2)) + c[2] * (l2 * l0 * (l2 - l0)) +
+               cb * (l0 * l1 * l2);
+    }
+};
+
+// One light's diffuse factor D = f(d) (N.L) / |N| at barycentric w (N and P interpolated as the
+// exact function's are), so that its diffuse term is I_l k_d O_d max(D, 0).
+float DiffuseFactorAt(const FastPhongVertex v[3], const Light& light, const float w[3]) {
+    const Vec3 N = w[0] * v[0].N + w[1] * v[1].N + w[2] * v[2].N;
+    const Vec3 P = w[0] * v[0].P + w[1] * v[1].P + w[2] * v[2].P;
+    const float len = glm::length(N);
+    if (!(len > 0.0f)) return 0.0f;
+    const LightSample s = SampleLight(light, P);
+    const float att = light.kind == LightKind::Directional ? 1.0f : AttenuationFactor(light.attenuation, s.distance);
+    return att * (glm::dot(N, s.L) / len);
+}
+
+// The Quadratic form clamped at the terminator. Where one light's N.L changes sign over the
+// triangle the exact function has a kink, I_l k_d O_d max(D, 0), that no quadratic follows (its
+// error shrinks only linearly with the triangle). D itself is smooth, and so is the rest,
+// R = exact - scale max(D, 0) (where that light's specular vanishes at the terminator, as it
+// does for a light on the viewer's side): each gets its P2 interpolant through the six samples,
+// and the pixel is R + scale max(D, 0), the clamp done per pixel (FastPhongTriangle's has_spec
+// term with exponent 1). The guard's estimate: the form against the exact values at the checks
+// and at the kink points, and inside, the cubic models of R's and D's residuals added in
+// magnitude (|max(a, 0) - max(b, 0)| <= |a - b|).
+struct ClampedFit {
+    double est = std::numeric_limits<double>::infinity();
+    Vec2 worst_point{0.0f};
+    Quadratic R[3], D;
+    Color scale{0.0f};
+};
+ClampedFit FitClamped(const FastPhongVertex v[3], const Material& m, const Light& light, const Barycentric& bary,
+                      const FastPhongSetupInfo& info, const float (*kink_w)[3], const Color* kink_exact, int kinks,
+                      const Color check_exact[7]) {
+    ClampedFit out;
+    out.scale = light.intensity * m.k_d * m.color;
+    const Color& scale = out.scale;
+    Color Dn[6], Rn[6];  // node values (D in all three channels)
+    for (int s = 0; s < 6; ++s) {
+        const float d = DiffuseFactorAt(v, light, kSampleBary[s]);
+        Dn[s] = Color(d);
+        Rn[s] = info.sample_I[s] - scale * std::max(d, 0.0f);
+    }
+    auto point = [&](const float w[3]) { return w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p; };
+    double worst = 0.0;
+    auto note = [&](double err, Vec2 where) {
+        if (std::isnan(err) || err > worst) {
+            if (!std::isnan(worst)) worst = err;
+            out.worst_point = where;
+        }
+    };
+    auto form_at = [&](const float w[3]) { return P2At(Rn, w) + scale * std::max(P2At(Dn, w).r, 0.0f); };
+    for (int k = 0; k < kinks; ++k) note(MaxAbsDiff(form_at(kink_w[k]), kink_exact[k]), point(kink_w[k]));
+    Color rR[7], rD[7];
+    for (int k = 0; k < 7; ++k) {
+        const float* w = kQuadraticChecks[k];
+        const float d = DiffuseFactorAt(v, light, w);
+        rR[k] = P2At(Rn, w) - (check_exact[k] - scale * std::max(d, 0.0f));
+        rD[k] = P2At(Dn, w) - Color(d);
+        note(MaxAbsDiff(form_at(w), check_exact[k]), point(w));
+    }
+    const CubicResidual modelR(rR), modelD(rD);
+    for (int i = 1; i <= 4; ++i) {
+        for (int j = 1; i + j <= 5; ++j) {
+            const float l0 = i / 6.0f, l1 = j / 6.0f;
+            const Color eR = modelR.At(l0, l1);
+            const double eD = std::abs(double(modelD.At(l0, l1).r));
+            double err = 0.0;
+            for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(double(eR[c])) + std::abs(double(scale[c])) * eD);
+            note(err, l0 * v[0].p + l1 * v[1].p + (1.0f - l0 - l1) * v[2].p);
+        }
+    }
+    out.est = std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
+    double basis[6][6], value[3][6], dvalue[3][6];
+    P2Basis(bary.l, basis);
+    for (int s = 0; s < 6; ++s)
+        for (int c = 0; c < 3; ++c) {
+            value[c][s] = Rn[s][c];
+            dvalue[c][s] = Dn[s].r;
+        }
+    P2Combine(basis, value, info.origin.x, info.origin.y, out.R);
+    Quadratic d3[3];
+    P2Combine(basis, dvalue, info.origin.x, info.origin.y, d3);
+    out.D = d3[0];
+    return out;
+}
+
 }  // namespace
 
 const char* FastPhongDecisionName(FastPhongDecision d) {
@@ -439,12 +545,8 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
     //  light's N.L changes sign along an edge (the terminator) the exact function has a kink,
     //  max(N.L, 0), that no quadratic follows and whose error shrinks only linearly with the
     //  triangle: one check at each such crossing (N.L taken as linear along the edge).
-    static constexpr float kQ = 0.78867513f;  // 1/2 + 1/(2 sqrt 3)
     static constexpr float kVertexChecks[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0.5f, 0.5f}};
     static constexpr float kCentroidChecks[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    static constexpr float kQuadraticChecks[7][3] = {
-        {kQ, 1 - kQ, 0}, {0, kQ, 1 - kQ}, {1 - kQ, 0, kQ}, {1.0f / 3, 1.0f / 3, 1.0f / 3},
-        {1 - kQ, kQ, 0}, {0, 1 - kQ, kQ}, {kQ, 0, 1 - kQ}};
     // The second round is skipped when the first four residuals are below this fraction of the
     // tolerance (measured on bench-sphere: the true maximum stays within 2x of the first
     // round's estimate there, so such triangles are far inside the tolerance).
@@ -496,7 +598,10 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         for (int s = first_sample; s < 6; ++s) std::copy(kSampleBary[s], kSampleBary[s] + 3, pts[np++]);
         const int first_kink = np;
         bool kink = false;
-        for (const Light& light : scene.lights) {
+        int kinked_lights = 0, kink_light = -1;  // lights whose N.L changes sign over the triangle
+        for (size_t li = 0; li < scene.lights.size(); ++li) {
+            const Light& light = scene.lights[li];
+            const int np_before = np;
             float NL[3];
             for (int k = 0; k < 3; ++k) {
                 const float len = glm::length(v[k].N);
@@ -512,6 +617,10 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 w[b] = s;
                 kink = true;
             }
+            if (np > np_before) {
+                ++kinked_lights;
+                kink_light = int(li);
+            }
         }
         const int first_check = np;
         for (int k = 0; k < 4; ++k) std::copy(kQuadraticChecks[k], kQuadraticChecks[k] + 3, pts[np++]);
@@ -519,31 +628,52 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         for (int s = 0; s < 6; ++s) info.sample_I[s] = s < first_sample ? vertex_I[s] : exact[s - first_sample];
         if (monomials) FitSixSample(bary, t);
         for (int k = first_kink; k < first_check; ++k) take(pts[k], exact[k]);
-        Color r[7];
-        for (int k = 0; k < 4; ++k) r[k] = take(pts[first_check + k], exact[first_check + k]);
-        // Edge ij's cubic coefficient: from its one check, or the antisymmetric part of two.
-        static constexpr double kEdge = double(kQ) * (1.0 - kQ) * (2.0 * kQ - 1.0);
-        Color c[3];
-        if (kink || !(worst <= kEarlyAccept * tolerance)) {
-            ExactAtMany(v, scene, m, sampler, 3, kQuadraticChecks + 4, exact);
-            for (int k = 4; k < 7; ++k) r[k] = take(kQuadraticChecks[k], exact[k - 4]);
-            for (int e = 0; e < 3; ++e) c[e] = (r[e] - r[e + 4]) / float(2.0 * kEdge);
-        } else {
-            for (int e = 0; e < 3; ++e) c[e] = r[e] / float(kEdge);
+        Color r[7], check_exact[7];
+        for (int k = 0; k < 4; ++k) {
+            check_exact[k] = exact[first_check + k];
+            r[k] = take(pts[first_check + k], check_exact[k]);
         }
-        const Color cb = r[3] * 27.0f;
+        // Edge ij's cubic coefficient: from its one check, or the antisymmetric part of two.
+        if (kink || !(worst <= kEarlyAccept * tolerance)) {
+            // (Into the samples' slots 0..2, which info.sample_I holds now: the kink points and
+            // the first checks stay where they are.)
+            ExactAtMany(v, scene, m, sampler, 3, kQuadraticChecks + 4, exact);
+            for (int k = 4; k < 7; ++k) {
+                check_exact[k] = exact[k - 4];
+                r[k] = take(kQuadraticChecks[k], check_exact[k]);
+            }
+        } else {
+            for (int k = 4; k < 7; ++k) r[k] = -r[k - 4];  // one check per edge: c_e = r_e / kEdge
+        }
         // Interior points (i, j, k) / 6 with i, j, k >= 1: the cubic model's values there.
+        const CubicResidual model(r);
         for (int i = 1; i <= 4; ++i) {
             for (int j = 1; i + j <= 5; ++j) {
-                const float l0 = i / 6.0f, l1 = j / 6.0f, l2 = 1.0f - l0 - l1;
-                const Color e = c[0] * (l0 * l1 * (l0 - l1)) + c[1] * (l1 * l2 * (l1 - l2)) +
-                                c[2] * (l2 * l0 * (l2 - l0)) + cb * (l0 * l1 * l2);
+                const float l0 = i / 6.0f, l1 = j / 6.0f;
+                const Color e = model.At(l0, l1);
                 const double err = std::max(
                     {std::abs(double(e.r)), std::abs(double(e.g)), std::abs(double(e.b))});
                 if (err > worst) {
                     worst = err;
-                    info.worst_point = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+                    info.worst_point = l0 * v[0].p + l1 * v[1].p + (1.0f - l0 - l1) * v[2].p;
                 }
+            }
+        }
+        // Refused at one light's terminator: the same samples with that light's diffuse clamped
+        // per pixel (FitClamped), when that is within the tolerance. (Not for a checkered
+        // material, whose O_d is not one colour over the triangle.)
+        if (!(worst <= tolerance) && kinked_lights == 1 && !m.checker) {
+            const ClampedFit cf = FitClamped(v, m, scene.lights[size_t(kink_light)], bary, info, pts + first_kink,
+                                             exact + first_kink, first_check - first_kink, check_exact);
+            if (cf.est <= tolerance) {
+                worst = cf.est;
+                info.worst_point = cf.worst_point;
+                info.clamped_light = kink_light;
+                for (int c = 0; c < 3; ++c) t.I[c] = cf.R[c];
+                t.has_spec = true;
+                t.spec_base = cf.D;
+                t.spec_scale = cf.scale;
+                t.n = 1.0f;
             }
         }
     }
@@ -622,8 +752,10 @@ FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTr
     info.est_error = std::numeric_limits<double>::infinity();
     const FastPhongSetupInfo& a = t012.info;
     const FastPhongSetupInfo& b = t023.info;
+    // (A triangle clamped at the terminator is not one quadratic: no quad fit either.)
     if (a.form != FastPhongForm::Quadratic || b.form != FastPhongForm::Quadratic || a.samples != 6 ||
-        b.samples != 6 || !std::isfinite(a.est_error) || !std::isfinite(b.est_error))
+        b.samples != 6 || !std::isfinite(a.est_error) || !std::isfinite(b.est_error) || a.clamped_light >= 0 ||
+        b.clamped_light >= 0)
         return q;
     // The nine distinct samples: 012's six (v0, v1, v2, m01, m12, m20), then 023's v3, m23, m30
     // (its v0, v2 and m02 are 012's nodes 0, 2 and 5).
@@ -724,7 +856,8 @@ FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTr
 }
 
 void FitFastPhongMonomials(const FastPhongVertex v[3], FastPhongTriangle& t) {
-    if (t.info.form != FastPhongForm::Quadratic || t.info.samples != 6) return;
+    // (A clamped triangle's R and D are made by its set-up, whatever `monomials` asked.)
+    if (t.info.form != FastPhongForm::Quadratic || t.info.samples != 6 || t.info.clamped_light >= 0) return;
     const Barycentric bary = MakeBarycentric(v, t.info.origin.x, t.info.origin.y);
     if (bary.ok) FitSixSample(bary, t);
 }

@@ -15,7 +15,10 @@
 //  - Centroid:  the same expanded about the centroid.
 //  - Quadratic: the quadratic through six exact samples (vertices and edge midpoints) of the
 //               whole intensity per channel (ExactPhongAt: ambient, every light's diffuse and
-//               specular with the true per-point L and V). No per-pixel pow.
+//               specular with the true per-point L and V). No per-pixel pow. Where one light's
+//               terminator (N.L = 0) crosses the triangle and the guard refuses the quadratic,
+//               that light's diffuse is split off and clamped per pixel: I = R + s max(D, 0),
+//               R and D quadratics through the same six samples (info.clamped_light).
 // A guard compares the chosen form against ExactPhongAt at a few points that are not fit points
 // and asks for subdivision (or, at kFastPhongMaxDepth, the exact per-pixel fallback) when the
 // estimated maximum error exceeds the tolerance.
@@ -97,6 +100,10 @@ struct FastPhongSetupInfo {
     Vec2 sample_p[9];
     Color sample_I[9];
     double fit_residual = 0.0;  // quad: max |quadratic - sample| over the nine samples
+    // Quadratic form: the light whose N.L changes sign over the triangle (the terminator) and
+    // whose diffuse term is clamped per pixel, I = R + scale max(D, 0) (FastPhongTriangle's
+    // has_spec term with n = 1); -1: none.
+    int clamped_light = -1;
 };
 
 struct FastPhongTriangle {

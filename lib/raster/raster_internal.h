@@ -102,9 +102,12 @@ struct FastQuads {
     // (SetupFastPhong gives all four quadratics one origin).
     F4 T[6];
     double ox = 0.0, oy = 0.0;
+    // Clamped at the terminator (FastPhongSetupInfo::clamped_light): the has_spec term is
+    // spec_scale max(spec_base, 0), exponent 1 (FrameData::linear_pow), not the material's n.
+    bool clamped = false;
     explicit FastQuads(const FastPhongTriangle& t)
         : I{t.I[0], t.I[1], t.I[2]}, has_spec(t.has_spec), spec_base(t.spec_base), spec_scale(t.spec_scale),
-          ox(t.I[0].ox), oy(t.I[0].oy) {
+          ox(t.I[0].ox), oy(t.I[0].oy), clamped(t.info.clamped_light >= 0) {
         for (int k = 0; k < 6; ++k)
             T[k] = F4{float(I[0].T[k]), float(I[1].T[k]), float(I[2].T[k]), has_spec ? float(spec_base.T[k]) : 0.0f};
     }
@@ -140,12 +143,13 @@ struct LaneSampler final : ExactSampler {
 struct Counters {
     size_t pixels_shaded = 0, pixels_tested = 0;
     size_t culled = 0, outside = 0, clipped = 0, degenerate = 0;
-    size_t fp_accept = 0, fp_subdivide = 0, fp_fallback = 0, fp_quads = 0, fp_small = 0, fp_unsplit = 0;
+    size_t fp_accept = 0, fp_subdivide = 0, fp_fallback = 0, fp_quads = 0, fp_small = 0, fp_unsplit = 0,
+           fp_clamped = 0;
     void Add(const Counters& o) {
         pixels_shaded += o.pixels_shaded; pixels_tested += o.pixels_tested;
         culled += o.culled; outside += o.outside; clipped += o.clipped; degenerate += o.degenerate;
         fp_accept += o.fp_accept; fp_subdivide += o.fp_subdivide; fp_fallback += o.fp_fallback; fp_quads += o.fp_quads;
-        fp_small += o.fp_small; fp_unsplit += o.fp_unsplit;
+        fp_small += o.fp_small; fp_unsplit += o.fp_unsplit; fp_clamped += o.fp_clamped;
     }
 };
 
@@ -183,6 +187,7 @@ struct FrameData {
     std::vector<UninitVector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
     std::vector<std::shared_ptr<const PowTable>> pow_tables;   // per object (fast Phong specular)
+    std::shared_ptr<const PowTable> linear_pow;                // exponent 1 (fast Phong, clamped triangles)
     // Per object: first global polygon id, per-vertex clip coordinates and Gouraud intensities.
     // Sized unwritten: the vertex phase writes every element before any is read (zero-filling
     // them first was 7 us of serial work a bench-sphere 64 frame, 20 MB at 1024 slices).

@@ -140,6 +140,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         total_vertices += obj.mesh.VertexCount();
         total_faces += obj.mesh.FaceCount();
     }
+    if (options.shading == Shading::FastPhong && options.fast_phong == FastPhongForm::Quadratic)
+        f.linear_pow = PowTable::Shared(1.0f);  // triangles clamped at the terminator
 
     // Each phase's work is claimed block by block (atomic counters) rather than split in equal
     // parts: a thread that starts late (woken from the pool) or is preempted on these shared
@@ -475,6 +477,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     st.fast_phong_fallback = counters.fp_fallback;
     st.fast_phong_small = counters.fp_small;
     st.fast_phong_unsplit = counters.fp_unsplit;
+    st.fast_phong_clamped = counters.fp_clamped;
     (void)total_vertices;
     return result;
 }

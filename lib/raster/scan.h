@@ -271,9 +271,16 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
 // a[c] + i (b[c] + i c2[c]) (Degree 2: fast Phong, [Eq 14-48] as a polynomial in i). Masked loads
 // and stores take the last pixels, at the row's end too. d, pid and rgb point at the span's first
 // pixel's depth, polygon id and colour. Returns the pixels written.
+// A fast-Phong triangle clamped at the terminator (clamp non-null: FastQuads::clamped) adds
+// clamp->scale[c] max(D(i), 0), D(i) = clamp->a + i (clamp->b + i clamp->c), to each channel.
+struct ClampTerm {
+    float a, b, c;
+    float scale[3];
+};
 template <int Degree>
 SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx, const float a[3], const float b[3],
-                                        const float c2[3], float* d, int32_t* pid, float* rgb) {
+                                        const float c2[3], float* d, int32_t* pid, float* rgb,
+                                        const ClampTerm* clamp = nullptr) {
     using L = LaneOps<F16>;
     const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     // Float f of colour word k belongs to pixel (16 k + f) / 3.
@@ -303,6 +310,13 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
             if constexpr (Degree == 0) ch[k] = A[k];
             else if constexpr (Degree == 1) ch[k] = A[k] + idx * B[k];
             else ch[k] = A[k] + idx * (B[k] + idx * C[k]);
+        }
+        if constexpr (Degree == 2) {
+            if (clamp) {  // (as ShadeSpan's has_spec term with the exponent-1 table: the same bits)
+                const F16 D = L::Splat(clamp->a) + idx * (L::Splat(clamp->b) + idx * L::Splat(clamp->c));
+                const F16 w = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(D, L::Splat(0.0f), _CMP_GT_OQ), D);  // max(D, 0)
+                for (int k = 0; k < 3; ++k) ch[k] = ch[k] + L::Splat(clamp->scale[k]) * w;
+            }
         }
         F16 w[3];
         InterleaveRGBWords(ch[0], ch[1], ch[2], w);
@@ -422,7 +436,7 @@ struct Scanner {
             float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
                         ddb = float(2.0 * ft.I[2].T[5]), dds = float(2.0 * ft.spec_base.T[5]);
-            const PowTable* pow_table = f.pow_tables[size_t(p.object)].get();
+            const PowTable* pow_table = ft.clamped ? f.linear_pow.get() : f.pow_tables[size_t(p.object)].get();
             const Color sc = ft.spec_scale;
             if constexpr (Incr) {
                 ForwardDiff r = SpanStart(ft.I[0], xc, yc), g = SpanStart(ft.I[1], xc, yc),
@@ -962,7 +976,9 @@ struct Scanner {
             }
         }
         if constexpr (K == Kind::Quadratic && !Incr) {
-            if (!p.quads->has_spec && !f.options.coverage_count) {
+            // (A triangle clamped at the terminator takes the sixteen-lane loop too.)
+            const FastQuads& q = *p.quads;
+            if ((!q.has_spec || (q.clamped && f.avx512)) && !f.options.coverage_count) {
                 QuadraticSpan(p, s);
                 return;
             }
@@ -970,10 +986,11 @@ struct Scanner {
         ShadeSpan<K, Persp, Incr, false>(p, s);
     }
 
-    // Fast Phong's plain span (direct mode, no per-pixel specular, not recorded): ShadeSpan's
+    // Fast Phong's plain span (direct mode, no per-pixel power, not recorded): ShadeSpan's
     // Quadratic loop alone, small enough to be inlined into the scanline loop as Gouraud's is.
     // [Eq 14-48] along the span as a + i (b + i c) per channel, sixteen pixels at a time on
-    // AVX-512 (ColourSpanAvx512), four otherwise.
+    // AVX-512 (ColourSpanAvx512), four otherwise. On AVX-512 also the triangles clamped at the
+    // terminator, + scale max(D, 0) with D's own a + i (b + i c) (the fourth lane of `sq`).
     void QuadraticSpan(const RasterPolygon& p, const Span& s) {
         FlushPhong();
         const FastQuads& ft = *p.quads;
@@ -986,8 +1003,10 @@ struct Scanner {
 #if SHADELAB_HAS_AVX2_PATH
         if (f.avx512) {  // the same loop sixteen pixels at a time
             const float a[3] = {Aq[0], Aq[1], Aq[2]}, b[3] = {Bq[0], Bq[1], Bq[2]}, c[3] = {Cq[0], Cq[1], Cq[2]};
+            const ClampTerm clamp{Aq[3], Bq[3], Cq[3], {ft.spec_scale.r, ft.spec_scale.g, ft.spec_scale.b}};
             counters.pixels_tested += size_t(n);
-            counters.pixels_shaded += ColourSpanAvx512<2>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0, &crow[x0].x);
+            counters.pixels_shaded += ColourSpanAvx512<2>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0,
+                                                          &crow[x0].x, ft.has_spec ? &clamp : nullptr);
             return;
         }
 #endif
@@ -1266,7 +1285,7 @@ struct Scanner {
             e.polygon = p.id;
             e.label = "T";
             SetOps(e.operands, {{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
-                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 30);
+                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 39);
             for (size_t k = 0; k < 6; ++k) e.operands.emplace_back(Indexed("T", k), in.T[k]);
             for (int c = 0; c < 3; ++c)
                 for (size_t k = 0; k < 6; ++k)
@@ -1278,10 +1297,18 @@ struct Scanner {
             e.operands.emplace_back("depth", double(p.fast_depth));
             e.result = in.est_error;
             if (in.corners == 4) e.operands.emplace_back("fit_residual", in.fit_residual);
+            if (ft.has_spec) {  // + spec_scale max(S, 0)^n per pixel (n = 1: clamped at the terminator)
+                for (size_t k = 0; k < 6; ++k) e.operands.emplace_back(Indexed("S_T", k), ft.spec_base.T[k]);
+                e.operands.emplace_back("spec_scale", ft.spec_scale);
+                e.operands.emplace_back("n", double(ft.n));
+            }
+            if (in.clamped_light >= 0) e.operands.emplace_back("clamped_light", double(in.clamped_light));
             e.note = in.form == FastPhongForm::Vertex     ? "form: vertex (textbook)"
                      : in.form == FastPhongForm::Centroid ? "form: centroid"
                      : in.corners == 4 ? "form: quad, least-squares quadratic through 9 exact samples"
-                                       : "form: quadratic through 6 exact samples";
+                     : in.clamped_light >= 0
+                         ? "form: quadratics through 6 exact samples, the terminator's diffuse clamped per pixel"
+                         : "form: quadratic through 6 exact samples";
             Event& g = rec.NewEvent();
             g.kind = EventKind::GuardDecision;
             g.polygon = p.id;

@@ -252,6 +252,7 @@ void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri
     p.fast_depth = depth;
     if (t.decision == FastPhongDecision::Accept) {
         ++out.counters.fp_accept;
+        if (t.info.clamped_light >= 0) ++out.counters.fp_clamped;
         p.kind = Kind::Quadratic;
         p.attrs = 0;
         p.fast = int(out.fast.size());

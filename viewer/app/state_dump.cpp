@@ -42,6 +42,7 @@ std::string DumpState(const AppState& s) {
             fp["fallback"] = st.fast_phong_fallback;
             fp["small"] = st.fast_phong_small;
             fp["unsplit"] = st.fast_phong_unsplit;
+            fp["clamped"] = st.fast_phong_clamped;
         }
         j["fast_phong"] = fp;
     }
