@@ -462,6 +462,61 @@ TEST(FastPhongGuard, ClampsTheDiffuseAtTheTerminatorInsteadOfSubdividing) {
     EXPECT_FALSE(lit.has_spec);
 }
 
+// A highlight inside the triangle (half-angle 5 deg, light and eye on the cone's axis, Phong V.R
+// with n = 32): (V.R)^32 is too curved for one quadratic, V.R is not. With the specular base
+// split off and raised to n per pixel, I = R + I_l k_s O_s max(S, 0)^n (the lecture's
+// specular term "by the same approach"), the form is exact at the six samples, within the
+// tolerance and its estimate everywhere.
+TEST(FastPhongGuard, RaisesTheHighlightsBaseToNPerPixelInsteadOfSubdividing) {
+    FastPhongVertex v[3];
+    Scene s;
+    Material m;
+    MakeSpreadTriangle(5.0, v, s, m, 0.0, 0.0);
+    s.camera.projection = Projection::Orthographic;  // V = +z, the cone's axis
+    m.k_d = 0.3f;
+    m.k_s = 0.5f;
+    m.n = 32.0f;
+    const float tol = 1.0f / 255;
+    const FastPhongTriangle t = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0);
+    ASSERT_EQ(t.info.highlight_light, 0);
+    EXPECT_EQ(t.info.clamped_light, -1);
+    EXPECT_EQ(t.decision, FastPhongDecision::Accept);
+    EXPECT_TRUE(t.has_spec);
+    EXPECT_EQ(t.n, 32.0f);
+    EXPECT_LT(MaxDiff(t.spec_scale, s.lights[0].intensity * m.k_s * m.specular_color), 1e-7);
+    const float nodes[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5f, 0.5f, 0}, {0, 0.5f, 0.5f}, {0.5f, 0, 0.5f}};
+    for (const auto& w : nodes) {
+        const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+        EXPECT_LT(MaxDiff(t.Evaluate(p.x, p.y), ExactPhongAt(v, s, m, p.x, p.y)), 2e-6);
+    }
+    auto p2 = [&](float l0, float l1, float l2) {
+        const Color* f = t.info.sample_I;
+        return f[0] * (l0 * (2 * l0 - 1)) + f[1] * (l1 * (2 * l1 - 1)) + f[2] * (l2 * (2 * l2 - 1)) +
+               f[3] * (4 * l0 * l1) + f[4] * (4 * l1 * l2) + f[5] * (4 * l2 * l0);
+    };
+    double truth = 0.0, plain = 0.0;
+    const int G = 60;
+    for (int i = 0; i <= G; ++i) {
+        for (int j = 0; i + j <= G; ++j) {
+            const float l1 = float(i) / G, l2 = float(j) / G, l0 = 1.0f - l1 - l2;
+            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+            const Color exact = ExactPhongAt(v, s, m, p.x, p.y);
+            truth = std::max(truth, MaxDiff(t.Evaluate(p.x, p.y), exact));
+            plain = std::max(plain, MaxDiff(p2(l0, l1, l2), exact));
+        }
+    }
+    EXPECT_GT(plain, tol) << "one quadratic would have been refused";
+    EXPECT_LE(truth, tol);
+    EXPECT_GE(t.info.est_error * 1.05 + 1e-6, truth) << "estimate " << t.info.est_error << " true " << truth;
+    // Without a specular term there is nothing to raise: k_s = 0 keeps the plain quadratic
+    // (accepted here: the diffuse alone is smooth enough).
+    m.k_s = 0.0f;
+    const FastPhongTriangle matte = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0);
+    EXPECT_EQ(matte.info.highlight_light, -1);
+    EXPECT_FALSE(matte.has_spec);
+    EXPECT_EQ(matte.decision, FastPhongDecision::Accept);
+}
+
 }  // namespace
 }  // namespace shadelab
 
@@ -597,7 +652,9 @@ TEST(FastPhongQuad, FitIsTheLeastSquaresQuadraticAndItsBoundHolds) {
     const Material m = Shiny();
     for (bool perspective : {true, false}) {
         const Scene s = TwoLightScene(perspective, SpecularModel::Phong);
-        const float tol = 1.0f / 255.0f;
+        // (A tolerance the plain quadratics pass: a refused triangle would split off a term per
+        // pixel, and a split triangle is not fitted into a quad.)
+        const float tol = 0.05f;
         const FastPhongTriangle ta = SetupFastPhong(a, s, m, FastPhongForm::Quadratic, tol, 0);
         const FastPhongTriangle tb = SetupFastPhong(b, s, m, FastPhongForm::Quadratic, tol, 0);
         const FastPhongTriangle fit = FitFastPhongQuad(q, ta, tb);

@@ -351,36 +351,39 @@ TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
     EXPECT_LE(r.stats.fast_phong_small + r.stats.fast_phong_unsplit, r.stats.fast_phong_fallback);
 }
 
-// bench-sphere's terminator crosses the visible half: triangles there are clamped (that light's
-// diffuse split off and clamped per pixel) instead of subdivided. Each recorded pixel of a clamped
-// triangle is its set-up's form recomputed from the recorded operands,
-// I_c = R_c(dx, dy) + spec_scale_c max(S(dx, dy), 0) (n = 1), and stays within the guard's
-// tolerance of exact Phong's pixel.
-TEST(RasterTrace, ClampedTerminatorTrianglesRecordTheirFormAndStayNearPhong) {
+// bench-sphere's terminator and its highlight lie in the visible half: triangles there take one
+// light's term per pixel (clamped at the terminator, or the highlight's power) instead of being
+// subdivided. Each recorded pixel of such a triangle is its set-up's form recomputed from the
+// recorded operands, I_c = R_c(dx, dy) + spec_scale_c max(S(dx, dy), 0)^n, and stays within the
+// guard's tolerance of exact Phong's pixel. (n = 1: exact; n = 32: through PowTable, within
+// n (n - 1) / (8 kSize^2) = 1.2e-4 of the power, times the scale.)
+TEST(RasterTrace, TrianglesWithATermPerPixelRecordTheirFormAndStayNearPhong) {
     Scene scene = BenchSphere(64);
     RenderOptions o;
     o.width = o.height = 1024;
     o.shading = Shading::Phong;
     const RenderResult phong = Render(scene, o);
     o.shading = Shading::FastPhong;
-    size_t clamped = 0, pixels = 0;
-    for (int y : {700, 900}) {
+    size_t clamped = 0, highlight = 0, pixels = 0;
+    for (int y : {340, 380, 700, 900}) {
         RenderResult r;
         const Trace t = RenderTrace(scene, o, Selection::Scanline(y), &r);
         EXPECT_GT(r.stats.fast_phong_clamped, 0u);
-        EXPECT_LE(r.stats.fast_phong_clamped, r.stats.fast_phong_accepted);
+        EXPECT_GT(r.stats.fast_phong_highlight, 0u);
+        EXPECT_LE(r.stats.fast_phong_clamped + r.stats.fast_phong_highlight, r.stats.fast_phong_accepted);
         // A face's triangles share its polygon id; each one's events follow its own header
         // (PolygonBegin, then its FastPhongSetup).
-        const Event* form = nullptr;  // the current triangle's set-up, when clamped
+        const Event* form = nullptr;  // the current triangle's set-up, when it has a term per pixel
         for (const Event& e : t.events) {
             if (e.kind == EventKind::PolygonBegin || e.kind == EventKind::FastPhongSetup) form = nullptr;
-            if (e.kind == EventKind::FastPhongSetup && e.Find("clamped_light")) {
-                EXPECT_EQ(Scalar(e, "clamped_light"), 0.0);  // bench-sphere's one light
-                EXPECT_EQ(Scalar(e, "n"), 1.0);
+            if (e.kind == EventKind::FastPhongSetup && (e.Find("clamped_light") || e.Find("highlight_light"))) {
+                const bool clamp = e.Find("clamped_light") != nullptr;
+                EXPECT_EQ(Scalar(e, clamp ? "clamped_light" : "highlight_light"), 0.0);  // the one light
+                EXPECT_EQ(Scalar(e, "n"), clamp ? 1.0 : 32.0);
                 EXPECT_LE(e.result[0], double(o.fast_phong_tolerance));
-                EXPECT_NE(std::string(e.note).find("clamped"), std::string::npos) << e.note;
+                EXPECT_NE(std::string(e.note).find(clamp ? "clamped" : "highlight"), std::string::npos) << e.note;
                 form = &e;
-                ++clamped;
+                ++(clamp ? clamped : highlight);
             }
             if (e.kind != EventKind::FastPhongStep || !form) continue;
             const Event& f = *form;
@@ -391,11 +394,13 @@ TEST(RasterTrace, ClampedTerminatorTrianglesRecordTheirFormAndStayNearPhong) {
                 for (int k = 0; k < 6; ++k) v += Scalar(f, (stem + std::to_string(k)).c_str()) * m[k];
                 return v;
             };
-            const double D = std::max(quadratic("S_T"), 0.0);
+            const double n = Scalar(f, "n");
+            const double g = std::pow(std::max(quadratic("S_T"), 0.0), n);
             const DVec3 scale = Vector(f, "spec_scale");
-            const DVec3 expect(quadratic("Ir_T") + scale.x * D, quadratic("Ig_T") + scale.y * D,
-                               quadratic("Ib_T") + scale.z * D);
-            EXPECT_LT(MaxDiff(AsVec(e.result), expect), 2e-5) << "(" << e.x << ", " << e.y << ")";
+            const DVec3 expect(quadratic("Ir_T") + scale.x * g, quadratic("Ig_T") + scale.y * g,
+                               quadratic("Ib_T") + scale.z * g);
+            const double table = n == 1.0 ? 0.0 : n * (n - 1.0) / (8.0 * PowTable::kSize * PowTable::kSize);
+            EXPECT_LT(MaxDiff(AsVec(e.result), expect), 2e-5 + table * scale.x) << "(" << e.x << ", " << e.y << ")";
             const Color exact = phong.framebuffer.color.at(e.x, e.y);
             EXPECT_LT(MaxDiff(AsVec(e.result), DVec3(exact)), double(o.fast_phong_tolerance) + 1e-5)
                 << "(" << e.x << ", " << e.y << ")";
@@ -403,7 +408,8 @@ TEST(RasterTrace, ClampedTerminatorTrianglesRecordTheirFormAndStayNearPhong) {
         }
     }
     EXPECT_GT(clamped, 0u);
-    EXPECT_GT(pixels, 20u);
+    EXPECT_GT(highlight, 0u);
+    EXPECT_GT(pixels, 40u);
 }
 
 // Each recorded depth test names the depth the pixel held when the test ran: replaying the

@@ -56,6 +56,7 @@ std::string BenchJson(const std::vector<BenchRecord>& records) {
             j["fast_phong_small"] = r.stats.fast_phong_small;
             j["fast_phong_unsplit"] = r.stats.fast_phong_unsplit;
             j["fast_phong_clamped"] = r.stats.fast_phong_clamped;
+            j["fast_phong_highlight"] = r.stats.fast_phong_highlight;
         }
         if (r.available) {
             j["polygons"] = r.stats.polygons;

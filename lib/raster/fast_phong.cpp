@@ -323,32 +323,52 @@ float DiffuseFactorAt(const FastPhongVertex v[3], const Light& light, const floa
     return att * (glm::dot(N, s.L) / len);
 }
 
-// The Quadratic form clamped at the terminator. Where one light's N.L changes sign over the
-// triangle the exact function has a kink, I_l k_d O_d max(D, 0), that no quadratic follows (its
-// error shrinks only linearly with the triangle). D itself is smooth, and so is the rest,
-// R = exact - scale max(D, 0) (where that light's specular vanishes at the terminator, as it
-// does for a light on the viewer's side): each gets its P2 interpolant through the six samples,
-// and the pixel is R + scale max(D, 0), the clamp done per pixel (FastPhongTriangle's has_spec
-// term with exponent 1). The guard's estimate: the form against the exact values at the checks
-// and at the kink points, and inside, the cubic models of R's and D's residuals added in
-// magnitude (|max(a, 0) - max(b, 0)| <= |a - b|).
-struct ClampedFit {
+// One light's specular base at barycentric w: V.R (Phong) or N.H / |H| (Blinn) with N, P
+// interpolated as the exact function's are and L, V from P (as DirectTerms computes it).
+float SpecularBaseAt(const FastPhongVertex v[3], const Scene& scene, const Light& light, const float w[3]) {
+    const Vec3 Nw = w[0] * v[0].N + w[1] * v[1].N + w[2] * v[2].N;
+    const Vec3 P = w[0] * v[0].P + w[1] * v[1].P + w[2] * v[2].P;
+    const float len = glm::length(Nw);
+    const Vec3 N = len > 0.0f ? Nw / len : Vec3(0.0f, 0.0f, 1.0f);
+    const LightSample s = SampleLight(light, P);
+    const Vec3 V = scene.camera.ToEye(P);
+    if (scene.specular == SpecularModel::Phong) return glm::dot(V, 2.0f * glm::dot(N, s.L) * N - s.L);
+    const Vec3 H = s.L + V;
+    const float h = glm::length(H);
+    return h > 0.0f ? glm::dot(N, H) / h : 0.0f;
+}
+
+// The Quadratic form with one light's term split off and evaluated per pixel:
+// I = R + scale g(F), g(F) = max(F, 0)^n, F and R each the P2 interpolant of its six node values.
+//  - Clamped at the terminator (n = 1, F = D = f(d) N.L / |N|). Where one light's N.L changes sign
+//    over the triangle the exact function has a kink, I_l k_d O_d max(D, 0), that no quadratic
+//    follows (its error shrinks only linearly with the triangle); D itself is smooth, and so is
+//    the rest R = exact - scale max(D, 0) where that light's specular vanishes at the terminator
+//    (as it does for a light on the viewer's side).
+//  - The highlight (n = the material's, F = the specular base V.R or N.H): (F)^n varies too fast
+//    for a quadratic near a highlight, F itself does not; the lecture's specular term "by the
+//    same approach", raised to n per pixel (as the Taylor forms do, PowTable).
+// The guard's estimate: the form against the exact values at the seven checks and at the kink
+// points, and inside, the cubic models of R's and F's residuals, F's times g's largest slope over
+// the values F takes (1 for the clamp, n F_max^(n-1) for the power), added in magnitude.
+struct SplitFit {
     double est = std::numeric_limits<double>::infinity();
     Vec2 worst_point{0.0f};
-    Quadratic R[3], D;
-    Color scale{0.0f};
+    Quadratic R[3], F;
 };
-ClampedFit FitClamped(const FastPhongVertex v[3], const Material& m, const Light& light, const Barycentric& bary,
-                      const FastPhongSetupInfo& info, const float (*kink_w)[3], const Color* kink_exact, int kinks,
-                      const Color check_exact[7]) {
-    ClampedFit out;
-    out.scale = light.intensity * m.k_d * m.color;
-    const Color& scale = out.scale;
-    Color Dn[6], Rn[6];  // node values (D in all three channels)
+template <class FactorAt>
+SplitFit FitSplit(const FastPhongVertex v[3], const Barycentric& bary, const FastPhongSetupInfo& info,
+                  const FactorAt& factor_at, const Color& scale, float n, const float (*kink_w)[3],
+                  const Color* kink_exact, int kinks, const Color check_exact[7]) {
+    SplitFit out;
+    auto g = [&](float x) { return x > 0.0f ? (n == 1.0f ? x : float(std::pow(double(x), double(n)))) : 0.0f; };
+    Color Fn[6], Rn[6];  // node values (F in all three channels)
+    float f_max = 0.0f;
     for (int s = 0; s < 6; ++s) {
-        const float d = DiffuseFactorAt(v, light, kSampleBary[s]);
-        Dn[s] = Color(d);
-        Rn[s] = info.sample_I[s] - scale * std::max(d, 0.0f);
+        const float f = factor_at(kSampleBary[s]);
+        Fn[s] = Color(f);
+        Rn[s] = info.sample_I[s] - scale * g(f);
+        f_max = std::max(f_max, f);
     }
     auto point = [&](const float w[3]) { return w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p; };
     double worst = 0.0;
@@ -358,39 +378,45 @@ ClampedFit FitClamped(const FastPhongVertex v[3], const Material& m, const Light
             out.worst_point = where;
         }
     };
-    auto form_at = [&](const float w[3]) { return P2At(Rn, w) + scale * std::max(P2At(Dn, w).r, 0.0f); };
+    auto form_at = [&](const float w[3]) { return P2At(Rn, w) + scale * g(P2At(Fn, w).r); };
     for (int k = 0; k < kinks; ++k) note(MaxAbsDiff(form_at(kink_w[k]), kink_exact[k]), point(kink_w[k]));
-    Color rR[7], rD[7];
+    Color rR[7], rF[7];
     for (int k = 0; k < 7; ++k) {
         const float* w = kQuadraticChecks[k];
-        const float d = DiffuseFactorAt(v, light, w);
-        rR[k] = P2At(Rn, w) - (check_exact[k] - scale * std::max(d, 0.0f));
-        rD[k] = P2At(Dn, w) - Color(d);
+        const float f = factor_at(w);
+        rR[k] = P2At(Rn, w) - (check_exact[k] - scale * g(f));
+        rF[k] = P2At(Fn, w) - Color(f);
+        f_max = std::max(f_max, f);
         note(MaxAbsDiff(form_at(w), check_exact[k]), point(w));
     }
-    const CubicResidual modelR(rR), modelD(rD);
+    const CubicResidual modelR(rR), modelF(rF);
+    double model_F_max = 0.0;
+    for (int i = 1; i <= 4; ++i)
+        for (int j = 1; i + j <= 5; ++j) model_F_max = std::max(model_F_max, std::abs(double(modelF.At(i / 6.0f, j / 6.0f).r)));
+    // g's largest slope over [0, F_max + the model's largest miss]
+    const double slope = n == 1.0f ? 1.0 : double(n) * std::pow(double(f_max) + model_F_max, double(n) - 1.0);
     for (int i = 1; i <= 4; ++i) {
         for (int j = 1; i + j <= 5; ++j) {
             const float l0 = i / 6.0f, l1 = j / 6.0f;
             const Color eR = modelR.At(l0, l1);
-            const double eD = std::abs(double(modelD.At(l0, l1).r));
+            const double eF = std::abs(double(modelF.At(l0, l1).r)) * slope;
             double err = 0.0;
-            for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(double(eR[c])) + std::abs(double(scale[c])) * eD);
+            for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(double(eR[c])) + std::abs(double(scale[c])) * eF);
             note(err, l0 * v[0].p + l1 * v[1].p + (1.0f - l0 - l1) * v[2].p);
         }
     }
     out.est = std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
-    double basis[6][6], value[3][6], dvalue[3][6];
+    double basis[6][6], value[3][6], fvalue[3][6];
     P2Basis(bary.l, basis);
     for (int s = 0; s < 6; ++s)
         for (int c = 0; c < 3; ++c) {
             value[c][s] = Rn[s][c];
-            dvalue[c][s] = Dn[s].r;
+            fvalue[c][s] = Fn[s].r;
         }
     P2Combine(basis, value, info.origin.x, info.origin.y, out.R);
-    Quadratic d3[3];
-    P2Combine(basis, dvalue, info.origin.x, info.origin.y, d3);
-    out.D = d3[0];
+    Quadratic f3[3];
+    P2Combine(basis, fvalue, info.origin.x, info.origin.y, f3);
+    out.F = f3[0];
     return out;
 }
 
@@ -659,21 +685,57 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 }
             }
         }
-        // Refused at one light's terminator: the same samples with that light's diffuse clamped
-        // per pixel (FitClamped), when that is within the tolerance. (Not for a checkered
-        // material, whose O_d is not one colour over the triangle.)
+        // Refused: one light's term split off and evaluated per pixel (FitSplit), when that is
+        // within the tolerance. At one light's terminator, its diffuse clamped; else, in a
+        // highlight, the brightest specular light's power. (Not for a checkered material, whose
+        // O_d is not one colour over the triangle; the power only for a light whose f(d) is 1.)
+        auto adopt = [&](const SplitFit& sf, const Color& scale, float n) {
+            worst = sf.est;
+            info.worst_point = sf.worst_point;
+            for (int c = 0; c < 3; ++c) t.I[c] = sf.R[c];
+            t.has_spec = true;
+            t.spec_base = sf.F;
+            t.spec_scale = scale;
+            t.n = n;
+        };
         if (!(worst <= tolerance) && kinked_lights == 1 && !m.checker) {
-            const ClampedFit cf = FitClamped(v, m, scene.lights[size_t(kink_light)], bary, info, pts + first_kink,
-                                             exact + first_kink, first_check - first_kink, check_exact);
-            if (cf.est <= tolerance) {
-                worst = cf.est;
-                info.worst_point = cf.worst_point;
+            const Light& light = scene.lights[size_t(kink_light)];
+            const Color scale = light.intensity * m.k_d * m.color;
+            const SplitFit sf = FitSplit(
+                v, bary, info, [&](const float w[3]) { return DiffuseFactorAt(v, light, w); }, scale, 1.0f,
+                pts + first_kink, exact + first_kink, first_check - first_kink, check_exact);
+            if (sf.est <= tolerance) {
+                adopt(sf, scale, 1.0f);
                 info.clamped_light = kink_light;
-                for (int c = 0; c < 3; ++c) t.I[c] = cf.R[c];
-                t.has_spec = true;
-                t.spec_base = cf.D;
-                t.spec_scale = cf.scale;
-                t.n = 1.0f;
+            }
+        }
+        if (!(worst <= tolerance) && kinked_lights == 0 && m.k_s != 0.0f && m.n >= 1.0f && !m.checker) {
+            // The light whose specular term is largest at the six samples.
+            int best = -1;
+            float best_term = 0.0f;
+            for (size_t li = 0; li < scene.lights.size(); ++li) {
+                const Light& light = scene.lights[li];
+                if (light.kind != LightKind::Directional && light.attenuation.enabled) continue;
+                const float I = light.intensity.r + light.intensity.g + light.intensity.b;
+                for (int s = 0; s < 6; ++s) {
+                    const float f = SpecularBaseAt(v, scene, light, kSampleBary[s]);
+                    const float term = f > 0.0f ? I * float(std::pow(double(f), double(m.n))) : 0.0f;
+                    if (term > best_term) {
+                        best_term = term;
+                        best = int(li);
+                    }
+                }
+            }
+            if (best >= 0) {
+                const Light& light = scene.lights[size_t(best)];
+                const Color scale = light.intensity * m.k_s * m.specular_color;
+                const SplitFit sf = FitSplit(
+                    v, bary, info, [&](const float w[3]) { return SpecularBaseAt(v, scene, light, w); }, scale, m.n,
+                    nullptr, nullptr, 0, check_exact);
+                if (sf.est <= tolerance) {
+                    adopt(sf, scale, m.n);
+                    info.highlight_light = best;
+                }
             }
         }
     }
@@ -752,10 +814,10 @@ FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTr
     info.est_error = std::numeric_limits<double>::infinity();
     const FastPhongSetupInfo& a = t012.info;
     const FastPhongSetupInfo& b = t023.info;
-    // (A triangle clamped at the terminator is not one quadratic: no quad fit either.)
+    // (A triangle with a term per pixel is not one quadratic: no quad fit either.)
     if (a.form != FastPhongForm::Quadratic || b.form != FastPhongForm::Quadratic || a.samples != 6 ||
-        b.samples != 6 || !std::isfinite(a.est_error) || !std::isfinite(b.est_error) || a.clamped_light >= 0 ||
-        b.clamped_light >= 0)
+        b.samples != 6 || !std::isfinite(a.est_error) || !std::isfinite(b.est_error) || t012.has_spec ||
+        t023.has_spec)
         return q;
     // The nine distinct samples: 012's six (v0, v1, v2, m01, m12, m20), then 023's v3, m23, m30
     // (its v0, v2 and m02 are 012's nodes 0, 2 and 5).
@@ -856,8 +918,8 @@ FastPhongTriangle FitFastPhongQuad(const FastPhongVertex v[4], const FastPhongTr
 }
 
 void FitFastPhongMonomials(const FastPhongVertex v[3], FastPhongTriangle& t) {
-    // (A clamped triangle's R and D are made by its set-up, whatever `monomials` asked.)
-    if (t.info.form != FastPhongForm::Quadratic || t.info.samples != 6 || t.info.clamped_light >= 0) return;
+    // (A split triangle's R and F are made by its set-up, whatever `monomials` asked.)
+    if (t.info.form != FastPhongForm::Quadratic || t.info.samples != 6 || t.has_spec) return;
     const Barycentric bary = MakeBarycentric(v, t.info.origin.x, t.info.origin.y);
     if (bary.ok) FitSixSample(bary, t);
 }

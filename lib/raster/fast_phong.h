@@ -18,7 +18,9 @@
 //               specular with the true per-point L and V). No per-pixel pow. Where one light's
 //               terminator (N.L = 0) crosses the triangle and the guard refuses the quadratic,
 //               that light's diffuse is split off and clamped per pixel: I = R + s max(D, 0),
-//               R and D quadratics through the same six samples (info.clamped_light).
+//               R and D quadratics through the same six samples (info.clamped_light); in a
+//               highlight, the brightest light's specular base S the same way, raised to n per
+//               pixel: I = R + s max(S, 0)^n (info.highlight_light).
 // A guard compares the chosen form against ExactPhongAt at a few points that are not fit points
 // and asks for subdivision (or, at kFastPhongMaxDepth, the exact per-pixel fallback) when the
 // estimated maximum error exceeds the tolerance.
@@ -104,6 +106,9 @@ struct FastPhongSetupInfo {
     // whose diffuse term is clamped per pixel, I = R + scale max(D, 0) (FastPhongTriangle's
     // has_spec term with n = 1); -1: none.
     int clamped_light = -1;
+    // Quadratic form: the light whose specular power is raised per pixel in a highlight,
+    // I = R + scale max(S, 0)^n, S its specular base (V.R or N.H); -1: none.
+    int highlight_light = -1;
 };
 
 struct FastPhongTriangle {
@@ -235,6 +240,7 @@ public:
     // frame cost 1026 calls to pow, about 20 us of a fast-Phong frame). Thread-safe.
     static std::shared_ptr<const PowTable> Shared(float n);
     float n() const { return n_; }
+    const float* data() const { return table_.data(); }  // kSize + 2 entries: (k / kSize)^n
     float operator()(float x) const {
         if (!(x > 0.0f)) return 0.0f;
         if (x >= 1.0f) return x == 1.0f ? 1.0f : std::pow(x, n_);

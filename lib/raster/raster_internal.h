@@ -144,12 +144,13 @@ struct Counters {
     size_t pixels_shaded = 0, pixels_tested = 0;
     size_t culled = 0, outside = 0, clipped = 0, degenerate = 0;
     size_t fp_accept = 0, fp_subdivide = 0, fp_fallback = 0, fp_quads = 0, fp_small = 0, fp_unsplit = 0,
-           fp_clamped = 0;
+           fp_clamped = 0, fp_highlight = 0;
     void Add(const Counters& o) {
         pixels_shaded += o.pixels_shaded; pixels_tested += o.pixels_tested;
         culled += o.culled; outside += o.outside; clipped += o.clipped; degenerate += o.degenerate;
         fp_accept += o.fp_accept; fp_subdivide += o.fp_subdivide; fp_fallback += o.fp_fallback; fp_quads += o.fp_quads;
         fp_small += o.fp_small; fp_unsplit += o.fp_unsplit; fp_clamped += o.fp_clamped;
+        fp_highlight += o.fp_highlight;
     }
 };
 

@@ -478,6 +478,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     st.fast_phong_small = counters.fp_small;
     st.fast_phong_unsplit = counters.fp_unsplit;
     st.fast_phong_clamped = counters.fp_clamped;
+    st.fast_phong_highlight = counters.fp_highlight;
     (void)total_vertices;
     return result;
 }

@@ -271,16 +271,19 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
 // a[c] + i (b[c] + i c2[c]) (Degree 2: fast Phong, [Eq 14-48] as a polynomial in i). Masked loads
 // and stores take the last pixels, at the row's end too. d, pid and rgb point at the span's first
 // pixel's depth, polygon id and colour. Returns the pixels written.
-// A fast-Phong triangle clamped at the terminator (clamp non-null: FastQuads::clamped) adds
-// clamp->scale[c] max(D(i), 0), D(i) = clamp->a + i (clamp->b + i clamp->c), to each channel.
-struct ClampTerm {
+// A fast-Phong triangle with a term per pixel (term non-null: FastQuads::has_spec) adds
+// term->scale[c] g(F(i)), F(i) = term->a + i (term->b + i term->c), to each channel: g(F) =
+// max(F, 0) when clamped at the terminator (no table), else PowTable's F^n (term->pow, its
+// operator() lane for lane: the same bits).
+struct PixelTerm {
     float a, b, c;
     float scale[3];
+    const PowTable* pow = nullptr;
 };
 template <int Degree>
 SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx, const float a[3], const float b[3],
                                         const float c2[3], float* d, int32_t* pid, float* rgb,
-                                        const ClampTerm* clamp = nullptr) {
+                                        const PixelTerm* term = nullptr) {
     using L = LaneOps<F16>;
     const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     // Float f of colour word k belongs to pixel (16 k + f) / 3.
@@ -312,10 +315,30 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
             else ch[k] = A[k] + idx * (B[k] + idx * C[k]);
         }
         if constexpr (Degree == 2) {
-            if (clamp) {  // (as ShadeSpan's has_spec term with the exponent-1 table: the same bits)
-                const F16 D = L::Splat(clamp->a) + idx * (L::Splat(clamp->b) + idx * L::Splat(clamp->c));
-                const F16 w = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(D, L::Splat(0.0f), _CMP_GT_OQ), D);  // max(D, 0)
-                for (int k = 0; k < 3; ++k) ch[k] = ch[k] + L::Splat(clamp->scale[k]) * w;
+            if (term) {  // (as ShadeSpan's has_spec term: the same bits)
+                const F16 F = L::Splat(term->a) + idx * (L::Splat(term->b) + idx * L::Splat(term->c));
+                const __mmask16 positive = _mm512_cmp_ps_mask(F, L::Splat(0.0f), _CMP_GT_OQ);
+                F16 w = _mm512_maskz_mov_ps(positive, F);  // max(F, 0): the clamp, exponent 1
+                if (term->pow) {  // F^n from the table: x = F in (0, 1), s = x kSize, k = int(s)
+                    const __mmask16 below1 = _mm512_mask_cmp_ps_mask(positive, F, L::Splat(1.0f), _CMP_LT_OQ);
+                    const F16 sx = F * L::Splat(float(PowTable::kSize));
+                    const __m512i k = _mm512_maskz_cvttps_epi32(below1, sx);
+                    const F16 t = sx - __builtin_convertvector(I16(k), F16);
+                    const float* table = term->pow->data();
+                    const F16 t0 = F16(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), below1, k, table, 4));
+                    const F16 t1 = F16(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), below1, _mm512_add_epi32(k, _mm512_set1_epi32(1)), table, 4));
+                    w = _mm512_maskz_mov_ps(below1, t0 + t * (t1 - t0));
+                    // F >= 1 (rare: the quadratic past the highlight's peak): the table's own pow.
+                    if (const __mmask16 above = positive & ~below1 & inside) {
+                        alignas(64) float lanes[16], out[16];
+                        L::Store(lanes, F);
+                        L::Store(out, w);
+                        for (int l = 0; l < 16; ++l)
+                            if (above >> l & 1u) out[l] = (*term->pow)(lanes[l]);
+                        w = L::Load(out);
+                    }
+                }
+                for (int k = 0; k < 3; ++k) ch[k] = ch[k] + L::Splat(term->scale[k]) * w;
             }
         }
         F16 w[3];
@@ -976,9 +999,9 @@ struct Scanner {
             }
         }
         if constexpr (K == Kind::Quadratic && !Incr) {
-            // (A triangle clamped at the terminator takes the sixteen-lane loop too.)
+            // (On AVX-512 a triangle with a term per pixel takes the sixteen-lane loop too.)
             const FastQuads& q = *p.quads;
-            if ((!q.has_spec || (q.clamped && f.avx512)) && !f.options.coverage_count) {
+            if ((!q.has_spec || f.avx512) && !f.options.coverage_count) {
                 QuadraticSpan(p, s);
                 return;
             }
@@ -989,8 +1012,9 @@ struct Scanner {
     // Fast Phong's plain span (direct mode, no per-pixel power, not recorded): ShadeSpan's
     // Quadratic loop alone, small enough to be inlined into the scanline loop as Gouraud's is.
     // [Eq 14-48] along the span as a + i (b + i c) per channel, sixteen pixels at a time on
-    // AVX-512 (ColourSpanAvx512), four otherwise. On AVX-512 also the triangles clamped at the
-    // terminator, + scale max(D, 0) with D's own a + i (b + i c) (the fourth lane of `sq`).
+    // AVX-512 (ColourSpanAvx512), four otherwise. On AVX-512 also the triangles with a term per
+    // pixel (clamped at the terminator, or a highlight's power), + scale g(F) with F's own
+    // a + i (b + i c) (the fourth lane of `sq`).
     void QuadraticSpan(const RasterPolygon& p, const Span& s) {
         FlushPhong();
         const FastQuads& ft = *p.quads;
@@ -1003,10 +1027,11 @@ struct Scanner {
 #if SHADELAB_HAS_AVX2_PATH
         if (f.avx512) {  // the same loop sixteen pixels at a time
             const float a[3] = {Aq[0], Aq[1], Aq[2]}, b[3] = {Bq[0], Bq[1], Bq[2]}, c[3] = {Cq[0], Cq[1], Cq[2]};
-            const ClampTerm clamp{Aq[3], Bq[3], Cq[3], {ft.spec_scale.r, ft.spec_scale.g, ft.spec_scale.b}};
+            const PixelTerm term{Aq[3], Bq[3], Cq[3], {ft.spec_scale.r, ft.spec_scale.g, ft.spec_scale.b},
+                                 ft.clamped ? nullptr : f.pow_tables[size_t(p.object)].get()};
             counters.pixels_tested += size_t(n);
             counters.pixels_shaded += ColourSpanAvx512<2>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0,
-                                                          &crow[x0].x, ft.has_spec ? &clamp : nullptr);
+                                                          &crow[x0].x, ft.has_spec ? &term : nullptr);
             return;
         }
 #endif
@@ -1285,7 +1310,7 @@ struct Scanner {
             e.polygon = p.id;
             e.label = "T";
             SetOps(e.operands, {{"A", in.A}, {"B", in.B}, {"C", in.C}, {"a", in.a}, {"b", in.b}, {"c", in.c},
-                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 39);
+                          {"d", in.d}, {"e", in.e}, {"f", in.f}, {"g", in.g}, {"h", in.h}, {"i", in.i}}, 40);
             for (size_t k = 0; k < 6; ++k) e.operands.emplace_back(Indexed("T", k), in.T[k]);
             for (int c = 0; c < 3; ++c)
                 for (size_t k = 0; k < 6; ++k)
@@ -1303,11 +1328,14 @@ struct Scanner {
                 e.operands.emplace_back("n", double(ft.n));
             }
             if (in.clamped_light >= 0) e.operands.emplace_back("clamped_light", double(in.clamped_light));
+            if (in.highlight_light >= 0) e.operands.emplace_back("highlight_light", double(in.highlight_light));
             e.note = in.form == FastPhongForm::Vertex     ? "form: vertex (textbook)"
                      : in.form == FastPhongForm::Centroid ? "form: centroid"
                      : in.corners == 4 ? "form: quad, least-squares quadratic through 9 exact samples"
                      : in.clamped_light >= 0
                          ? "form: quadratics through 6 exact samples, the terminator's diffuse clamped per pixel"
+                     : in.highlight_light >= 0
+                         ? "form: quadratics through 6 exact samples, the highlight's specular base raised to n per pixel"
                          : "form: quadratic through 6 exact samples";
             Event& g = rec.NewEvent();
             g.kind = EventKind::GuardDecision;

@@ -253,6 +253,7 @@ void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri
     if (t.decision == FastPhongDecision::Accept) {
         ++out.counters.fp_accept;
         if (t.info.clamped_light >= 0) ++out.counters.fp_clamped;
+        if (t.info.highlight_light >= 0) ++out.counters.fp_highlight;
         p.kind = Kind::Quadratic;
         p.attrs = 0;
         p.fast = int(out.fast.size());

@@ -71,8 +71,9 @@ struct RenderStats {
     // at the depth limit, or degenerate.
     size_t fast_phong_accepted = 0, fast_phong_subdivided = 0, fast_phong_fallback = 0, fast_phong_quads = 0;
     size_t fast_phong_small = 0, fast_phong_unsplit = 0;
-    // Of the accepted, triangles clamped at one light's terminator (FastPhongSetupInfo::clamped_light).
-    size_t fast_phong_clamped = 0;
+    // Of the accepted, triangles with one light's term split off per pixel: clamped at its
+    // terminator (FastPhongSetupInfo::clamped_light), or its highlight's power (highlight_light).
+    size_t fast_phong_clamped = 0, fast_phong_highlight = 0;
     // Ray tracer
     double bvh_build_ms = 0.0;
     size_t primary_rays = 0, shadow_rays = 0, secondary_rays = 0, shadow_rays_skipped = 0;

@@ -22,15 +22,19 @@ check "render fast-phong vertex" 0 "$bin" render bench-sphere --shading fast-pho
 check "render coverage" 0 "$bin" render bench-sphere --shading flat --coverage --size 64x64 --out "$tmp/cov.pfm"
 
 # Fast Phong's guard tolerance (8-bit levels): a tighter guard refuses more triangles, a loose one
-# none (bench-sphere 64 at 1024x1024: 38 subdivided and 30 too small to split at the default).
+# none (bench-sphere 64 at 1024x1024: at the default none is subdivided, 33 are clamped at the
+# terminator and 25 take their highlight's power per pixel; at a quarter level 4 are subdivided).
 stat() { sed -n "s/.*\"$2\": \([0-9]*\).*/\1/p" "$1"; }
 for t in 0.25 1 100; do
     check "guard tolerance $t" 0 "$bin" render bench-sphere --shading fast-phong --size 1024x1024 --guard-tolerance "$t" --out "$tmp/g$t.pfm" --stats "$tmp/g$t.json"
 done
 sub_tight=$(stat "$tmp/g0.25.json" fast_phong_subdivided); sub=$(stat "$tmp/g1.json" fast_phong_subdivided)
 sub_loose=$(stat "$tmp/g100.json" fast_phong_subdivided); uns_loose=$(stat "$tmp/g100.json" fast_phong_unsplit)
-{ [ -n "$sub" ] && [ "$sub" -gt 0 ] && [ "$sub_tight" -gt "$sub" ] && [ "$sub_loose" -eq 0 ] && [ "$uns_loose" -eq 0 ]; } ||
-    { echo "FAIL guard tolerance: subdivided $sub_tight / $sub / $sub_loose, unsplit at 100 levels $uns_loose"; fail=1; }
+split=$(( $(stat "$tmp/g1.json" fast_phong_clamped) + $(stat "$tmp/g1.json" fast_phong_highlight) ))
+split_loose=$(( $(stat "$tmp/g100.json" fast_phong_clamped) + $(stat "$tmp/g100.json" fast_phong_highlight) ))
+{ [ -n "$sub" ] && [ "$sub_tight" -gt "$sub" ] && [ "$sub_loose" -eq 0 ] && [ "$uns_loose" -eq 0 ] &&
+  [ "$split" -gt 0 ] && [ "$split_loose" -eq 0 ]; } ||
+    { echo "FAIL guard tolerance: subdivided $sub_tight / $sub / $sub_loose, unsplit at 100 levels $uns_loose, split $split / $split_loose"; fail=1; }
 cmp -s "$tmp/g1.pfm" "$tmp/g100.pfm" && { echo "FAIL guard tolerance: 1 and 100 levels drew the same image"; fail=1; }
 for t in 0 -1 300 nan; do
     check "bad guard tolerance $t" 1 "$bin" render bench-sphere --shading fast-phong --guard-tolerance "$t" --out "$tmp/x.png"

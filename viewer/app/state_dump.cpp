@@ -43,6 +43,7 @@ std::string DumpState(const AppState& s) {
             fp["small"] = st.fast_phong_small;
             fp["unsplit"] = st.fast_phong_unsplit;
             fp["clamped"] = st.fast_phong_clamped;
+            fp["highlight"] = st.fast_phong_highlight;
         }
         j["fast_phong"] = fp;
     }

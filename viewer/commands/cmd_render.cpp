@@ -60,6 +60,7 @@ std::string StatsJson(const RenderStats& s, const std::string& scene, const Rend
     field("fast_phong_small", std::to_string(s.fast_phong_small));
     field("fast_phong_unsplit", std::to_string(s.fast_phong_unsplit));
     field("fast_phong_clamped", std::to_string(s.fast_phong_clamped));
+    field("fast_phong_highlight", std::to_string(s.fast_phong_highlight));
     field("bvh_build_ms", num(s.bvh_build_ms));
     field("primary_rays", std::to_string(s.primary_rays));
     field("shadow_rays", std::to_string(s.shadow_rays));
