@@ -285,10 +285,14 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
     Trace t = RenderTrace(ps.scene, ps.options, sel);
     int counts[3] = {0, 0, 0};  // accepted as is, accepted after subdivision, fell back
     int too_small = 0;          // of the fallbacks: refused, but its pieces would not pay for their set-ups
+    int per_pixel = 0;          // of the accepted: one light's term per pixel (terminator, highlight)
+    bool split = false;         // the current polygon's set-up has a term per pixel
     size_t poly = 0;
     for (size_t i = 0; i < t.events.size(); ++i) {
         const Event& e = t.events[i];
         if (e.kind == EventKind::PolygonBegin) ++poly;
+        if (e.kind == EventKind::PolygonBegin || e.kind == EventKind::FastPhongSetup)
+            split = e.kind == EventKind::FastPhongSetup && (e.Find("clamped_light") || e.Find("highlight_light"));
         if (e.kind != EventKind::GuardDecision || poly == 0 || poly > t.polygons.size()) continue;
         const TracePolygon& tp = t.polygons[poly - 1];
         const Operand* depth = e.Find("depth");
@@ -303,6 +307,14 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
         Style st = Fill(colors[cls], 0.22f);
         out.drawing.Polygon(q, st);
         out.drawing.Polygon(q, Stroke(colors[cls], 0.7f));
+        if (split && cls < 2) {  // accepted with a term per pixel: an amber outline inside
+            ++per_pixel;
+            Vec2 c(0.0f);
+            for (const Vec2& v : q) c += v;
+            c /= float(q.size());
+            for (Vec2& v : q) v = c + 0.85f * (v - c);
+            out.drawing.Polygon(q, Stroke(Color(1.0f, 0.75f, 0.1f), 1.2f));
+        }
     }
     TextStyle ts;
     ts.size = 10.0f;
@@ -315,10 +327,16 @@ void DrawGuardOverlay(FigureResult& out, const FigureSpec& spec, int w, int h) {
         if (k == 2 && too_small > 0) text += " (" + std::to_string(too_small) + " too small to subdivide)";
         out.drawing.Text(Vec2(6.0f, float(h) - 8.0f - 13.0f * float(2 - k)), text, ts);
     }
+    if (per_pixel > 0) {
+        ts.color = Color(1.0f, 0.8f, 0.25f);
+        out.drawing.Text(Vec2(6.0f, float(h) - 8.0f - 13.0f * 3.0f),
+                         "amber: " + std::to_string(per_pixel) + " of those accepted, with a term per pixel", ts);
+    }
     out.values.push_back({"guard_accepted", counts[0]});
     out.values.push_back({"guard_accepted_subdivided", counts[1]});
     out.values.push_back({"guard_fallback", counts[2]});
     out.values.push_back({"guard_fallback_too_small", too_small});
+    out.values.push_back({"guard_accepted_per_pixel_term", per_pixel});
 }
 
 FigureResult BuildRender(const FigureSpec& spec, const FigureOptions& o) {
