@@ -19,7 +19,7 @@ dump state$t.json
 SCRIPT
   view --script "steps$t.txt"
   "$CHECK" png "shot$t.png" 1280 800
-  for key in accepted subdivided fallback small unsplit; do
+  for key in accepted subdivided fallback small unsplit clamped highlight; do
     ours=$(stat "state$t.json" "$key"); cli=$(stat "cli$t.json" "fast_phong_$key")
     [ -n "$ours" ] && [ "$ours" = "$cli" ] || { echo "FAIL tolerance $t: viewer $key '$ours', render --stats '$cli'"; exit 1; }
   done

@@ -97,10 +97,9 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
         if (s.frame && s.frame->stats.shading == "fast-phong") {
             // What the guard decided in the frame on screen (RenderStats).
             const RenderStats& st = s.frame->stats;
-            ImGui::TextDisabled("accepted %zu (%zu quads; per pixel: %zu clamped, %zu highlight),",
-                                st.fast_phong_accepted, st.fast_phong_quads, st.fast_phong_clamped,
-                                st.fast_phong_highlight);
-            ImGui::TextDisabled("subdivided %zu,", st.fast_phong_subdivided);
+            ImGui::TextDisabled("accepted %zu (%zu quads;", st.fast_phong_accepted, st.fast_phong_quads);
+            ImGui::TextDisabled("  a term per pixel: %zu clamped,", st.fast_phong_clamped);
+            ImGui::TextDisabled("  %zu highlight), subdivided %zu,", st.fast_phong_highlight, st.fast_phong_subdivided);
             ImGui::TextDisabled("exact Phong %zu (%zu small, %zu unsplit)", st.fast_phong_fallback, st.fast_phong_small,
                                 st.fast_phong_unsplit);
         }
