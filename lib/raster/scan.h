@@ -271,7 +271,7 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
 // a[c] + i (b[c] + i c2[c]) (Degree 2: fast Phong, [Eq 14-48] as a polynomial in i). Masked loads
 // and stores take the last pixels, at the row's end too. d, pid and rgb point at the span's first
 // pixel's depth, polygon id and colour. Returns the pixels written.
-// A fast-Phong triangle with a term per pixel (term non-null: FastQuads::has_spec) adds
+// A fast-Phong triangle with a term per pixel (Term, `term`: FastQuads::has_spec) adds
 // term->scale[c] g(F(i)), F(i) = term->a + i (term->b + i term->c), to each channel: g(F) =
 // max(F, 0) when clamped at the terminator (no table), else PowTable's F^n (term->pow, its
 // operator() lane for lane: the same bits).
@@ -280,7 +280,7 @@ struct PixelTerm {
     float scale[3];
     const PowTable* pow = nullptr;
 };
-template <int Degree>
+template <int Degree, bool Term = false>
 SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx, const float a[3], const float b[3],
                                         const float c2[3], float* d, int32_t* pid, float* rgb,
                                         const PixelTerm* term = nullptr) {
@@ -314,8 +314,8 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
             else if constexpr (Degree == 1) ch[k] = A[k] + idx * B[k];
             else ch[k] = A[k] + idx * (B[k] + idx * C[k]);
         }
-        if constexpr (Degree == 2) {
-            if (term) {  // (as ShadeSpan's has_spec term: the same bits)
+        if constexpr (Degree == 2 && Term) {
+            {  // (as ShadeSpan's has_spec term: the same bits)
                 const F16 F = L::Splat(term->a) + idx * (L::Splat(term->b) + idx * L::Splat(term->c));
                 const __mmask16 positive = _mm512_cmp_ps_mask(F, L::Splat(0.0f), _CMP_GT_OQ);
                 F16 w = _mm512_maskz_mov_ps(positive, F);  // max(F, 0): the clamp, exponent 1
@@ -1030,8 +1030,10 @@ struct Scanner {
             const PixelTerm term{Aq[3], Bq[3], Cq[3], {ft.spec_scale.r, ft.spec_scale.g, ft.spec_scale.b},
                                  ft.clamped ? nullptr : f.pow_tables[size_t(p.object)].get()};
             counters.pixels_tested += size_t(n);
-            counters.pixels_shaded += ColourSpanAvx512<2>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0,
-                                                          &crow[x0].x, ft.has_spec ? &term : nullptr);
+            // (The term as a template argument: the plain quadratics' loop has no branch for it.)
+            counters.pixels_shaded +=
+                ft.has_spec ? ColourSpanAvx512<2, true>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0, &crow[x0].x, &term)
+                            : ColourSpanAvx512<2>(n, p.id, s.z0, s.dzdx, a, b, c, drow + x0, prow + x0, &crow[x0].x);
             return;
         }
 #endif
