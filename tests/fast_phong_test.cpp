@@ -404,6 +404,42 @@ TEST(FastPhongGuard, SeesTheTerminatorKink) {
     EXPECT_EQ(t.decision, FastPhongDecision::Subdivide);
 }
 
+// A split triangle (one light's term per pixel) is exact at its six samples (vertices, edge
+// midpoints): R and F are their P2 interpolants.
+void ExpectExactAtTheSixSamples(const FastPhongVertex v[3], const Scene& s, const Material& m,
+                                const FastPhongTriangle& t) {
+    const float nodes[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5f, 0.5f, 0}, {0, 0.5f, 0.5f}, {0.5f, 0, 0.5f}};
+    for (const auto& w : nodes) {
+        const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
+        EXPECT_LT(MaxDiff(t.Evaluate(p.x, p.y), ExactPhongAt(v, s, m, p.x, p.y)), 2e-6) << p.x << ", " << p.y;
+    }
+}
+
+// The largest error against exact Phong over a 60-step barycentric grid of t's form (`split`)
+// and of the plain P2 interpolant of its six samples (`plain`: what one quadratic through them
+// would draw).
+struct GridErrors {
+    double split = 0.0, plain = 0.0;
+};
+GridErrors SplitAndPlainErrors(const FastPhongVertex v[3], const Scene& s, const Material& m,
+                               const FastPhongTriangle& t) {
+    const Color* f = t.info.sample_I;
+    GridErrors e;
+    const int G = 60;
+    for (int i = 0; i <= G; ++i) {
+        for (int j = 0; i + j <= G; ++j) {
+            const float l1 = float(i) / G, l2 = float(j) / G, l0 = 1.0f - l1 - l2;
+            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
+            const Color exact = ExactPhongAt(v, s, m, p.x, p.y);
+            const Color p2 = f[0] * (l0 * (2 * l0 - 1)) + f[1] * (l1 * (2 * l1 - 1)) + f[2] * (l2 * (2 * l2 - 1)) +
+                             f[3] * (4 * l0 * l1) + f[4] * (4 * l1 * l2) + f[5] * (4 * l2 * l0);
+            e.split = std::max(e.split, MaxDiff(t.Evaluate(p.x, p.y), exact));
+            e.plain = std::max(e.plain, MaxDiff(p2, exact));
+        }
+    }
+    return e;
+}
+
 // A smaller triangle across the terminator (half-angle 15 deg, the light 85 deg off the axis: N.L
 // from about cos 70 = 0.34 to cos 100 = -0.17). One quadratic through the six samples misses the kink by
 // more than the tolerance; with the light's diffuse split off and clamped per pixel,
@@ -422,39 +458,22 @@ TEST(FastPhongGuard, ClampsTheDiffuseAtTheTerminatorInsteadOfSubdividing) {
     EXPECT_EQ(t.n, 1.0f);
     const Color scale = s.lights[0].intensity * m.k_d * m.color;  // I_l k_d O_d (k_a = k_s = 0 here)
     EXPECT_LT(MaxDiff(t.spec_scale, scale), 1e-7);
-    // Exact at the six samples (vertices, edge midpoints): R and D are their P2 interpolants.
-    const float nodes[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5f, 0.5f, 0}, {0, 0.5f, 0.5f}, {0.5f, 0, 0.5f}};
-    for (const auto& w : nodes) {
-        const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
-        EXPECT_LT(MaxDiff(t.Evaluate(p.x, p.y), ExactPhongAt(v, s, m, p.x, p.y)), 2e-6);
-    }
-    // Over a dense grid: N.L takes both signs, the clamped form stays within the tolerance and
-    // its estimate, and the plain P2 interpolant of the same samples does not.
-    auto p2 = [&](float l0, float l1, float l2) {
-        const Color* f = t.info.sample_I;
-        return f[0] * (l0 * (2 * l0 - 1)) + f[1] * (l1 * (2 * l1 - 1)) + f[2] * (l2 * (2 * l2 - 1)) +
-               f[3] * (4 * l0 * l1) + f[4] * (4 * l1 * l2) + f[5] * (4 * l2 * l0);
-    };
+    ExpectExactAtTheSixSamples(v, s, m, t);
+    // N.L takes both signs at the vertices; over a dense grid the clamped form stays within the
+    // tolerance and its estimate, and the plain P2 interpolant of the same samples does not.
     const Vec3 L = -s.lights[0].direction;
-    double truth = 0.0, plain = 0.0, min_NL = 1.0, max_NL = -1.0;
-    const int G = 60;
-    for (int i = 0; i <= G; ++i) {
-        for (int j = 0; i + j <= G; ++j) {
-            const float l1 = float(i) / G, l2 = float(j) / G, l0 = 1.0f - l1 - l2;
-            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
-            const Color exact = ExactPhongAt(v, s, m, p.x, p.y);
-            truth = std::max(truth, MaxDiff(t.Evaluate(p.x, p.y), exact));
-            plain = std::max(plain, MaxDiff(p2(l0, l1, l2), exact));
-            const double NL = glm::dot(glm::normalize(l0 * v[0].N + l1 * v[1].N + l2 * v[2].N), L);
-            min_NL = std::min(min_NL, NL);
-            max_NL = std::max(max_NL, NL);
-        }
+    double min_NL = 1.0, max_NL = -1.0;
+    for (int k = 0; k < 3; ++k) {
+        const double NL = glm::dot(glm::normalize(v[k].N), L);
+        min_NL = std::min(min_NL, NL);
+        max_NL = std::max(max_NL, NL);
     }
     EXPECT_LT(min_NL, -0.05);
     EXPECT_GT(max_NL, 0.2);
-    EXPECT_GT(plain, tol) << "one quadratic would have been refused";
-    EXPECT_LE(truth, tol);
-    EXPECT_GE(t.info.est_error * 1.05 + 1e-6, truth) << "estimate " << t.info.est_error << " true " << truth;
+    const GridErrors e = SplitAndPlainErrors(v, s, m, t);
+    EXPECT_GT(e.plain, tol) << "one quadratic would have been refused";
+    EXPECT_LE(e.split, tol);
+    EXPECT_GE(t.info.est_error * 1.05 + 1e-6, e.split) << "estimate " << t.info.est_error << " true " << e.split;
     // Without a terminator on the triangle nothing is clamped.
     MakeSpreadTriangle(15.0, v, s, m, 40.0, 0.0);
     const FastPhongTriangle lit = SetupFastPhong(v, s, m, FastPhongForm::Quadratic, tol, 0);
@@ -484,30 +503,11 @@ TEST(FastPhongGuard, RaisesTheHighlightsBaseToNPerPixelInsteadOfSubdividing) {
     EXPECT_TRUE(t.has_spec);
     EXPECT_EQ(t.n, 32.0f);
     EXPECT_LT(MaxDiff(t.spec_scale, s.lights[0].intensity * m.k_s * m.specular_color), 1e-7);
-    const float nodes[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5f, 0.5f, 0}, {0, 0.5f, 0.5f}, {0.5f, 0, 0.5f}};
-    for (const auto& w : nodes) {
-        const Vec2 p = w[0] * v[0].p + w[1] * v[1].p + w[2] * v[2].p;
-        EXPECT_LT(MaxDiff(t.Evaluate(p.x, p.y), ExactPhongAt(v, s, m, p.x, p.y)), 2e-6);
-    }
-    auto p2 = [&](float l0, float l1, float l2) {
-        const Color* f = t.info.sample_I;
-        return f[0] * (l0 * (2 * l0 - 1)) + f[1] * (l1 * (2 * l1 - 1)) + f[2] * (l2 * (2 * l2 - 1)) +
-               f[3] * (4 * l0 * l1) + f[4] * (4 * l1 * l2) + f[5] * (4 * l2 * l0);
-    };
-    double truth = 0.0, plain = 0.0;
-    const int G = 60;
-    for (int i = 0; i <= G; ++i) {
-        for (int j = 0; i + j <= G; ++j) {
-            const float l1 = float(i) / G, l2 = float(j) / G, l0 = 1.0f - l1 - l2;
-            const Vec2 p = l0 * v[0].p + l1 * v[1].p + l2 * v[2].p;
-            const Color exact = ExactPhongAt(v, s, m, p.x, p.y);
-            truth = std::max(truth, MaxDiff(t.Evaluate(p.x, p.y), exact));
-            plain = std::max(plain, MaxDiff(p2(l0, l1, l2), exact));
-        }
-    }
-    EXPECT_GT(plain, tol) << "one quadratic would have been refused";
-    EXPECT_LE(truth, tol);
-    EXPECT_GE(t.info.est_error * 1.05 + 1e-6, truth) << "estimate " << t.info.est_error << " true " << truth;
+    ExpectExactAtTheSixSamples(v, s, m, t);
+    const GridErrors e = SplitAndPlainErrors(v, s, m, t);
+    EXPECT_GT(e.plain, tol) << "one quadratic would have been refused";
+    EXPECT_LE(e.split, tol);
+    EXPECT_GE(t.info.est_error * 1.05 + 1e-6, e.split) << "estimate " << t.info.est_error << " true " << e.split;
     // Without a specular term there is nothing to raise: k_s = 0 keeps the plain quadratic
     // (accepted here: the diffuse alone is smooth enough).
     m.k_s = 0.0f;
