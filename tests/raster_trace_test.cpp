@@ -355,8 +355,8 @@ TEST(RasterTrace, TheGuardSubdividesOnlyWhereThePiecesPayForTheirSetUps) {
 // light's term per pixel (clamped at the terminator, or the highlight's power) instead of being
 // subdivided. Each recorded pixel of such a triangle is its set-up's form recomputed from the
 // recorded operands, I_c = R_c(dx, dy) + spec_scale_c max(S(dx, dy), 0)^n, and stays within the
-// guard's tolerance of exact Phong's pixel. (n = 1: exact; n = 32: through PowTable, within
-// n (n - 1) / (8 kSize^2) = 1.2e-4 of the power, times the scale.)
+// guard's tolerance of exact Phong's pixel. (n = 1: exact; n = 32: by repeated squaring, a few
+// ulp from std::pow; a non-integer n would go through PowTable, within n (n - 1) / (8 kSize^2).)
 TEST(RasterTrace, TrianglesWithATermPerPixelRecordTheirFormAndStayNearPhong) {
     Scene scene = BenchSphere(64);
     RenderOptions o;
@@ -399,7 +399,7 @@ TEST(RasterTrace, TrianglesWithATermPerPixelRecordTheirFormAndStayNearPhong) {
             const DVec3 scale = Vector(f, "spec_scale");
             const DVec3 expect(quadratic("Ir_T") + scale.x * g, quadratic("Ig_T") + scale.y * g,
                                quadratic("Ib_T") + scale.z * g);
-            const double table = n == 1.0 ? 0.0 : n * (n - 1.0) / (8.0 * PowTable::kSize * PowTable::kSize);
+            const double table = n == std::floor(n) ? 0.0 : n * (n - 1.0) / (8.0 * PowTable::kSize * PowTable::kSize);
             EXPECT_LT(MaxDiff(AsVec(e.result), expect), 2e-5 + table * scale.x) << "(" << e.x << ", " << e.y << ")";
             const Color exact = phong.framebuffer.color.at(e.x, e.y);
             EXPECT_LT(MaxDiff(AsVec(e.result), DVec3(exact)), double(o.fast_phong_tolerance) + 1e-5)

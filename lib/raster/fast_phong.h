@@ -230,7 +230,8 @@ inline SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y) {
 }
 
 // x^n for x in [0, 1] by a table with linear interpolation (Bishop & Weimer's "one memory
-// reference"), for the per-pixel specular power of has_spec triangles. Absolute error below
+// reference"), for the per-pixel specular power of has_spec triangles when n is not an integer
+// (raster's SpecPower raises integer n by repeated squaring). Absolute error below
 // n (n - 1) / (8 * kSize^2) (1.2e-4 for n = 32), exact at 0 and 1.
 class PowTable {
 public:

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -65,6 +67,33 @@ struct Edge {
 
 struct FastQuads;
 
+// max(x, 0)^n per pixel, fast Phong's has_spec term (a Taylor form's specular, a split triangle's
+// term): integer n (1 to 1024) by repeated squaring, as Phong's pixel shader raises its power (a
+// few ulp from std::pow), other n by Bishop and Weimer's table (PowTable). Bases below min_base,
+// whose power is below the smallest normal float, give 0 (no subnormal arithmetic, as in the
+// pixel shader); for n = 1 (the terminator's clamp) min_base is 0: exactly max(x, 0).
+struct SpecPower {
+    int int_n = 0;
+    float min_base = 0.0f;
+    std::shared_ptr<const PowTable> table;  // non-integer n
+    static SpecPower For(float n) {
+        SpecPower p;
+        p.int_n = (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0;
+        if (p.int_n > 1) {
+            p.min_base = float(std::pow(double(std::numeric_limits<float>::min()), 1.0 / p.int_n));
+            while (PowInt(p.min_base, unsigned(p.int_n)) < std::numeric_limits<float>::min())
+                p.min_base = std::nextafter(p.min_base, 1.0f);
+        }
+        if (p.int_n == 0) p.table = PowTable::Shared(n);
+        return p;
+    }
+    float operator()(float x) const {
+        if (!(x > 0.0f)) return 0.0f;
+        if (int_n > 0) return x < min_base ? 0.0f : PowInt(x, unsigned(int_n));
+        return (*table)(x);
+    }
+};
+
 struct RasterPolygon {
     int32_t id = -1, object = -1, face = -1;
     Kind kind = Kind::Flat;
@@ -103,7 +132,7 @@ struct FastQuads {
     F4 T[6];
     double ox = 0.0, oy = 0.0;
     // Clamped at the terminator (FastPhongSetupInfo::clamped_light): the has_spec term is
-    // spec_scale max(spec_base, 0), exponent 1 (FrameData::linear_pow), not the material's n.
+    // spec_scale max(spec_base, 0), exponent 1 (FrameData::linear_power), not the material's n.
     bool clamped = false;
     explicit FastQuads(const FastPhongTriangle& t)
         : I{t.I[0], t.I[1], t.I[2]}, has_spec(t.has_spec), spec_base(t.spec_base), spec_scale(t.spec_scale),
@@ -187,8 +216,8 @@ struct FrameData {
     UninitVector<const RasterPolygon*> polygons;
     std::vector<UninitVector<uint32_t>> bands;  // per band: indices of polygons touching it
     std::vector<std::unique_ptr<PixelShader>> shaders;   // per object
-    std::vector<std::shared_ptr<const PowTable>> pow_tables;   // per object (fast Phong specular)
-    std::shared_ptr<const PowTable> linear_pow;                // exponent 1 (fast Phong, clamped triangles)
+    std::vector<SpecPower> spec_powers;  // per object, its material's n (fast Phong's has_spec term)
+    SpecPower linear_power = SpecPower::For(1.0f);  // exponent 1 (fast Phong, clamped triangles)
     // Per object: first global polygon id, per-vertex clip coordinates and Gouraud intensities.
     // Sized unwritten: the vertex phase writes every element before any is read (zero-filling
     // them first was 7 us of serial work a bench-sphere 64 frame, 20 MB at 1024 slices).

@@ -135,13 +135,10 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         if (options.shading == Shading::Gouraud || options.shading == Shading::FastPhong)
             f.vertex_I[o].resize(obj.mesh.VertexCount());
         f.shaders.push_back(std::make_unique<PixelShader>(scene, obj.material));
-        f.pow_tables.push_back(options.shading == Shading::FastPhong ? PowTable::Shared(obj.material.n)
-                                                                     : nullptr);
+        f.spec_powers.push_back(options.shading == Shading::FastPhong ? SpecPower::For(obj.material.n) : SpecPower{});
         total_vertices += obj.mesh.VertexCount();
         total_faces += obj.mesh.FaceCount();
     }
-    if (options.shading == Shading::FastPhong && options.fast_phong == FastPhongForm::Quadratic)
-        f.linear_pow = PowTable::Shared(1.0f);  // triangles clamped at the terminator
 
     // Each phase's work is claimed block by block (atomic counters) rather than split in equal
     // parts: a thread that starts late (woken from the pool) or is preempted on these shared

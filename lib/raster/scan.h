@@ -273,12 +273,11 @@ SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32
 // pixel's depth, polygon id and colour. Returns the pixels written.
 // A fast-Phong triangle with a term per pixel (Term, `term`: FastQuads::has_spec) adds
 // term->scale[c] g(F(i)), F(i) = term->a + i (term->b + i term->c), to each channel: g(F) =
-// max(F, 0) when clamped at the terminator (no table), else PowTable's F^n (term->pow, its
-// operator() lane for lane: the same bits).
+// SpecPower's max(F, 0)^n (term->power, its operator() lane for lane: the same bits).
 struct PixelTerm {
     float a, b, c;
     float scale[3];
-    const PowTable* pow = nullptr;
+    const SpecPower* power = nullptr;
 };
 template <int Degree, bool Term = false>
 SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx, const float a[3], const float b[3],
@@ -317,14 +316,24 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
         if constexpr (Degree == 2 && Term) {
             {  // (as ShadeSpan's has_spec term: the same bits)
                 const F16 F = L::Splat(term->a) + idx * (L::Splat(term->b) + idx * L::Splat(term->c));
+                const SpecPower& power = *term->power;
                 const __mmask16 positive = _mm512_cmp_ps_mask(F, L::Splat(0.0f), _CMP_GT_OQ);
                 F16 w = _mm512_maskz_mov_ps(positive, F);  // max(F, 0): the clamp, exponent 1
-                if (term->pow) {  // F^n from the table: x = F in (0, 1), s = x kSize, k = int(s)
+                if (power.int_n > 1) {  // PowInt lane for lane, on the bases at or above min_base
+                    const __mmask16 powered = _mm512_mask_cmp_ps_mask(positive, F, L::Splat(power.min_base), _CMP_GE_OQ);
+                    F16 base = _mm512_mask_mov_ps(L::Splat(1.0f), powered, F), result = L::Splat(1.0f);
+                    for (unsigned e = unsigned(power.int_n); e;) {
+                        if (e & 1u) result = result * base;
+                        e >>= 1u;
+                        if (e) base = base * base;
+                    }
+                    w = _mm512_maskz_mov_ps(powered, result);
+                } else if (power.int_n == 0) {  // F^n from the table: x = F in (0, 1), s = x kSize, k = int(s)
                     const __mmask16 below1 = _mm512_mask_cmp_ps_mask(positive, F, L::Splat(1.0f), _CMP_LT_OQ);
                     const F16 sx = F * L::Splat(float(PowTable::kSize));
                     const __m512i k = _mm512_maskz_cvttps_epi32(below1, sx);
                     const F16 t = sx - __builtin_convertvector(I16(k), F16);
-                    const float* table = term->pow->data();
+                    const float* table = power.table->data();
                     const F16 t0 = F16(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), below1, k, table, 4));
                     const F16 t1 = F16(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), below1, _mm512_add_epi32(k, _mm512_set1_epi32(1)), table, 4));
                     w = _mm512_maskz_mov_ps(below1, t0 + t * (t1 - t0));
@@ -334,7 +343,7 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
                         L::Store(lanes, F);
                         L::Store(out, w);
                         for (int l = 0; l < 16; ++l)
-                            if (above >> l & 1u) out[l] = (*term->pow)(lanes[l]);
+                            if (above >> l & 1u) out[l] = power(lanes[l]);
                         w = L::Load(out);
                     }
                 }
@@ -459,7 +468,7 @@ struct Scanner {
             float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
                         ddb = float(2.0 * ft.I[2].T[5]), dds = float(2.0 * ft.spec_base.T[5]);
-            const PowTable* pow_table = ft.clamped ? f.linear_pow.get() : f.pow_tables[size_t(p.object)].get();
+            const SpecPower& spec_power = ft.clamped ? f.linear_power : f.spec_powers[size_t(p.object)];
             const Color sc = ft.spec_scale;
             if constexpr (Incr) {
                 ForwardDiff r = SpanStart(ft.I[0], xc, yc), g = SpanStart(ft.I[1], xc, yc),
@@ -497,7 +506,7 @@ struct Scanner {
                         if (ft.has_spec) {
                             alignas(16) float sb[4], pw[4];
                             Store(sb, Splat(As) + fi * (Splat(Bs) + fi * Splat(Cs)));
-                            for (int l = 0; l < 4; ++l) pw[l] = (*pow_table)(sb[l]);
+                            for (int l = 0; l < 4; ++l) pw[l] = spec_power(sb[l]);
                             const F4 w = Load(pw);
                             const ColorWords4 spec = InterleaveColors4(Splat(sc.r) * w, Splat(sc.g) * w, Splat(sc.b) * w);
                             for (int k = 0; k < 3; ++k) c.w[k] = c.w[k] + spec.w[k];
@@ -519,7 +528,7 @@ struct Scanner {
                     float sb = 0.0f, pw = 0.0f;
                     if (ft.has_spec) {
                         sb = As + fi * (Bs + fi * Cs);
-                        pw = (*pow_table)(sb);
+                        pw = spec_power(sb);
                         c = Color(c.r + sc.r * pw, c.g + sc.g * pw, c.b + sc.b * pw);
                     }
                     shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
@@ -557,7 +566,7 @@ struct Scanner {
                 const float zbuf = drow[x0 + i];
                 const bool pass = z < zbuf;
                 Color c(fr, fg, fb);
-                if (ft.has_spec) c += sc * (*pow_table)(fs);
+                if (ft.has_spec) c += sc * spec_power(fs);
                 shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
                 if constexpr (Record) {
                     if (rec.WantsPixel(x0 + i, y)) {
@@ -1028,7 +1037,7 @@ struct Scanner {
         if (f.avx512) {  // the same loop sixteen pixels at a time
             const float a[3] = {Aq[0], Aq[1], Aq[2]}, b[3] = {Bq[0], Bq[1], Bq[2]}, c[3] = {Cq[0], Cq[1], Cq[2]};
             const PixelTerm term{Aq[3], Bq[3], Cq[3], {ft.spec_scale.r, ft.spec_scale.g, ft.spec_scale.b},
-                                 ft.clamped ? nullptr : f.pow_tables[size_t(p.object)].get()};
+                                 ft.clamped ? &f.linear_power : &f.spec_powers[size_t(p.object)]};
             counters.pixels_tested += size_t(n);
             // (The term as a template argument: the plain quadratics' loop has no branch for it.)
             counters.pixels_shaded +=
