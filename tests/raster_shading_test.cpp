@@ -13,6 +13,7 @@
 #include <map>
 
 #include "raster/pixel_shader.h"
+#include "raster/raster_internal.h"  // SpecPower
 #include "raster_test_scenes.h"
 #include "scene/generators.h"
 #include "scene/scene_loader.h"
@@ -715,6 +716,46 @@ TEST(RasterStats, CountsAndCulling) {
     EXPECT_EQ(all.stats.polygons_culled, 0u);
     EXPECT_TRUE(SameFramebuffer(r.framebuffer, all.framebuffer) ||
                 CompareImages(r.framebuffer.color, all.framebuffer.color).max_abs == 0.0);
+}
+
+}  // namespace
+}  // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+// Fast Phong's per-pixel power: an integer n by repeated squaring, within a few ulp of std::pow,
+// 0 at and below 0 and below min_base (whose power is below the smallest normal float); n = 1
+// is exactly max(x, 0); any other n is PowTable's.
+TEST(RasterSpecPower, IntegerByRepeatedSquaringOthersByTheTable) {
+    using raster::SpecPower;
+    const SpecPower p32 = SpecPower::For(32.0f);
+    EXPECT_EQ(p32.int_n, 32);
+    EXPECT_EQ(p32.table, nullptr);
+    for (float x : {0.001f, 0.2f, 0.5f, 0.93f, 0.999f, 1.0f, 1.5f}) {
+        const double exact = std::pow(double(x), 32.0);
+        if (exact < double(std::numeric_limits<float>::min())) continue;
+        EXPECT_NEAR(p32(x), exact, 8.0 * exact * std::numeric_limits<float>::epsilon()) << x;
+    }
+    EXPECT_EQ(p32(0.0f), 0.0f);
+    EXPECT_EQ(p32(-0.5f), 0.0f);
+    EXPECT_EQ(p32(std::numeric_limits<float>::quiet_NaN()), 0.0f);
+    // min_base is the smallest base whose 32nd power is a normal float (about 0.0647).
+    EXPECT_GE(raster::PowInt(p32.min_base, 32), std::numeric_limits<float>::min());
+    EXPECT_LT(raster::PowInt(std::nextafter(p32.min_base, 0.0f), 32), std::numeric_limits<float>::min());
+    EXPECT_NEAR(p32.min_base, std::pow(double(std::numeric_limits<float>::min()), 1.0 / 32.0), 1e-6);
+    EXPECT_EQ(p32(std::nextafter(p32.min_base, 0.0f)), 0.0f);
+    EXPECT_GT(p32(p32.min_base), 0.0f);
+    // n = 1: the terminator's clamp, exactly max(x, 0), subnormal x too.
+    const SpecPower p1 = SpecPower::For(1.0f);
+    EXPECT_EQ(p1.min_base, 0.0f);
+    for (float x : {1e-40f, 0.3f, 1.0f, 7.0f}) EXPECT_EQ(p1(x), x);
+    EXPECT_EQ(p1(-0.3f), 0.0f);
+    // A non-integer exponent: the table.
+    const SpecPower p25 = SpecPower::For(2.5f);
+    EXPECT_EQ(p25.int_n, 0);
+    ASSERT_NE(p25.table, nullptr);
+    for (float x : {0.1f, 0.45f, 0.8f}) EXPECT_EQ(p25(x), (*PowTable::Shared(2.5f))(x));
 }
 
 }  // namespace
