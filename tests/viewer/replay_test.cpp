@@ -61,6 +61,34 @@ TEST(Replay, StepsByUnitForwardAndBack) {
     EXPECT_EQ(r.cursor(), 0);
 }
 
+// Fast Phong in direct mode records one FastPhongStep per pixel, carrying its colour and depth:
+// those are the pixels to step by and to find. In incremental mode a Pixel event follows each
+// step, and the step (no colour) is not a pixel of its own.
+TEST(Replay, FastPhongStepsArePixelsInDirectMode) {
+    Trace t;
+    t.width = 8;
+    t.height = 8;
+    t.selection = Selection::Scanline(5);
+    Event direct[2] = {Ev(EventKind::FastPhongStep, 0, 3, 5), Ev(EventKind::FastPhongStep, 0, 4, 5)};
+    for (Event& e : direct) e.operands = {{"f", Vec3(0.5f)}, {"colour", Vec3(0.5f)}};
+    Event incremental = Ev(EventKind::FastPhongStep, 0, 5, 5);
+    incremental.operands = {{"f", Vec3(0.5f)}, {"delta", Vec3(0.0f)}};
+    t.events = {Ev(EventKind::PolygonBegin, 0), Ev(EventKind::SpanSetup, 0, 3, 5), direct[0], direct[1],
+                incremental, Ev(EventKind::Pixel, 0, 5, 5), Ev(EventKind::PolygonEnd, 0)};
+    Replay r;
+    r.Reset(&t);
+    EXPECT_TRUE(r.Step(StepUnit::Pixel, 1));
+    EXPECT_EQ(r.cursor(), 2);
+    EXPECT_TRUE(r.Step(StepUnit::Pixel, 1));
+    EXPECT_EQ(r.cursor(), 3);
+    EXPECT_TRUE(r.Step(StepUnit::Pixel, 1));
+    EXPECT_EQ(r.cursor(), 5);  // the incremental step at 4 is passed over: its Pixel event counts
+    EXPECT_EQ(r.FindPixel(4, 5), 3);
+    EXPECT_EQ(r.FindPixel(5, 5), 5);
+    EXPECT_TRUE(IsPixelEvent(t.events[2]));
+    EXPECT_FALSE(IsPixelEvent(t.events[4]));
+}
+
 TEST(Replay, DerivedStateAtTheCursor) {
     const Trace t = TwoPolygons();
     Replay r;
@@ -106,6 +134,24 @@ TEST(EquationText, MissingOperandFallsBackToTheOperandList) {
     const EquationText t = FormatEquation(e);
     EXPECT_FALSE(t.templated);
     EXPECT_EQ(t.symbolic, "Ip = 14-39(q)");
+}
+
+// A fast-Phong pixel with a term per pixel shows it beside the quadratic; without one, the
+// quadratic's forward difference.
+TEST(EquationText, FastPhongStepShowsItsTermPerPixel) {
+    Event e;
+    e.kind = EventKind::FastPhongStep;
+    e.eq = Eq::Eq14_48;
+    e.label = "I";
+    e.operands = {{"f", Vec3(0.25f)}, {"delta", Vec3(0.5f)}, {"2T5", Vec3(0.0f)}, {"spec_base", 0.5}, {"spec", 0.125}};
+    e.result = Vec3(0.3f);
+    EquationText t = FormatEquation(e);
+    EXPECT_TRUE(t.templated);
+    EXPECT_EQ(t.symbolic, "I = f + s·max(spec_base, 0)ⁿ = f + s·spec");
+    EXPECT_EQ(t.numeric, "= 0.25 + s·0.125");
+    e.operands = {{"f", Vec3(0.25f)}, {"delta", Vec3(0.5f)}, {"2T5", Vec3(0.0f)}};
+    t = FormatEquation(e);
+    EXPECT_EQ(t.symbolic, "I = f + delta;  then Δ += 2T5");
 }
 
 TEST(EquationText, NumbersAreShortAndStable) {

@@ -54,6 +54,9 @@ constexpr Template kTemplates[] = {
     // Fast Phong [Eq 14-48]: the coefficients, then forward differences along the span
     {Eq::Eq14_48, "T", "{T5}·x² + {T4}·xy + {T3}·y² + {T2}·x + {T1}·y + {T0}"},
     {Eq::Eq14_48, "", "{label} = {T5}·{x}² + {T4}·{x}·{y} + {T3}·{y}² + {T2}·{x} + {T1}·{y} + {T0}"},
+    // (A triangle with a term per pixel, s = its set-up's spec_scale: the Taylor forms' specular,
+    // or the Quadratic form's terminator clamped, n = 1, or highlight raised to n.)
+    {Eq::Eq14_48, "", "{label} = {f} + s·max({spec_base}, 0)ⁿ = {f} + s·{spec}"},
     {Eq::Eq14_48, "", "{label} = {f} + {delta};  then Δ += {2T5}"},
     // The illumination model at a vertex or a pixel
     {Eq::Illumination, "", "{label} = k_a·I_a + I_l·(k_d·N·L + k_s·spec) = {ambient} + {diffuse0} + {specular0}"},

@@ -74,7 +74,7 @@ void DrawPixelMethods(AppState& s) {
         if (!t) return;
         for (const Event& e : t->events) {
             if (e.x != s.pick_x || e.y != s.pick_y) continue;
-            if (e.eq != Eq::FillRule && e.eq != Eq::DepthTest && e.kind != EventKind::Pixel) continue;
+            if (e.eq != Eq::FillRule && e.eq != Eq::DepthTest && !IsPixelEvent(e)) continue;
             ImGui::Bullet();
             ImGui::TextWrapped("polygon %d, %s: %s = %s%s%s", e.polygon, std::string(EqName(e.eq)).c_str(),
                                e.label.c_str(), FormatValueCompact(e.result).c_str(), e.note.empty() ? "" : "; ",

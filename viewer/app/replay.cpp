@@ -13,7 +13,6 @@ constexpr const char* kUnitNames[] = {"event", "pixel", "span", "scanline", "pol
 // The event kind that starts each unit (Scanline is handled by the app: it re-records).
 EventKind UnitKind(StepUnit unit) {
     switch (unit) {
-        case StepUnit::Pixel: return EventKind::Pixel;
         case StepUnit::Span: return EventKind::SpanSetup;
         case StepUnit::Polygon: return EventKind::PolygonBegin;
         default: return EventKind::Count;
@@ -58,7 +57,9 @@ bool Replay::Step(StepUnit unit, int count) {
     bool ok = true;
     for (int n = 0; n < std::abs(count); ++n) {
         int i = c + dir;
-        if (unit != StepUnit::Event) {
+        if (unit == StepUnit::Pixel) {
+            while (i >= 0 && i < size() && !IsPixelEvent(ev[i])) i += dir;
+        } else if (unit != StepUnit::Event) {
             const EventKind kind = UnitKind(unit);
             while (i >= 0 && i < size() && ev[i].kind != kind) i += dir;
         }
@@ -128,7 +129,7 @@ int Replay::FindPixel(int x, int y) const {
     if (!trace_) return -1;
     for (int i = 0; i < size(); ++i) {
         const Event& e = trace_->events[i];
-        if (e.kind == EventKind::Pixel && e.x == x && e.y == y) return i;
+        if (IsPixelEvent(e) && e.x == x && e.y == y) return i;
     }
     return -1;
 }
@@ -138,9 +139,13 @@ void Replay::Recompute() {
     if (empty()) return;
     for (int i = 0; i <= cursor_; ++i) {
         const Event& e = trace_->events[i];
-        if (e.kind != EventKind::Pixel || e.x < 0 || e.x >= int(row_.size())) continue;
+        if (!IsPixelEvent(e) || e.x < 0 || e.x >= int(row_.size())) continue;
         if (PixelWritten(e) || !row_[e.x]) row_[e.x] = &e;
     }
+}
+
+bool IsPixelEvent(const Event& e) {
+    return e.kind == EventKind::Pixel || (e.kind == EventKind::FastPhongStep && e.Find("colour"));
 }
 
 bool PixelWritten(const Event& e) {

@@ -60,6 +60,10 @@ private:
 };
 
 // Whether a Pixel event wrote its pixel (its note or operands say when the depth test failed).
+// Whether event e is one pixel's value and depth test: a Pixel event, or a fast-Phong step in
+// direct mode, which carries the pixel's colour and depth itself (in incremental mode a Pixel
+// event follows each step, and the step alone is not one).
+bool IsPixelEvent(const Event& e);
 bool PixelWritten(const Event& e);
 // The colour a Pixel event wrote (operand "color"/"colour"/"rgb", else a 3-vector result).
 std::optional<Color> PixelColor(const Event& e);
