@@ -356,16 +356,24 @@ struct SplitFit {
     Vec2 worst_point{0.0f};
     Quadratic R[3], F;
 };
+// F at the six samples (kSampleBary).
+template <class FactorAt>
+std::array<float, 6> AtTheSamples(const FactorAt& factor_at) {
+    std::array<float, 6> f;
+    for (int s = 0; s < 6; ++s) f[size_t(s)] = factor_at(kSampleBary[s]);
+    return f;
+}
+// (factor_nodes: F at the six samples, AtTheSamples(factor_at).)
 template <class FactorAt>
 SplitFit FitSplit(const FastPhongVertex v[3], const Barycentric& bary, const FastPhongSetupInfo& info,
-                  const FactorAt& factor_at, const Color& scale, float n, const float (*kink_w)[3],
-                  const Color* kink_exact, int kinks, const Color check_exact[7]) {
+                  const FactorAt& factor_at, const std::array<float, 6>& factor_nodes, const Color& scale, float n,
+                  const float (*kink_w)[3], const Color* kink_exact, int kinks, const Color check_exact[7]) {
     SplitFit out;
     auto g = [&](float x) { return x > 0.0f ? (n == 1.0f ? x : float(std::pow(double(x), double(n)))) : 0.0f; };
     Color Fn[6], Rn[6];  // node values (F in all three channels)
     float f_max = 0.0f;
     for (int s = 0; s < 6; ++s) {
-        const float f = factor_at(kSampleBary[s]);
+        const float f = factor_nodes[size_t(s)];
         Fn[s] = Color(f);
         Rn[s] = info.sample_I[s] - scale * g(f);
         f_max = std::max(f_max, f);
@@ -389,21 +397,32 @@ SplitFit FitSplit(const FastPhongVertex v[3], const Barycentric& bary, const Fas
         f_max = std::max(f_max, f);
         note(MaxAbsDiff(form_at(w), check_exact[k]), point(w));
     }
+    // The interior points (i, j, k) / 6, i, j, k >= 1, and the cubic models' values there.
     const CubicResidual modelR(rR), modelF(rF);
+    struct Interior {
+        float l0, l1;
+        Color eR;
+        double eF;
+    };
+    Interior pts[10];
+    int np = 0;
     double model_F_max = 0.0;
     for (int i = 1; i <= 4; ++i)
-        for (int j = 1; i + j <= 5; ++j) model_F_max = std::max(model_F_max, std::abs(double(modelF.At(i / 6.0f, j / 6.0f).r)));
+        for (int j = 1; i + j <= 5; ++j) {
+            Interior& q = pts[np++];
+            q.l0 = i / 6.0f;
+            q.l1 = j / 6.0f;
+            q.eR = modelR.At(q.l0, q.l1);
+            q.eF = std::abs(double(modelF.At(q.l0, q.l1).r));
+            model_F_max = std::max(model_F_max, q.eF);
+        }
     // g's largest slope over [0, F_max + the model's largest miss]
     const double slope = n == 1.0f ? 1.0 : double(n) * std::pow(double(f_max) + model_F_max, double(n) - 1.0);
-    for (int i = 1; i <= 4; ++i) {
-        for (int j = 1; i + j <= 5; ++j) {
-            const float l0 = i / 6.0f, l1 = j / 6.0f;
-            const Color eR = modelR.At(l0, l1);
-            const double eF = std::abs(double(modelF.At(l0, l1).r)) * slope;
-            double err = 0.0;
-            for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(double(eR[c])) + std::abs(double(scale[c])) * eF);
-            note(err, l0 * v[0].p + l1 * v[1].p + (1.0f - l0 - l1) * v[2].p);
-        }
+    for (const Interior& q : pts) {
+        const double eF = q.eF * slope;
+        double err = 0.0;
+        for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(double(q.eR[c])) + std::abs(double(scale[c])) * eF);
+        note(err, q.l0 * v[0].p + q.l1 * v[1].p + (1.0f - q.l0 - q.l1) * v[2].p);
     }
     out.est = std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
     double basis[6][6], value[3][6], fvalue[3][6];
@@ -623,7 +642,6 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         const int first_sample = vertex_I ? 3 : 0;
         for (int s = first_sample; s < 6; ++s) std::copy(kSampleBary[s], kSampleBary[s] + 3, pts[np++]);
         const int first_kink = np;
-        bool kink = false;
         int kinked_lights = 0, kink_light = -1;  // lights whose N.L changes sign over the triangle
         for (size_t li = 0; li < scene.lights.size(); ++li) {
             const Light& light = scene.lights[li];
@@ -641,7 +659,6 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 w[0] = w[1] = w[2] = 0.0f;
                 w[a] = 1.0f - s;
                 w[b] = s;
-                kink = true;
             }
             if (np > np_before) {
                 ++kinked_lights;
@@ -660,7 +677,7 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
             r[k] = take(pts[first_check + k], check_exact[k]);
         }
         // Edge ij's cubic coefficient: from its one check, or the antisymmetric part of two.
-        if (kink || !(worst <= kEarlyAccept * tolerance)) {
+        if (kinked_lights > 0 || !(worst <= kEarlyAccept * tolerance)) {
             // (Into the samples' slots 0..2, which info.sample_I holds now: the kink points and
             // the first checks stay where they are.)
             ExactAtMany(v, scene, m, sampler, 3, kQuadraticChecks + 4, exact);
@@ -701,28 +718,31 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
         if (!(worst <= tolerance) && kinked_lights == 1 && !m.checker) {
             const Light& light = scene.lights[size_t(kink_light)];
             const Color scale = light.intensity * m.k_d * m.color;
-            const SplitFit sf = FitSplit(
-                v, bary, info, [&](const float w[3]) { return DiffuseFactorAt(v, light, w); }, scale, 1.0f,
-                pts + first_kink, exact + first_kink, first_check - first_kink, check_exact);
+            const auto D = [&](const float w[3]) { return DiffuseFactorAt(v, light, w); };
+            const SplitFit sf = FitSplit(v, bary, info, D, AtTheSamples(D), scale, 1.0f, pts + first_kink,
+                                         exact + first_kink, first_check - first_kink, check_exact);
             if (sf.est <= tolerance) {
                 adopt(sf, scale, 1.0f);
                 info.clamped_light = kink_light;
             }
         }
         if (!(worst <= tolerance) && kinked_lights == 0 && m.k_s != 0.0f && m.n >= 1.0f && !m.checker) {
-            // The light whose specular term is largest at the six samples.
+            // The light whose specular term is largest at the six samples (its bases kept for the fit).
             int best = -1;
             float best_term = 0.0f;
+            std::array<float, 6> best_bases{};
             for (size_t li = 0; li < scene.lights.size(); ++li) {
                 const Light& light = scene.lights[li];
                 if (light.kind != LightKind::Directional && light.attenuation.enabled) continue;
                 const float I = light.intensity.r + light.intensity.g + light.intensity.b;
-                for (int s = 0; s < 6; ++s) {
-                    const float f = SpecularBaseAt(v, scene, light, kSampleBary[s]);
+                const std::array<float, 6> bases =
+                    AtTheSamples([&](const float w[3]) { return SpecularBaseAt(v, scene, light, w); });
+                for (const float f : bases) {
                     const float term = f > 0.0f ? I * float(std::pow(double(f), double(m.n))) : 0.0f;
                     if (term > best_term) {
                         best_term = term;
                         best = int(li);
+                        best_bases = bases;
                     }
                 }
             }
@@ -730,8 +750,8 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 const Light& light = scene.lights[size_t(best)];
                 const Color scale = light.intensity * m.k_s * m.specular_color;
                 const SplitFit sf = FitSplit(
-                    v, bary, info, [&](const float w[3]) { return SpecularBaseAt(v, scene, light, w); }, scale, m.n,
-                    nullptr, nullptr, 0, check_exact);
+                    v, bary, info, [&](const float w[3]) { return SpecularBaseAt(v, scene, light, w); }, best_bases,
+                    scale, m.n, nullptr, nullptr, 0, check_exact);
                 if (sf.est <= tolerance) {
                     adopt(sf, scale, m.n);
                     info.highlight_light = best;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define SHADELAB_X86 1
@@ -52,6 +53,18 @@ inline float PowInt(float base, unsigned e) {
         if (e) base *= base;
     }
     return result;
+}
+
+// n as the exponent PowInt takes: n itself when it is a whole number from 1 to 1024, else 0
+// (then std::pow or PowTable).
+inline int IntegerExponent(float n) { return (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0; }
+
+// The smallest base whose e-th power (PowInt) is a normal float: below it the power is 0 to
+// every colour's precision, and computing it would go through slow subnormal arithmetic.
+inline float MinPowerBase(int e) {
+    float b = float(std::pow(double(std::numeric_limits<float>::min()), 1.0 / e));
+    while (PowInt(b, unsigned(e)) < std::numeric_limits<float>::min()) b = std::nextafter(b, 1.0f);
+    return b;
 }
 
 typedef float F4 __attribute__((vector_size(16)));

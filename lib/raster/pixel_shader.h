@@ -60,12 +60,8 @@ struct PixelShader {
         }
         k_d = m.k_d; k_s = m.k_s; n = m.n;
         // Integer exponents by repeated squaring (a few ulp from std::pow, many times faster).
-        int_n = (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0;
-        if (int_n > 0) {
-            min_base = float(std::pow(double(std::numeric_limits<float>::min()), 1.0 / int_n));
-            while (PowInt(min_base, unsigned(int_n)) < std::numeric_limits<float>::min())
-                min_base = std::nextafter(min_base, 1.0f);
-        }
+        int_n = IntegerExponent(n);
+        if (int_n > 0) min_base = MinPowerBase(int_n);
         kd_Od = m.color; ks_Os = m.specular_color;
         blinn = scene.specular == SpecularModel::Blinn;
         ortho = scene.camera.projection == Projection::Orthographic;

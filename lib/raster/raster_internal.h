@@ -4,8 +4,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -78,12 +76,8 @@ struct SpecPower {
     std::shared_ptr<const PowTable> table;  // non-integer n
     static SpecPower For(float n) {
         SpecPower p;
-        p.int_n = (n >= 1.0f && n <= 1024.0f && n == std::floor(n)) ? int(n) : 0;
-        if (p.int_n > 1) {
-            p.min_base = float(std::pow(double(std::numeric_limits<float>::min()), 1.0 / p.int_n));
-            while (PowInt(p.min_base, unsigned(p.int_n)) < std::numeric_limits<float>::min())
-                p.min_base = std::nextafter(p.min_base, 1.0f);
-        }
+        p.int_n = IntegerExponent(n);
+        if (p.int_n > 1) p.min_base = MinPowerBase(p.int_n);
         if (p.int_n == 0) p.table = PowTable::Shared(n);
         return p;
     }

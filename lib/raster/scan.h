@@ -468,7 +468,7 @@ struct Scanner {
             float fr = 0, dr = 0, fg = 0, dg = 0, fb = 0, db = 0, fs = 0, ds = 0;
             const float ddr = float(2.0 * ft.I[0].T[5]), ddg = float(2.0 * ft.I[1].T[5]),
                         ddb = float(2.0 * ft.I[2].T[5]), dds = float(2.0 * ft.spec_base.T[5]);
-            const SpecPower& spec_power = ft.clamped ? f.linear_power : f.spec_powers[size_t(p.object)];
+            const SpecPower& spec_power = PowerOf(p);
             const Color sc = ft.spec_scale;
             if constexpr (Incr) {
                 ForwardDiff r = SpanStart(ft.I[0], xc, yc), g = SpanStart(ft.I[1], xc, yc),
@@ -1024,6 +1024,12 @@ struct Scanner {
     // AVX-512 (ColourSpanAvx512), four otherwise. On AVX-512 also the triangles with a term per
     // pixel (clamped at the terminator, or a highlight's power), + scale g(F) with F's own
     // a + i (b + i c) (the fourth lane of `sq`).
+    // The power of fast-Phong polygon p's has_spec term: exponent 1 when clamped at the
+    // terminator, else its material's n.
+    const SpecPower& PowerOf(const RasterPolygon& p) const {
+        return p.quads->clamped ? f.linear_power : f.spec_powers[size_t(p.object)];
+    }
+
     void QuadraticSpan(const RasterPolygon& p, const Span& s) {
         FlushPhong();
         const FastQuads& ft = *p.quads;
@@ -1037,7 +1043,7 @@ struct Scanner {
         if (f.avx512) {  // the same loop sixteen pixels at a time
             const float a[3] = {Aq[0], Aq[1], Aq[2]}, b[3] = {Bq[0], Bq[1], Bq[2]}, c[3] = {Cq[0], Cq[1], Cq[2]};
             const PixelTerm term{Aq[3], Bq[3], Cq[3], {ft.spec_scale.r, ft.spec_scale.g, ft.spec_scale.b},
-                                 ft.clamped ? &f.linear_power : &f.spec_powers[size_t(p.object)]};
+                                 &PowerOf(p)};
             counters.pixels_tested += size_t(n);
             // (The term as a template argument: the plain quadratics' loop has no branch for it.)
             counters.pixels_shaded +=
