@@ -379,6 +379,36 @@ TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
     }
 }
 
+// Fast Phong's per-pixel power for an exponent that is not an integer comes from PowTable: on
+// sixteen lanes by two gathers from the table, on four lanes (and in the scalar loop) by
+// PowTable::operator(). The two must give the table's bits. bench-sphere's n = 32 takes repeated
+// squaring, so this test asks for other exponents, in the Taylor forms (whose specular term is
+// raised per pixel on every triangle) and in the Quadratic form (where it is the highlight's
+// split term: some triangles must have been split so for the test to mean anything). Without
+// AVX-512 the two paths coincide. (Perturbing the gathers' interpolation by 1e-4 fails it.)
+TEST(RasterDeterminism, FastPhongTablePowerAgreesOnSixteenAndFourLanes) {
+    for (float n : {2.5f, 7.5f, 40.3f}) {
+        Scene scene = BenchSphere(64);
+        scene.objects[0].material.n = n;
+        for (FastPhongForm form : {FastPhongForm::Vertex, FastPhongForm::Centroid, FastPhongForm::Quadratic}) {
+            RenderOptions o = Opts(Shading::FastPhong, 512, 512);
+            o.fast_phong = form;
+            const std::string what = "n = " + std::to_string(n) + ", form " + std::string(FastPhongFormName(form));
+            unsetenv("SHADELAB_NO_AVX512");
+            RenderResult wide = Render(scene, o);
+            setenv("SHADELAB_NO_AVX512", "1", 1);
+            RenderResult narrow = Render(scene, o);
+            unsetenv("SHADELAB_NO_AVX512");
+            EXPECT_TRUE(SameFramebuffer(wide.framebuffer, narrow.framebuffer)) << what;
+            EXPECT_EQ(wide.stats.fast_phong_accepted, narrow.stats.fast_phong_accepted) << what;
+            EXPECT_GT(wide.stats.fast_phong_accepted, 50u) << what;
+            if (form == FastPhongForm::Quadratic && n > 5.0f) {
+                EXPECT_GT(wide.stats.fast_phong_highlight, 0u) << what << ": no triangle took the power per pixel";
+            }
+        }
+    }
+}
+
 // The Phong shader's one-pass path (one light, fused, an integer exponent, no unit normals asked
 // for: bench-sphere's case) does the passes' arithmetic group by group in registers: the same
 // bits as the passes (taken when the caller asks for the unit normals), on every lane width, for
