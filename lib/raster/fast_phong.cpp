@@ -369,7 +369,7 @@ SplitFit FitSplit(const FastPhongVertex v[3], const Barycentric& bary, const Fas
                   const FactorAt& factor_at, const std::array<float, 6>& factor_nodes, const Color& scale, float n,
                   const float (*kink_w)[3], const Color* kink_exact, int kinks, const Color check_exact[7]) {
     SplitFit out;
-    auto g = [&](float x) { return x > 0.0f ? (n == 1.0f ? x : float(std::pow(double(x), double(n)))) : 0.0f; };
+    auto g = [&](float x) { return x > 0.0f ? (n == 1.0f ? x : float(PowN(double(x), n))) : 0.0f; };
     Color Fn[6], Rn[6];  // node values (F in all three channels)
     float f_max = 0.0f;
     for (int s = 0; s < 6; ++s) {
@@ -417,7 +417,7 @@ SplitFit FitSplit(const FastPhongVertex v[3], const Barycentric& bary, const Fas
             model_F_max = std::max(model_F_max, q.eF);
         }
     // g's largest slope over [0, F_max + the model's largest miss]
-    const double slope = n == 1.0f ? 1.0 : double(n) * std::pow(double(f_max) + model_F_max, double(n) - 1.0);
+    const double slope = n == 1.0f ? 1.0 : double(n) * PowN(double(f_max) + model_F_max, n - 1.0f);
     for (const Interior& q : pts) {
         const double eF = q.eF * slope;
         double err = 0.0;
@@ -738,7 +738,7 @@ FastPhongTriangle SetupFastPhong(const FastPhongVertex v[3], const Color vertex_
                 const std::array<float, 6> bases =
                     AtTheSamples([&](const float w[3]) { return SpecularBaseAt(v, scene, light, w); });
                 for (const float f : bases) {
-                    const float term = f > 0.0f ? I * float(std::pow(double(f), double(m.n))) : 0.0f;
+                    const float term = f > 0.0f ? I * float(PowN(double(f), m.n)) : 0.0f;
                     if (term > best_term) {
                         best_term = term;
                         best = int(li);
