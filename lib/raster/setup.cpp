@@ -358,8 +358,11 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
                                                     : Kind::Phong;
     const int K = AttrCount(kind);
 
-    auto note = [&](const char* what) {  // trace: why a polygon was skipped
-        if (wanted && f.selection && !f.selection->polygons.empty()) {
+    // Trace: why a polygon was skipped, for the polygons a selection names (not for every face of
+    // a frame recording one scanline).
+    const bool note_skips = wanted && f.selection && !f.selection->polygons.empty();
+    auto note = [&](const char* what) {
+        if (note_skips) [[unlikely]] {
             Event e;
             e.kind = EventKind::PolygonEnd;
             e.polygon = id;

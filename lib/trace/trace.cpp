@@ -56,8 +56,4 @@ EventKind EventKindFromName(std::string_view name) {
 
 std::string_view RayKindName(RayKind kind) { return kRayKindNames[size_t(kind) & 3]; }
 
-bool Selection::WantsPolygon(int32_t id) const {
-    return polygons.empty() || std::find(polygons.begin(), polygons.end(), id) != polygons.end();
-}
-
 }  // namespace shadelab

@@ -244,7 +244,9 @@ struct Selection {
     bool WantsPixel(int x, int y) const {
         return WantsScanline(y) && (!HasRect() || (x >= rect_x0 && x <= rect_x1));
     }
-    bool WantsPolygon(int32_t id) const;
+    bool WantsPolygon(int32_t id) const {  // (inline: the set-up asks it of every face)
+        return polygons.empty() || std::find(polygons.begin(), polygons.end(), id) != polygons.end();
+    }
 };
 
 struct Trace {
