@@ -87,6 +87,26 @@ TEST(LessonModel, StepFastPhongFormAndGuard) {
               "a.json: steps[0].guard_tolerance: expected a number, found string");
 }
 
+// A step's span values (for the live view): incremental or direct when given, unset otherwise; a
+// bad word is one line naming the field and the choices.
+TEST(LessonModel, StepSpanEval) {
+    auto step = [](const std::string& keys) {
+        return R"({"title": "t", "steps": [{"title": "s", "text": "x")" + keys + R"(}], "figures": [{)" +
+               std::string(kGoodFigure) + "}]}";
+    };
+    EXPECT_EQ(ParseLesson(step(R"(, "span_eval": "incremental")"), "x.json").steps[0].span_eval, SpanEval::Incremental);
+    EXPECT_EQ(ParseLesson(step(R"(, "span_eval": "direct")"), "x.json").steps[0].span_eval, SpanEval::Direct);
+    EXPECT_FALSE(ParseLesson(step(""), "x.json").steps[0].span_eval.has_value());
+    const std::string e = ErrorOf(step(R"(, "span_eval": "sideways")"), "a.json");
+    EXPECT_EQ(e.rfind("a.json: steps[0].span_eval: ", 0), 0u) << e;
+    EXPECT_NE(e.find("incremental"), std::string::npos) << e;
+    // The default lesson's incremental step asks for it.
+    bool incremental_step = false;
+    for (const LessonStep& s : LoadLesson("03-gouraud").steps)
+        incremental_step = incremental_step || (s.equation == "14-41" && s.span_eval == SpanEval::Incremental);
+    EXPECT_TRUE(incremental_step);
+}
+
 TEST(LessonModel, BadJsonNamesFileAndLine) {
     std::string e = ErrorOf("{\n  \"title\": \"t\",\n  \"steps\": [\n", "/x/bad.json");
     EXPECT_EQ(e.rfind("/x/bad.json:4: not valid JSON", 0), 0u) << e;

@@ -7,6 +7,7 @@
 //  - I4/N4 incremental ([Eq 14-41] from the band's first row, <= 32 steps): 1e-5
 //  - Ip direct (float):                     2e-6 of Eq 14-39 as written
 //  - Ip incremental along a span of n pixels: 1e-7 * n + 2e-6
+// and, incremental, each step [Eq 14-41] (recorded with the value before it) to the last bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,7 +46,16 @@ double MaxDiff(const DVec3& a, const DVec3& b) {
 
 struct Checked {
     size_t edge_x = 0, edge_values = 0, edge_setups = 0, spans = 0, pixels = 0, vertices = 0, fast = 0;
+    size_t edge_steps = 0, pixel_steps = 0;  // incremental: [Eq 14-41] from the previous value
 };
+
+// An incremental step [Eq 14-41] as the rasterizer computes it, in float: result = prev + delta,
+// channel by channel, to the last bit.
+void ExpectFloatSum(const Event& e, const DVec3& prev, const DVec3& delta) {
+    for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(float(e.result[c]), float(prev[c]) + float(delta[c]))
+            << EventKindName(e.kind) << " " << e.label << " at (" << e.x << ", " << e.y << ") channel " << c;
+}
 
 // Recomputes every recorded equation of `t` (a Gouraud or Phong trace).
 Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bool incremental) {
@@ -69,6 +79,13 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                     EXPECT_LT(MaxDiff(AsVec(e.direct), eq), 1e-12) << e.label;
                     EXPECT_LT(MaxDiff(AsVec(e.result), eq), incremental ? 1e-5 : 2e-6)
                         << e.label << " at y " << e.y << ": recorded " << e.result[0] << " Eq 14-38 " << eq.x;
+                    if (e.eq == Eq::Eq14_41) {  // stepped from the previous scanline: I' = I + dI/dy
+                        EXPECT_TRUE(incremental) << "a direct trace steps nothing";
+                        ExpectFloatSum(e, Vector(e, sym + "_prev"), Vector(e, "d" + sym + "dy"));
+                        ++n.edge_steps;
+                    } else {
+                        EXPECT_EQ(e.Find(sym + "_prev"), nullptr);
+                    }
                     ++n.edge_values;
                 }
                 break;
@@ -115,6 +132,18 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                 const double i = Scalar(e, "i");
                 const double tol = incremental ? 1e-7 * i + 2e-6 : 2e-6;
                 EXPECT_LT(MaxDiff(AsVec(e.result), eq), tol) << e.label << " at (" << e.x << ", " << e.y << ")";
+                if (e.eq == Eq::Eq14_41) {  // the previous pixel's value plus dI/dx
+                    EXPECT_TRUE(incremental && i > 0) << "(" << e.x << ", " << e.y << ")";
+                    ExpectFloatSum(e, Vector(e, sym + "_prev"), Vector(e, "d" + sym + "dx"));
+                    ++n.pixel_steps;
+                } else {
+                    // The span's first pixel (every pixel, direct): I0, Eq 14-39 at the first centre.
+                    EXPECT_EQ(e.eq, Eq::Eq14_39);
+                    if (incremental) {
+                        EXPECT_EQ(i, 0.0) << "(" << e.x << ", " << e.y << ")";
+                        EXPECT_EQ(AsVec(e.result), Vector(e, sym + "0"));
+                    }
+                }
                 const DVec3 colour = Vector(e, "colour");
                 if (e.label == "Ip" && t.interpolation == "screen") {
                     EXPECT_LT(MaxDiff(colour, AsVec(e.result)), 1e-7);  // Gouraud: the colour is Ip
@@ -186,6 +215,10 @@ TEST_P(RasterTraceEquations, EveryRecordedValueMatchesItsEquation) {
     }
     if (shading == Shading::Gouraud) {
         EXPECT_GT(n.vertices, 20u);
+    }
+    if (span == SpanEval::Incremental && shading != Shading::FastPhong) {
+        EXPECT_GT(n.pixel_steps, 1500u);  // most pixels are a step from their left neighbour
+        EXPECT_GT(n.edge_steps, 40u);     // most edges a step from the scanline above
     }
     EXPECT_FALSE(t.polygons.empty());
     for (const TracePolygon& p : t.polygons) EXPECT_GE(p.screen.size(), 3u);

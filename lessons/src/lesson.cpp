@@ -285,7 +285,7 @@ std::optional<GridAxis> ReadAxis(const Reader& r, const json& j, const char* key
 LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     r.RequireObject(j, field);
     r.CheckKeys(j, field, {"title", "text", "scene", "slices", "weighting", "shading", "scanline", "pixel",
-                           "equation", "width", "height", "figure", "fast_phong", "guard_tolerance"});
+                           "equation", "width", "height", "figure", "fast_phong", "guard_tolerance", "span_eval"});
     LessonStep s;
     s.title = r.String(j, "title", field, true);
     s.text = r.String(j, "text", field, true);
@@ -306,9 +306,13 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
         if (!s.fast_phong)
             r.Fail(Reader::Join(field, "fast_phong"), "unknown form '" + form + "' (vertex, centroid, quadratic)");
     }
-    // (The figures' guard_tolerance parameter: the same range and messages.)
+    // (The figures' guard_tolerance and span_eval parameters: the same ranges and messages.)
     if (const json* g = r.Find(j, "guard_tolerance"))
         s.guard_tolerance = r.Param("guard_tolerance", *g, Reader::Join(field, "guard_tolerance")).number;
+    if (const json* e = r.Find(j, "span_eval"))
+        s.span_eval = r.Param("span_eval", *e, Reader::Join(field, "span_eval")).text == "incremental"
+                          ? SpanEval::Incremental
+                          : SpanEval::Direct;
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

@@ -33,6 +33,9 @@ struct LessonStep {
     // triangle through). Unset: the defaults (quadratic, 1/255).
     std::optional<FastPhongForm> fast_phong;
     std::optional<double> guard_tolerance;
+    // Span values for the live view: Eq 14-39 at each pixel (direct) or one addition per pixel
+    // and per scanline (incremental, Eq 14-41). Unset: direct, the default renderer.
+    std::optional<SpanEval> span_eval;
 };
 
 // A parameter value: a number or a word ("blinn", "area", "gouraud").

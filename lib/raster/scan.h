@@ -702,6 +702,7 @@ struct Scanner {
                 // the illumination model per pixel (the same lanes as the queue's batches); then
                 // the depth test and the writes.
                 constexpr int C = PixelShader::kChunk;
+                [[maybe_unused]] float last[kMaxAttr] = {};  // Incremental: the previous chunk's last raw values
                 for (int i0 = 0; i0 < n; i0 += C) {
                     const int m = std::min(C, n - i0);
                     const int lanes = shader->RoundToLanes(m);  // whole groups
@@ -737,13 +738,17 @@ struct Scanner {
                         const Color c(col[0][j], col[1][j], col[2][j]);
                         shaded += WriteIfPassed(pass, drow, crow, prow, x, z[j], c, id);
                         if (rec.WantsPixel(x, y)) {
-                            float rv[kMaxAttr], av[kMaxAttr];
+                            float rv[kMaxAttr], av[kMaxAttr], pv[kMaxAttr];
                             for (int k = 0; k < NA; ++k) rv[k] = raw[k][j];
                             for (int k = 0; k < 6; ++k) av[k] = a[k][j];
+                            if constexpr (Incr)
+                                for (int k = 0; k < NA; ++k) pv[k] = j > 0 ? raw[k][j - 1] : last[k];
                             RecordPixel<K, Persp>(p, s, i0 + j, rv, av, Vec3(Nu[0][j], Nu[1][j], Nu[2][j]), c,
-                                                  z[j], zbuf, pass);
+                                                  z[j], zbuf, pass, Incr && i0 + j > 0 ? pv : nullptr);
                         }
                     }
+                    if constexpr (Incr)
+                        for (int k = 0; k < NA; ++k) last[k] = raw[k][m - 1];
                 }
                 counters.pixels_tested += size_t(n);
                 counters.pixels_shaded += shaded;
@@ -808,6 +813,9 @@ struct Scanner {
             }
             shaded += CountLanes(passed);
         }
+        // Recorded incremental spans: the previous pixel's raw values. (A recorded span takes this
+        // loop from its first pixel: the lane loops above are for plain spans.)
+        [[maybe_unused]] float prev[kMaxAttr];
         for (; i < n; ++i) {
             const float fi = float(i);
             const float z = s.z0 + fi * s.dzdx;  // depth: linear in screen space
@@ -836,7 +844,11 @@ struct Scanner {
             }
             shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
             if constexpr (Record) {
-                if (rec.WantsPixel(x0 + i, y)) RecordPixel<K, Persp>(p, s, i, raw, a, N, c, z, zbuf, pass);
+                // (Incremental: raw is the previous pixel's plus dI/dx, so the event records that
+                // addition, with the previous values, rather than Eq 14-39.)
+                if (rec.WantsPixel(x0 + i, y))
+                    RecordPixel<K, Persp>(p, s, i, raw, a, N, c, z, zbuf, pass, Incr && i > 0 ? prev : nullptr);
+                if constexpr (Incr) std::copy(raw, raw + NA, prev);
             }
             if constexpr (Incr)
                 for (int k = 0; k < NA; ++k) inc[k] += s.dadx[k];  // [Eq 14-41] along x: I += dI/dx
@@ -906,28 +918,33 @@ struct Scanner {
     template <Kind K, bool Persp>
     SHADELAB_FLATTEN void RecordPixel(const RasterPolygon& p, const Span& s, int i, const float* raw,
                                       const float* a, const Vec3& N, const Color& c, float z, float zbuf,
-                                      bool pass) {
+                                      bool pass, const float* prev = nullptr) {
         constexpr int NA = AttrCount(K) + (Persp && AttrCount(K) > 0 ? 1 : 0);
         if (span_ops.polygon != p.id || span_ops.y != s.y || span_ops.x_begin != s.x_begin)
             ShareSpanOperands<K>(p, s);
         const int x = s.x_begin + i;
         const double xp = x + 0.5;
+        // prev: an incremental span's previous pixel (its raw values): this pixel's value is
+        // [Eq 14-41] along x, I_prev + dI/dx, exactly in float; the first pixel's is I0, Eq 14-39
+        // at the first centre (the span's set-up).
+        const bool stepped = prev && (K == Kind::Gouraud || K == Kind::Phong);
         Event& e = rec.NewEvent();
         e.kind = EventKind::Pixel;
-        e.eq = K == Kind::Gouraud ? Eq::Eq14_39 : K == Kind::Phong ? Eq::Eq14_39 : Eq::DepthTest;
+        e.eq = stepped ? Eq::Eq14_41 : K == Kind::Gouraud || K == Kind::Phong ? Eq::Eq14_39 : Eq::DepthTest;
         e.polygon = p.id;
         e.x = x;
         e.y = s.y;
         e.label = K == Kind::Gouraud ? "Ip" : K == Kind::Phong ? "Np" : "pixel";
         e.shared = span_ops.ops;
-        // The pixel's own operands: xp, i, (Phong) P, N_unit, (perspective) q, value, then z,
-        // zbuffer, colour.
+        // The pixel's own operands: xp, i, (incremental, after the first pixel) I_prev or N_prev,
+        // (Phong) P, N_unit, (perspective) q, value, then z, zbuffer, colour.
         constexpr size_t own = 5 + (K == Kind::Phong ? 2 : 0) + (Persp && NA > 0 ? 2 : 0);
         // (In place: an Operand assembled on the stack and copied in stalls on reading back, as
         // one 16-byte load, what was stored there in pieces.)
-        e.operands.reserve(own);
+        e.operands.reserve(own + (stepped ? 1 : 0));
         e.operands.emplace_back("xp", xp);
         e.operands.emplace_back("i", double(i));
+        if (stepped) e.operands.emplace_back(K == Kind::Gouraud ? "I_prev" : "N_prev", Vec3At(prev, 0));
         if constexpr (K == Kind::Phong) {
             e.operands.emplace_back("P", Vec3At(a, 3));
             e.operands.emplace_back("N_unit", N);
@@ -1119,9 +1136,28 @@ struct Scanner {
         }
     }
 
+    // Trace mode, incremental: on a recorded scanline, the active edges' values before this
+    // scanline's step (by edge index), for their events' [Eq 14-41]. Edges taken in at this
+    // scanline are seeded by [Eq 14-40] instead, and have no previous value.
+    std::vector<float> edge_prev{};
+    std::vector<uint8_t> edge_stepped{};
+    void KeepEdgeValuesBeforeTheStep(const RasterPolygon& p, int y, const ActiveEdge* ael, int active) {
+        if (!p.wanted || !rec.WantsScanline(y)) return;
+        edge_stepped.assign(p.edge_count, 0);
+        edge_prev.resize(size_t(p.edge_count) * kMaxAttr);
+        for (int i = 0; i < active; ++i) {
+            edge_stepped[size_t(ael[i].index)] = 1;
+            std::copy(ael[i].a, ael[i].a + kMaxAttr, edge_prev.begin() + ptrdiff_t(ael[i].index) * kMaxAttr);
+        }
+    }
+
     SHADELAB_FLATTEN void RecordEdgeStep(const RasterPolygon& p, const ActiveEdge& ae, int y, int attrs,
                                          bool left, bool incr) {
         const Edge& e = *ae.e;
+        // Incremental and stepped at this scanline: the value before the step (else null).
+        const float* prev = incr && size_t(ae.index) < edge_stepped.size() && edge_stepped[size_t(ae.index)]
+                                ? edge_prev.data() + ptrdiff_t(ae.index) * kMaxAttr
+                                : nullptr;
         const ScreenVertex* v = p.vertices;
         const ScreenVertex& v1 = v[e.v_top];
         const ScreenVertex& v2 = v[e.v_bot];
@@ -1152,21 +1188,23 @@ struct Scanner {
             Event& ev = rec.NewEvent();
             ev.kind = EventKind::EdgeStep;
             const char* sym = p.kind == Kind::Gouraud ? "I" : g == 0 ? "N" : "P";
-            ev.eq = p.kind == Kind::Gouraud ? Eq::Eq14_38 : Eq::Eq14_42;
+            ev.eq = prev ? Eq::Eq14_41 : p.kind == Kind::Gouraud ? Eq::Eq14_38 : Eq::Eq14_42;
             ev.polygon = p.id; ev.edge = ae.index; ev.y = y;
             ev.label = std::string(sym) + (left ? "4" : "5");
-            ev.operands.reserve(6);
+            ev.operands.reserve(prev ? 7 : 6);
             ev.operands.emplace_back("y4", y4);
             ev.operands.emplace_back("y1", v1.y);
             ev.operands.emplace_back("y2", v2.y);
             ev.operands.emplace_back(std::string(sym) + "1", Vec3At(v1.a, 3 * g));
             ev.operands.emplace_back(std::string(sym) + "2", Vec3At(v2.a, 3 * g));
             ev.operands.emplace_back(std::string("d") + sym + "dy", Vec3At(e.dady, 3 * g));
+            if (prev) ev.operands.emplace_back(std::string(sym) + "_prev", Vec3At(prev, 3 * g));
             ev.result = Vec3At(ae.a, 3 * g);
             ev.has_direct = true;
             ev.direct = lerp(3 * g);
-            ev.note = incr ? "incremental: [Eq 14-41] I' = I + dIdy from the band's first scanline"
-                           : "direct: a_top + (y4 - y1) dIdy";
+            ev.note = prev   ? "incremental: [Eq 14-41] the previous scanline's value plus dIdy"
+                      : incr ? "incremental: seeded by [Eq 14-40] where the edge enters the band"
+                             : "direct: a_top + (y4 - y1) dIdy";
         }
     }
 
@@ -1190,6 +1228,7 @@ struct Scanner {
             active = w;
             // ... step the survivors ([Eq 14-41], incremental mode) ...
             if constexpr (Incr) {
+                if constexpr (Rec::kEnabled) KeepEdgeValuesBeforeTheStep(p, y, ael, active);
                 for (int i = 0; i < active; ++i)
                     for (int k = 0; k < NA; ++k) ael[i].a[k] += ael[i].e->dady[k];  // I' = I + dI/dy
             }

@@ -2,10 +2,14 @@
 // parser (viewer/app, which includes no GL in these parts).
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "app/equation_text.h"
 #include "app/replay.h"
 #include "app/script.h"
 #include "core/error.h"
+#include "render/render.h"
+#include "scene/scene_loader.h"
 
 using namespace shadelab;
 using namespace shadelab::app;
@@ -152,6 +156,37 @@ TEST(EquationText, FastPhongStepShowsItsTermPerPixel) {
     e.operands = {{"f", Vec3(0.25f)}, {"delta", Vec3(0.5f)}, {"2T5", Vec3(0.0f)}};
     t = FormatEquation(e);
     EXPECT_EQ(t.symbolic, "I = f + delta;  then Δ += 2T5");
+}
+
+// Incremental spans: a recorded edge value past the band's first scanline, and a pixel past the
+// span's first, read as the addition the rasterizer made (Eq 14-41), from a real trace.
+TEST(EquationText, IncrementalStepsShowTheAdditionTheyMade) {
+    const Scene scene = BenchSphere(12);
+    for (Shading shading : {Shading::Gouraud, Shading::Phong}) {
+        RenderOptions o;
+        o.shading = shading;
+        o.span_eval = SpanEval::Incremental;
+        o.width = o.height = 160;
+        const Trace t = RenderTrace(scene, o, Selection::Scanline(85));  // (not a band's first row)
+        const bool g = shading == Shading::Gouraud;
+        std::set<std::string> texts;
+        for (const Event& e : t.events) {
+            if (e.eq != Eq::Eq14_41 || (e.kind != EventKind::Pixel && e.kind != EventKind::EdgeStep)) continue;
+            const EquationText text = FormatEquation(e);
+            EXPECT_TRUE(text.templated) << e.label;
+            texts.insert(text.symbolic);
+            // "= a + b" with the previous value and the increment.
+            const Operand* prev = e.Find(e.label.substr(0, 1) + "_prev");
+            ASSERT_NE(prev, nullptr) << e.label;
+            EXPECT_EQ(text.numeric.rfind("= " + FormatValueCompact(prev->value) + " + ", 0), 0u) << text.numeric;
+        }
+        if (g) {
+            EXPECT_EQ(texts, (std::set<std::string>{"I4 = I_prev + dIdy", "I5 = I_prev + dIdy", "Ip = I_prev + dIdx"}));
+        } else {
+            EXPECT_EQ(texts, (std::set<std::string>{"N4 = N_prev + dNdy", "N5 = N_prev + dNdy", "P4 = P_prev + dPdy",
+                                                    "P5 = P_prev + dPdy", "Np = N_prev + dNdx"}));
+        }
+    }
 }
 
 TEST(EquationText, NumbersAreShortAndStable) {

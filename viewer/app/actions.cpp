@@ -179,6 +179,7 @@ void ApplyLessonStep(AppState& s, int step) {
     // the live view is the one its text describes.
     s.options.fast_phong = st.fast_phong.value_or(RenderOptions{}.fast_phong);
     s.options.fast_phong_tolerance = float(st.guard_tolerance.value_or(RenderOptions{}.fast_phong_tolerance));
+    s.options.span_eval = st.span_eval.value_or(RenderOptions{}.span_eval);
     s.equation_focus = st.equation;
     s.scanline = std::clamp(st.scanline.value_or(st.pixel ? (*st.pixel)[1] : s.options.height / 2), 0,
                             s.options.height - 1);

@@ -30,7 +30,13 @@ constexpr Template kTemplates[] = {
     {Eq::Eq14_42, "", "{label} = ({y4} − {y2})/({y1} − {y2})·{N1} + ({y1} − {y4})/({y1} − {y2})·{N2}"},
     {Eq::Eq14_42, "", "{label} = ({y} − {y2})/({y1} − {y2})·{N1} + ({y1} − {y})/({y1} − {y2})·{N2}"},
     {Eq::Eq14_40, "", "{label} = {I1} + ({y} − {y1})·({I2} − {I1})/({y2} − {y1})"},
-    // Incremental steps [Eq 14-41]
+    // Incremental steps [Eq 14-41]: an edge's value at this scanline from the previous one's, a
+    // pixel's from the previous pixel's (as the rasterizer records them), then other spellings
+    {Eq::Eq14_41, "", "{label} = {I_prev} + {dIdy}"},
+    {Eq::Eq14_41, "", "{label} = {N_prev} + {dNdy}"},
+    {Eq::Eq14_41, "", "{label} = {P_prev} + {dPdy}"},
+    {Eq::Eq14_41, "", "{label} = {I_prev} + {dIdx}"},
+    {Eq::Eq14_41, "", "{label} = {N_prev} + {dNdx}"},
     {Eq::Eq14_41, "", "{label} = {I} + ({I2} − {I1})/({y1} − {y2})"},
     {Eq::Eq14_41, "", "{label} = {I} + {dIdy}"},
     {Eq::Eq14_41, "", "{label} = {x} + {dxdy}"},
