@@ -7,7 +7,8 @@
 //  - I4/N4 incremental ([Eq 14-41] from the band's first row, <= 32 steps): 1e-5
 //  - Ip direct (float):                     2e-6 of Eq 14-39 as written
 //  - Ip incremental along a span of n pixels: 1e-7 * n + 2e-6
-// and, incremental, each step [Eq 14-41] (recorded with the value before it) to the last bit.
+// and what was computed, to the last bit in float: I1 + (y4 - y1) dI/dy and I0 + i dI/dx (direct,
+// and where incremental values start), I_prev + dI/dy or dI/dx (each incremental step, [Eq 14-41]).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +86,12 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                         ++n.edge_steps;
                     } else {
                         EXPECT_EQ(e.Find(sym + "_prev"), nullptr);
+                        // What the rasterizer computed, in float: [Eq 14-40] from the upper end point,
+                        // I1 + (y4 - y1) dI/dy (direct mode; incremental, where the edge is seeded).
+                        const DVec3 d = Vector(e, "d" + sym + "dy");
+                        const float dy = float(y4 - y1);
+                        for (int c = 0; c < 3; ++c)
+                            EXPECT_EQ(float(e.result[c]), float(a1[c]) + dy * float(d[c])) << e.label << " at y " << e.y;
                     }
                     ++n.edge_values;
                 }
@@ -137,12 +144,16 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                     ExpectFloatSum(e, Vector(e, sym + "_prev"), Vector(e, "d" + sym + "dx"));
                     ++n.pixel_steps;
                 } else {
-                    // The span's first pixel (every pixel, direct): I0, Eq 14-39 at the first centre.
+                    // The span's first pixel (every pixel, direct): I0, Eq 14-39 at the first centre,
+                    // and along the span what the rasterizer computed in float, I0 + i dI/dx.
                     EXPECT_EQ(e.eq, Eq::Eq14_39);
                     if (incremental) {
                         EXPECT_EQ(i, 0.0) << "(" << e.x << ", " << e.y << ")";
-                        EXPECT_EQ(AsVec(e.result), Vector(e, sym + "0"));
                     }
+                    const DVec3 I0 = Vector(e, sym + "0"), d = Vector(e, "d" + sym + "dx");
+                    for (int c = 0; c < 3; ++c)
+                        EXPECT_EQ(float(e.result[c]), float(I0[c]) + float(i) * float(d[c]))
+                            << e.label << " at (" << e.x << ", " << e.y << ") channel " << c;
                 }
                 const DVec3 colour = Vector(e, "colour");
                 if (e.label == "Ip" && t.interpolation == "screen") {
