@@ -48,6 +48,7 @@ double MaxDiff(const DVec3& a, const DVec3& b) {
 struct Checked {
     size_t edge_x = 0, edge_values = 0, edge_setups = 0, spans = 0, pixels = 0, vertices = 0, fast = 0;
     size_t edge_steps = 0, pixel_steps = 0;  // incremental: [Eq 14-41] from the previous value
+    size_t fast_terms = 0, fast_steps = 0;   // fast Phong: pixels with a term per pixel; incremental steps
 };
 
 // An incremental step [Eq 14-41] as the rasterizer computes it, in float: result = prev + delta,
@@ -61,6 +62,10 @@ void ExpectFloatSum(const Event& e, const DVec3& prev, const DVec3& delta) {
 // Recomputes every recorded equation of `t` (a Gouraud or Phong trace).
 Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bool incremental) {
     Checked n;
+    // Fast Phong: the current triangle's set-up (a face's triangles share its id; each one's
+    // events follow its own PolygonBegin and set-up), and the last step.
+    const Event* fast_setup = nullptr;
+    const Event* last_fast = nullptr;
     for (const Event& e : t.events) {
         switch (e.kind) {
             case EventKind::EdgeStep: {
@@ -189,10 +194,46 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                 ++n.vertices;
                 break;
             }
+            case EventKind::PolygonBegin: fast_setup = nullptr; break;
+            case EventKind::FastPhongSetup: fast_setup = &e; break;
             case EventKind::FastPhongStep: {
                 // The forward-difference value against the quadratic evaluated directly.
                 EXPECT_TRUE(e.has_direct);
                 EXPECT_LT(MaxDiff(AsVec(e.result), AsVec(e.direct)), 1e-4) << "(" << e.x << ", " << e.y << ")";
+                // And what was computed, in float, to the last bit.
+                const DVec3 f = Vector(e, "f"), delta = Vector(e, "delta"), dd = Vector(e, "2T5");
+                const float i = float(Scalar(e, "i"));
+                if (e.Find("a")) {  // direct: [Eq 14-48] along the span, f = a + i (b + i c)
+                    const DVec3 a = Vector(e, "a"), b = Vector(e, "b"), c = Vector(e, "c"), colour = Vector(e, "colour");
+                    const Event* setup = fast_setup;
+                    EXPECT_NE(setup, nullptr) << "fast-phong step before its polygon's set-up";
+                    if (!setup) break;
+                    for (int k = 0; k < 3; ++k) {
+                        EXPECT_EQ(float(f[k]), float(a[k]) + i * (float(b[k]) + i * float(c[k])));
+                        float want = float(f[k]);
+                        if (e.Find("spec")) want += float(Vector(*setup, "spec_scale")[k]) * float(Scalar(e, "spec"));
+                        EXPECT_EQ(float(colour[k]), want) << "(" << e.x << ", " << e.y << ") channel " << k;
+                        EXPECT_EQ(float(e.result[k]), float(colour[k]));
+                    }
+                    if (e.Find("spec")) {  // the term per pixel: spec_scale max(spec_base, 0)^n
+                        const float sb = float(Scalar(e, "spec_base"));
+                        EXPECT_EQ(sb, float(Scalar(e, "spec_a")) +
+                                          i * (float(Scalar(e, "spec_b")) + i * float(Scalar(e, "spec_c"))));
+                        const double want = std::pow(std::max(double(sb), 0.0), Scalar(*setup, "n"));
+                        EXPECT_NEAR(Scalar(e, "spec"), want, 2e-5 * std::max(1.0, want));
+                        ++n.fast_terms;
+                    }
+                } else if (last_fast && last_fast->polygon == e.polygon && last_fast->y == e.y && last_fast->x + 1 == e.x) {
+                    // incremental: two additions per pixel, f' = f + delta, delta' = delta + 2T5
+                    const DVec3 f0 = Vector(*last_fast, "f"), d0 = Vector(*last_fast, "delta"), dd0 = Vector(*last_fast, "2T5");
+                    for (int k = 0; k < 3; ++k) {
+                        EXPECT_EQ(float(f[k]), float(f0[k]) + float(d0[k])) << "(" << e.x << ", " << e.y << ")";
+                        EXPECT_EQ(float(delta[k]), float(d0[k]) + float(dd0[k])) << "(" << e.x << ", " << e.y << ")";
+                        EXPECT_EQ(dd[k], dd0[k]);
+                    }
+                    ++n.fast_steps;
+                }
+                last_fast = &e;
                 ++n.fast;
                 break;
             }
@@ -219,6 +260,9 @@ TEST_P(RasterTraceEquations, EveryRecordedValueMatchesItsEquation) {
     EXPECT_GT(n.spans, 50u);
     if (shading == Shading::FastPhong) {
         EXPECT_GT(n.fast, 1000u);
+        if (span == SpanEval::Incremental) {
+            EXPECT_GT(n.fast_steps, 900u);
+        }
     } else {
         EXPECT_GT(n.edge_values, 50u);
         EXPECT_GT(n.pixels, 2000u);
@@ -242,7 +286,8 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(Shading::Gouraud, SpanEval::Direct, Interpolation::Perspective),
                       std::make_tuple(Shading::Phong, SpanEval::Direct, Interpolation::Screen),
                       std::make_tuple(Shading::Phong, SpanEval::Incremental, Interpolation::Screen),
-                      std::make_tuple(Shading::FastPhong, SpanEval::Direct, Interpolation::Screen)));
+                      std::make_tuple(Shading::FastPhong, SpanEval::Direct, Interpolation::Screen),
+                      std::make_tuple(Shading::FastPhong, SpanEval::Incremental, Interpolation::Screen)));
 
 // The viewer's line "I4 = (y4 - y2)/(y1 - y2)*I1 + (y1 - y4)/(y1 - y2)*I2 = ..." can be printed
 // from one EdgeStep event, and the selection records only what it asks for.
@@ -412,6 +457,8 @@ TEST(RasterTrace, TrianglesWithATermPerPixelRecordTheirFormAndStayNearPhong) {
     for (int y : {340, 380, 700, 900}) {
         RenderResult r;
         const Trace t = RenderTrace(scene, o, Selection::Scanline(y), &r);
+        // Every step's arithmetic, the term per pixel's too (spec_base and spec).
+        EXPECT_GT(CheckTrace(t, scene, r.framebuffer, false).fast_terms, 0u) << "scanline " << y;
         EXPECT_GT(r.stats.fast_phong_clamped, 0u);
         EXPECT_GT(r.stats.fast_phong_highlight, 0u);
         EXPECT_LE(r.stats.fast_phong_clamped + r.stats.fast_phong_highlight, r.stats.fast_phong_accepted);

@@ -547,10 +547,11 @@ struct Scanner {
                                  {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
                                  {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
                                  {"zbuffer", double(zbuf)}, {"colour", c}},
-                                4);
+                                5);
                             if (ft.has_spec) {
                                 step.operands.emplace_back("spec_a", double(As));
                                 step.operands.emplace_back("spec_b", double(Bs));
+                                step.operands.emplace_back("spec_c", double(Cs));
                                 step.operands.emplace_back("spec_base", double(sb));
                                 step.operands.emplace_back("spec", double(pw));
                             }
