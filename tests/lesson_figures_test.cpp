@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -90,6 +91,29 @@ TEST(LessonFigures, ScanlineDiagramShowsTheTracesValues) {
     double xa = ValueOf(fig, "x4"), xb = ValueOf(fig, "x5"), xp = ValueOf(fig, "xp");
     EXPECT_NEAR((xb - xp) / (xb - xa) * ValueOf(fig, "I4") + (xp - xa) / (xb - xa) * ValueOf(fig, "I5"),
                 ValueOf(fig, "Ip"), 1e-5);
+}
+
+// Fig 14-46: I' is the rasterizer's own incremental step, I + dI/dy added in float (the figure
+// renders incremental spans), and "incremental - direct" is that value against Eq 14-40.
+TEST(LessonFigures, IncrementalStepIsTheRasterizersAddition) {
+    Lesson l = LoadLesson("03-gouraud");
+    const FigureSpec& spec = Figure(l, "incremental-step");
+    for (bool quick : {true, false}) {
+        FigureOptions o;
+        o.quick = quick;
+        FigureResult fig = BuildFigure(l, spec, o);
+        // (A grey material gives one number per value, a coloured one .r, .g and .b.)
+        bool grey = false;
+        for (const auto& kv : fig.values) grey = grey || kv.first == "I";
+        for (const char* c : grey ? std::vector<const char*>{""} : std::vector<const char*>{".r", ".g", ".b"}) {
+            auto v = [&](const std::string& k) { return ValueOf(fig, k + c); };
+            EXPECT_EQ(float(v("I_next")), float(v("I")) + float(v("dIdy"))) << c << (quick ? " quick" : "");
+            EXPECT_NE(v("I_next"), v("I_next_direct")) << "the float step and the textbook formula in double";
+            EXPECT_NEAR(v("I_next"), v("I_next_direct"), 1e-6);
+        }
+        const std::string svg = ToSvg(fig.drawing, fig.title);
+        EXPECT_NE(svg.find("rasterizer made it"), std::string::npos) << (quick ? "quick" : "full");
+    }
 }
 
 // The lecture's kd figure: ka = 0, so kd = 0 is black and brightness rises with kd.

@@ -439,6 +439,9 @@ FigureResult IncrementalStep(const FigureSpec& spec, const FigureOptions& o) {
     int y = ScaledCoord(*spec.scanline, o);
     Params params = spec.set;
     if (!params.count("shading")) params["shading"] = ParamValue{false, 0.0, "gouraud"};
+    // Incremental spans (unless the figure says otherwise), so that I' is the addition the
+    // rasterizer made, recorded with the value before it (Eq 14-41), not a direct value.
+    if (!params.count("span_eval")) params["span_eval"] = ParamValue{false, 0.0, "incremental"};
     Selection sel;
     sel.scanline_min = y;
     sel.scanline_max = y + 1;
@@ -503,9 +506,23 @@ FigureResult IncrementalStep(const FigureSpec& spec, const FigureOptions& o) {
           std::to_string(y + 1) + " (y grows downward: the next scan line is y + 1)", kGrey);
     L.Add("[Eq 14-40]  I = (y - y2)/(y1 - y2) I1 + (y1 - y)/(y1 - y2) I2 = " + IStr(a->direct), kInk, true, 0.3f);
     L.Add("[Eq 14-41]  I' = I + (I2 - I1)/(y2 - y1)  (the lecture's (I2 - I1)/(y1 - y2) with y up)", kRed, true, 0.3f);
-    L.Add("   = " + IStr(a->result) + " + " + IStr(dI) + " = " + IStr(b->result) + "   (one addition per scan line)", kRed);
-    L.Add("direct Eq 14-40 at y + 1: " + IStr(b->direct) + ";  incremental - direct = " +
-          FormatNumber(b->result[0] - b->direct[0], 9), kGrey);
+    // Stepped: b is the rasterizer's float addition of its recorded I_prev (a's value) and dI/dy.
+    // Otherwise (direct spans, or y + 1 begins a 32-row band, where values are seeded by
+    // Eq 14-40) the figure shows the addition in its own arithmetic and says so.
+    const Operand* prev = b->eq == Eq::Eq14_41 ? b->Find("I_prev") : nullptr;
+    if (prev) {
+        L.Add("   = " + IStr(prev->value) + " + " + IStr(dI) + " = " + IStr(b->result) +
+                  "   (one addition per scan line, as the rasterizer made it)", kRed);
+        L.Add("direct Eq 14-40 at y + 1: " + IStr(b->direct) + ";  incremental - direct = " +
+                  FormatNumber(b->result[0] - b->direct[0], 9),
+              kGrey);
+    } else {
+        const Value sum = Value(DVec3(a->result[0] + dI[0], a->result[1] + dI[1], a->result[2] + dI[2]));
+        L.Add("   = " + IStr(a->result) + " + " + IStr(dI) + " = " + IStr(sum) + "   (one addition per scan line)", kRed);
+        L.Add("the rasterizer's value at y + 1, by Eq 14-40 directly: " + IStr(b->result) + ";  difference " +
+                  FormatNumber(sum[0] - b->result[0], 9),
+              kGrey);
+    }
     L.Add("x' = x + 1/m = " + Num(xA) + " + " + Num(dxdy) + " = " + Num(xB), kBlue, false, 0.3f);
     L.Draw(d, Vec2(10.0f, geo_h), float(W) - 20.0f, 12.0f);
 
