@@ -1142,13 +1142,13 @@ struct Scanner {
     // scanline are seeded by [Eq 14-40] instead, and have no previous value.
     std::vector<float> edge_prev{};
     std::vector<uint8_t> edge_stepped{};
-    void KeepEdgeValuesBeforeTheStep(const RasterPolygon& p, int y, const ActiveEdge* ael, int active) {
+    void KeepEdgeValuesBeforeTheStep(const RasterPolygon& p, int y, const ActiveEdge* ael, int active, int attrs) {
         if (!p.wanted || !rec.WantsScanline(y)) return;
         edge_stepped.assign(p.edge_count, 0);
         edge_prev.resize(size_t(p.edge_count) * kMaxAttr);
         for (int i = 0; i < active; ++i) {
             edge_stepped[size_t(ael[i].index)] = 1;
-            std::copy(ael[i].a, ael[i].a + kMaxAttr, edge_prev.begin() + ptrdiff_t(ael[i].index) * kMaxAttr);
+            std::copy(ael[i].a, ael[i].a + attrs, edge_prev.begin() + ptrdiff_t(ael[i].index) * kMaxAttr);
         }
     }
 
@@ -1229,7 +1229,7 @@ struct Scanner {
             active = w;
             // ... step the survivors ([Eq 14-41], incremental mode) ...
             if constexpr (Incr) {
-                if constexpr (Rec::kEnabled) KeepEdgeValuesBeforeTheStep(p, y, ael, active);
+                if constexpr (Rec::kEnabled) KeepEdgeValuesBeforeTheStep(p, y, ael, active, NA);
                 for (int i = 0; i < active; ++i)
                     for (int k = 0; k < NA; ++k) ael[i].a[k] += ael[i].e->dady[k];  // I' = I + dI/dy
             }
