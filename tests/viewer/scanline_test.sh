@@ -24,4 +24,23 @@ view --script steps.txt --dump-state state.json
 "$CHECK" png shot.png 1280 800
 "$CHECK" step state.json trace.json
 "$CHECK" pixel state.json gouraud.png raytrace.png
+# Lesson 03's "Incremental steps" step runs incremental spans: a pixel past the span's first is
+# the addition the rasterizer made (Eq 14-41, I_prev + dIdx), the same event as `shadelab trace
+# --span incremental` records at that index; the next step is back at direct spans.
+"$SHADELAB" trace gouraud-demo --shading gouraud --span incremental --size 640x520 --scanline 301 --out incr.json
+cat > lesson.txt <<SCRIPT
+open $HERE/../../lessons/03-gouraud.json
+lesson-step 3
+pick 330 301
+step pixel 3
+dump incr_state.json
+lesson-step 4
+dump next_state.json
+SCRIPT
+view --script lesson.txt
+grep -q '"span_eval": "incremental"' incr_state.json || { echo "FAIL: lesson 03 step 4 is not incremental"; exit 1; }
+grep -q '"eq": "14-41"' incr_state.json && grep -q '"symbolic": "Ip = I_prev + dIdx"' incr_state.json ||
+  { echo "FAIL: the incremental pixel does not read as its addition"; grep -E '"(eq|symbolic|label)"' incr_state.json; exit 1; }
+"$CHECK" step incr_state.json incr.json
+grep -q '"span_eval": "direct"' next_state.json || { echo "FAIL: lesson 03 step 5 kept incremental spans"; exit 1; }
 echo "scanline_test: ok"

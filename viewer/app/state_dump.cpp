@@ -27,6 +27,8 @@ std::string DumpState(const AppState& s) {
     j["shading"] = std::string(ShadingName(s.options.shading));
     j["width"] = s.options.width;
     j["height"] = s.options.height;
+    j["span_eval"] = s.options.span_eval == SpanEval::Incremental ? "incremental" : "direct";
+    j["interpolation"] = s.options.interpolation == Interpolation::Perspective ? "perspective" : "screen";
     j["scanline"] = s.scanline;
     j["render_error"] = s.render_error;
     {
