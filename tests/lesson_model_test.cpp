@@ -87,9 +87,9 @@ TEST(LessonModel, StepFastPhongFormAndGuard) {
               "a.json: steps[0].guard_tolerance: expected a number, found string");
 }
 
-// A step's span values (for the live view): incremental or direct when given, unset otherwise; a
-// bad word is one line naming the field and the choices.
-TEST(LessonModel, StepSpanEval) {
+// A step's span values and interpolation (for the live view): as given, unset otherwise; a bad
+// word is one line naming the field and the choices.
+TEST(LessonModel, StepSpanEvalAndInterpolation) {
     auto step = [](const std::string& keys) {
         return R"({"title": "t", "steps": [{"title": "s", "text": "x")" + keys + R"(}], "figures": [{)" +
                std::string(kGoodFigure) + "}]}";
@@ -100,6 +100,13 @@ TEST(LessonModel, StepSpanEval) {
     const std::string e = ErrorOf(step(R"(, "span_eval": "sideways")"), "a.json");
     EXPECT_EQ(e.rfind("a.json: steps[0].span_eval: ", 0), 0u) << e;
     EXPECT_NE(e.find("incremental"), std::string::npos) << e;
+    // And the interpolation, likewise (screen, the textbook's, when unset).
+    EXPECT_EQ(ParseLesson(step(R"(, "interpolation": "perspective")"), "x.json").steps[0].interpolation,
+              Interpolation::Perspective);
+    EXPECT_FALSE(ParseLesson(step(""), "x.json").steps[0].interpolation.has_value());
+    const std::string ei = ErrorOf(step(R"(, "interpolation": "hyperbolic")"), "a.json");
+    EXPECT_EQ(ei.rfind("a.json: steps[0].interpolation: ", 0), 0u) << ei;
+    EXPECT_NE(ei.find("perspective"), std::string::npos) << ei;
     // The default lesson's incremental step asks for it.
     bool incremental_step = false;
     for (const LessonStep& s : LoadLesson("03-gouraud").steps)

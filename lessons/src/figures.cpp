@@ -170,6 +170,8 @@ PanelSetup SetupPanel(const FigureSpec& spec, const Params& params, int width, i
     if (const ParamValue* v = Get(params, "supersample")) out.options.supersample = int(v->number);
     if (const ParamValue* v = Get(params, "span_eval"))
         out.options.span_eval = v->text == "incremental" ? SpanEval::Incremental : SpanEval::Direct;
+    if (const ParamValue* v = Get(params, "interpolation"))
+        out.options.interpolation = v->text == "perspective" ? Interpolation::Perspective : Interpolation::Screen;
     if (const ParamValue* v = Get(params, "guard_tolerance")) out.options.fast_phong_tolerance = float(v->number);
     if (const ParamValue* v = Get(params, "fast_phong_quads")) out.options.fast_phong_quads = v->text == "on";
     if (const ParamValue* v = Get(params, "fast_phong"))

@@ -215,6 +215,7 @@ const std::vector<ParamRule>& ParamRules() {
         {"fast_phong", false, 0, 0, {"vertex", "centroid", "quadratic"}},
         {"fast_phong_quads", false, 0, 0, {"on", "off"}},
         {"span_eval", false, 0, 0, {"direct", "incremental"}},
+        {"interpolation", false, 0, 0, {"screen", "perspective"}},
         {"weighting", false, 0, 0, {"unweighted", "area", "angle"}},
     };
     return rules;
@@ -285,7 +286,8 @@ std::optional<GridAxis> ReadAxis(const Reader& r, const json& j, const char* key
 LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     r.RequireObject(j, field);
     r.CheckKeys(j, field, {"title", "text", "scene", "slices", "weighting", "shading", "scanline", "pixel",
-                           "equation", "width", "height", "figure", "fast_phong", "guard_tolerance", "span_eval"});
+                           "equation", "width", "height", "figure", "fast_phong", "guard_tolerance", "span_eval",
+                           "interpolation"});
     LessonStep s;
     s.title = r.String(j, "title", field, true);
     s.text = r.String(j, "text", field, true);
@@ -306,13 +308,18 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
         if (!s.fast_phong)
             r.Fail(Reader::Join(field, "fast_phong"), "unknown form '" + form + "' (vertex, centroid, quadratic)");
     }
-    // (The figures' guard_tolerance and span_eval parameters: the same ranges and messages.)
+    // (The figures' guard_tolerance, span_eval and interpolation parameters: the same ranges and
+    // messages.)
     if (const json* g = r.Find(j, "guard_tolerance"))
         s.guard_tolerance = r.Param("guard_tolerance", *g, Reader::Join(field, "guard_tolerance")).number;
     if (const json* e = r.Find(j, "span_eval"))
         s.span_eval = r.Param("span_eval", *e, Reader::Join(field, "span_eval")).text == "incremental"
                           ? SpanEval::Incremental
                           : SpanEval::Direct;
+    if (const json* e = r.Find(j, "interpolation"))
+        s.interpolation = r.Param("interpolation", *e, Reader::Join(field, "interpolation")).text == "perspective"
+                              ? Interpolation::Perspective
+                              : Interpolation::Screen;
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

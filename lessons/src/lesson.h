@@ -36,6 +36,8 @@ struct LessonStep {
     // Span values for the live view: Eq 14-39 at each pixel (direct) or one addition per pixel
     // and per scanline (incremental, Eq 14-41). Unset: direct, the default renderer.
     std::optional<SpanEval> span_eval;
+    // Screen-space interpolation as in the textbook, or perspective-correct. Unset: screen.
+    std::optional<Interpolation> interpolation;
 };
 
 // A parameter value: a number or a word ("blinn", "area", "gouraud").
@@ -60,8 +62,9 @@ struct GridAxis {
 //            guard_tolerance (1e-6..1: fast Phong's guard; 1 lets every triangle through)
 //   words:   shading (flat, gouraud, phong, fast-phong, raytrace, reference, wireframe),
 //            specular (phong, blinn), light (point, area), fast_phong (vertex, centroid,
-//            quadratic), fast_phong_quads (on, off: quads fitted as one), weighting (unweighted, area, angle), span_eval (direct: Eq 14-39 as
-//            written; incremental: one addition per pixel)
+//            quadratic), fast_phong_quads (on, off: quads fitted as one), weighting (unweighted,
+//            area, angle), span_eval (direct: Eq 14-39 as written; incremental: one addition per
+//            pixel), interpolation (screen, as the textbook; perspective: perspective-correct)
 bool IsKnownParam(const std::string& name);
 
 struct FigureSpec {

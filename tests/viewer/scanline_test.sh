@@ -43,4 +43,18 @@ grep -q '"eq": "14-41"' incr_state.json && grep -q '"symbolic": "Ip = I_prev + d
   { echo "FAIL: the incremental pixel does not read as its addition"; grep -E '"(eq|symbolic|label)"' incr_state.json; exit 1; }
 "$CHECK" step incr_state.json incr.json
 grep -q '"span_eval": "direct"' next_state.json || { echo "FAIL: lesson 03 step 5 kept incremental spans"; exit 1; }
+
+# Lesson 04's last step shows the textbook's screen-space interpolation; switched to
+# perspective-correct in the panel, the step, taken again, is back at screen space.
+cat > persp.txt <<SCRIPT
+open $HERE/../../lessons/04-phong.json
+lesson-step 3
+set interpolation perspective
+dump persp_state.json
+lesson-step 3
+dump screen_state.json
+SCRIPT
+view --script persp.txt
+grep -q '"interpolation": "perspective"' persp_state.json && grep -q '"interpolation": "screen"' screen_state.json ||
+  { echo "FAIL: lesson 04 step 4 does not set its interpolation"; grep interpolation persp_state.json screen_state.json; exit 1; }
 echo "scanline_test: ok"

@@ -180,6 +180,7 @@ void ApplyLessonStep(AppState& s, int step) {
     s.options.fast_phong = st.fast_phong.value_or(RenderOptions{}.fast_phong);
     s.options.fast_phong_tolerance = float(st.guard_tolerance.value_or(RenderOptions{}.fast_phong_tolerance));
     s.options.span_eval = st.span_eval.value_or(RenderOptions{}.span_eval);
+    s.options.interpolation = st.interpolation.value_or(RenderOptions{}.interpolation);
     s.equation_focus = st.equation;
     s.scanline = std::clamp(st.scanline.value_or(st.pixel ? (*st.pixel)[1] : s.options.height / 2), 0,
                             s.options.height - 1);
