@@ -89,6 +89,17 @@ ExportResult ExportLessons(const std::vector<std::string>& names, const ExportOp
         l["file"] = fs::path(lesson.path).filename().string();
         l["summary"] = lesson.summary;
         md += "\n## " + lesson.title + " (`" + lesson.id + "`)\n\n" + lesson.summary + "\n";
+        // The steps the viewer plays, as a handout: each one's text and the figure beside it.
+        nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+        if (!lesson.steps.empty()) md += "\nSteps (`shadelab view " + l["file"].get<std::string>() + "` plays them):\n\n";
+        for (size_t i = 0; i < lesson.steps.size(); ++i) {
+            const LessonStep& st = lesson.steps[i];
+            steps.push_back({{"title", st.title}, {"text", st.text}, {"figure", st.figure}});
+            md += std::to_string(i + 1) + ". **" + st.title + ".** " + st.text;
+            if (!st.figure.empty()) md += " (Figure: " + st.figure + ".)";
+            md += "\n";
+        }
+        l["steps"] = steps;
         nlohmann::ordered_json figs = nlohmann::ordered_json::array();
         for (const ExportedFigure& f : result.figures) {
             if (f.lesson != lesson.id) continue;

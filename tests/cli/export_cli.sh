@@ -18,6 +18,12 @@ diff -r "$tmp/a" "$tmp/b" >/dev/null || { echo "FAIL export: two exports differ"
 grep -q '<text' "$tmp/a/03-gouraud/scanline-interpolation.svg" || { echo "FAIL export: the SVG has no text labels"; fail=1; }
 head -c 8 "$tmp/a/03-gouraud/triptych.png" | od -An -c | grep -q 'P   N   G' || { echo "FAIL export: not a PNG"; fail=1; }
 grep -q '"03-gouraud/scanline-interpolation.png"' "$tmp/a/index.json" || { echo "FAIL export: index.json lists no figure"; fail=1; }
+# The index is a handout: the lesson's steps in order, each with its text and figure.
+grep -q '^4\. \*\*Incremental steps\.\*\* Moving down one scanline' "$tmp/a/index.md" &&
+    grep -q '(Figure: incremental-step\.)' "$tmp/a/index.md" ||
+    { echo "FAIL export: index.md lacks the lesson's steps"; fail=1; }
+python3 -c "import json,sys; l=json.load(open(sys.argv[1]))['lessons'][0]; assert len(l['steps']) == 7 and l['steps'][3]['figure'] == 'incremental-step'" \
+    "$tmp/a/index.json" || { echo "FAIL export: index.json lacks the lesson's steps"; fail=1; }
 
 # 2. Malformed lessons: exit 1, one line naming the file and the field, no output folder.
 good="$2/../lessons/03-gouraud.json"
