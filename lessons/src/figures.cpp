@@ -168,10 +168,9 @@ PanelSetup SetupPanel(const FigureSpec& spec, const Params& params, int width, i
     out.shading = spec.shading;
     if (const ParamValue* v = Get(params, "shading")) out.shading = v->text;
     if (const ParamValue* v = Get(params, "supersample")) out.options.supersample = int(v->number);
-    if (const ParamValue* v = Get(params, "span_eval"))
-        out.options.span_eval = v->text == "incremental" ? SpanEval::Incremental : SpanEval::Direct;
-    if (const ParamValue* v = Get(params, "interpolation"))
-        out.options.interpolation = v->text == "perspective" ? Interpolation::Perspective : Interpolation::Screen;
+    // (Words checked against the parameter rules when the lesson was read.)
+    if (const ParamValue* v = Get(params, "span_eval")) out.options.span_eval = *SpanEvalFromName(v->text);
+    if (const ParamValue* v = Get(params, "interpolation")) out.options.interpolation = *InterpolationFromName(v->text);
     if (const ParamValue* v = Get(params, "guard_tolerance")) out.options.fast_phong_tolerance = float(v->number);
     if (const ParamValue* v = Get(params, "fast_phong_quads")) out.options.fast_phong_quads = v->text == "on";
     if (const ParamValue* v = Get(params, "fast_phong"))

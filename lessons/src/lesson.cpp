@@ -313,13 +313,9 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     if (const json* g = r.Find(j, "guard_tolerance"))
         s.guard_tolerance = r.Param("guard_tolerance", *g, Reader::Join(field, "guard_tolerance")).number;
     if (const json* e = r.Find(j, "span_eval"))
-        s.span_eval = r.Param("span_eval", *e, Reader::Join(field, "span_eval")).text == "incremental"
-                          ? SpanEval::Incremental
-                          : SpanEval::Direct;
+        s.span_eval = SpanEvalFromName(r.Param("span_eval", *e, Reader::Join(field, "span_eval")).text);
     if (const json* e = r.Find(j, "interpolation"))
-        s.interpolation = r.Param("interpolation", *e, Reader::Join(field, "interpolation")).text == "perspective"
-                              ? Interpolation::Perspective
-                              : Interpolation::Screen;
+        s.interpolation = InterpolationFromName(r.Param("interpolation", *e, Reader::Join(field, "interpolation")).text);
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

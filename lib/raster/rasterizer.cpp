@@ -507,9 +507,8 @@ Trace RasterTrace(const Scene& scene, const RenderOptions& options, const Select
     trace.width = options.width;
     trace.height = options.height;
     trace.y_down = true;
-    trace.interpolation = options.interpolation == Interpolation::Perspective && options.shading != Shading::FastPhong
-                              ? "perspective"
-                              : "screen";
+    trace.interpolation = std::string(InterpolationName(  // (fast Phong is screen-space)
+        options.shading == Shading::FastPhong ? Interpolation::Screen : options.interpolation));
     trace.selection = selection;
     if (result) *result = std::move(r);
     return trace;

@@ -1142,8 +1142,7 @@ struct Scanner {
     // scanline are seeded by [Eq 14-40] instead, and have no previous value.
     std::vector<float> edge_prev{};
     std::vector<uint8_t> edge_stepped{};
-    void KeepEdgeValuesBeforeTheStep(const RasterPolygon& p, int y, const ActiveEdge* ael, int active, int attrs) {
-        if (!p.wanted || !rec.WantsScanline(y)) return;
+    void KeepEdgeValuesBeforeTheStep(const RasterPolygon& p, const ActiveEdge* ael, int active, int attrs) {
         edge_stepped.assign(p.edge_count, 0);
         edge_prev.resize(size_t(p.edge_count) * kMaxAttr);
         for (int i = 0; i < active; ++i) {
@@ -1222,6 +1221,10 @@ struct Scanner {
         int active = 0, next = 0;
         for (int y = std::max(y0, p.y_begin); y < std::min(y1, p.y_end); ++y) {
             const double yc = y + 0.5;
+            // Trace mode: whether this scanline of this polygon may be recorded (the selection's
+            // rectangle decides below).
+            [[maybe_unused]] bool wanted_row = false;
+            if constexpr (Rec::kEnabled) wanted_row = p.wanted && rec.WantsScanline(y);
             // Active edge list: drop edges that ended above this scanline centre...
             int w = 0;
             for (int i = 0; i < active; ++i)
@@ -1229,7 +1232,8 @@ struct Scanner {
             active = w;
             // ... step the survivors ([Eq 14-41], incremental mode) ...
             if constexpr (Incr) {
-                if constexpr (Rec::kEnabled) KeepEdgeValuesBeforeTheStep(p, y, ael, active, NA);
+                if constexpr (Rec::kEnabled)
+                    if (wanted_row) KeepEdgeValuesBeforeTheStep(p, ael, active, NA);
                 for (int i = 0; i < active; ++i)
                     for (int k = 0; k < NA; ++k) ael[i].a[k] += ael[i].e->dady[k];  // I' = I + dI/dy
             }
@@ -1276,7 +1280,7 @@ struct Scanner {
             auto edge_at = [&](int i) -> const ActiveEdge& { return small ? ael[order[i]] : ael[i]; };
             bool record = false;
             if constexpr (Rec::kEnabled) {
-                if (p.wanted && rec.WantsScanline(y)) {
+                if (wanted_row) {
                     const Selection* sel = f.selection;
                     record = !sel || !sel->HasRect() ||
                              (p.x_max >= sel->rect_x0 && p.x_min <= sel->rect_x1 + 1);

@@ -14,23 +14,32 @@ namespace {
 constexpr std::string_view kShadingNames[] = {"flat",       "gouraud",  "phong",
                                               "fast-phong", "raytrace", "reference"};
 constexpr std::string_view kFastPhongFormNames[] = {"vertex", "centroid", "quadratic"};
+constexpr std::string_view kInterpolationNames[] = {"screen", "perspective"};
+constexpr std::string_view kSpanEvalNames[] = {"direct", "incremental"};
+
+template <class E, size_t N>
+std::optional<E> FromName(const std::string_view (&names)[N], std::string_view name) {
+    for (size_t i = 0; i < N; ++i)
+        if (names[i] == name) return E(i);
+    return std::nullopt;
+}
 }
 
 std::string_view FastPhongFormName(FastPhongForm f) { return kFastPhongFormNames[size_t(f)]; }
-
 std::optional<FastPhongForm> FastPhongFormFromName(std::string_view name) {
-    for (size_t i = 0; i < std::size(kFastPhongFormNames); ++i)
-        if (kFastPhongFormNames[i] == name) return FastPhongForm(i);
-    return std::nullopt;
+    return FromName<FastPhongForm>(kFastPhongFormNames, name);
 }
 
 std::string_view ShadingName(Shading s) { return kShadingNames[size_t(s)]; }
+std::optional<Shading> ShadingFromName(std::string_view name) { return FromName<Shading>(kShadingNames, name); }
 
-std::optional<Shading> ShadingFromName(std::string_view name) {
-    for (size_t i = 0; i < std::size(kShadingNames); ++i)
-        if (kShadingNames[i] == name) return Shading(i);
-    return std::nullopt;
+std::string_view InterpolationName(Interpolation i) { return kInterpolationNames[size_t(i)]; }
+std::optional<Interpolation> InterpolationFromName(std::string_view name) {
+    return FromName<Interpolation>(kInterpolationNames, name);
 }
+
+std::string_view SpanEvalName(SpanEval e) { return kSpanEvalNames[size_t(e)]; }
+std::optional<SpanEval> SpanEvalFromName(std::string_view name) { return FromName<SpanEval>(kSpanEvalNames, name); }
 
 float GuardToleranceFromLevels(double levels, const std::string& what) {
     if (!(levels > 0.0 && levels <= 255.0)) {

@@ -18,7 +18,11 @@ std::optional<Shading> ShadingFromName(std::string_view name);
 inline bool IsScanline(Shading s) { return s != Shading::Raytrace && s != Shading::Reference; }
 
 enum class Interpolation { Screen, Perspective };  // textbook screen-space, or perspective-correct
+std::string_view InterpolationName(Interpolation i);          // "screen", "perspective"
+std::optional<Interpolation> InterpolationFromName(std::string_view name);
 enum class SpanEval { Direct, Incremental };       // Eq 14-39 evaluated directly, or Eq 14-41 style
+std::string_view SpanEvalName(SpanEval e);                    // "direct", "incremental"
+std::optional<SpanEval> SpanEvalFromName(std::string_view name);
 // Where fast Phong's second-order expansion (Eq 14-48) is made:
 enum class FastPhongForm {
     Vertex,     // the textbook: Taylor series about a vertex of the triangle

@@ -332,16 +332,14 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         else throw InputError("set specular", "phong or blinn");
         MarkSceneChanged(s);
     } else if (key == "interpolation") {
-        const std::string t = one();
-        if (t == "screen") s.options.interpolation = Interpolation::Screen;
-        else if (t == "perspective") s.options.interpolation = Interpolation::Perspective;
-        else throw InputError("set interpolation", "screen or perspective");
+        const std::optional<Interpolation> i = InterpolationFromName(one());
+        if (!i) throw InputError("set interpolation", "screen or perspective");
+        s.options.interpolation = *i;
         MarkSceneChanged(s);
     } else if (key == "span") {
-        const std::string t = one();
-        if (t == "direct") s.options.span_eval = SpanEval::Direct;
-        else if (t == "incremental") s.options.span_eval = SpanEval::Incremental;
-        else throw InputError("set span", "direct or incremental");
+        const std::optional<SpanEval> e = SpanEvalFromName(one());
+        if (!e) throw InputError("set span", "direct or incremental");
+        s.options.span_eval = *e;
         MarkSceneChanged(s);
     } else if (key == "fast-phong") {
         const std::string t = one();

@@ -27,8 +27,8 @@ std::string DumpState(const AppState& s) {
     j["shading"] = std::string(ShadingName(s.options.shading));
     j["width"] = s.options.width;
     j["height"] = s.options.height;
-    j["span_eval"] = s.options.span_eval == SpanEval::Incremental ? "incremental" : "direct";
-    j["interpolation"] = s.options.interpolation == Interpolation::Perspective ? "perspective" : "screen";
+    j["span_eval"] = std::string(SpanEvalName(s.options.span_eval));
+    j["interpolation"] = std::string(InterpolationName(s.options.interpolation));
     j["scanline"] = s.scanline;
     j["render_error"] = s.render_error;
     {

@@ -18,14 +18,12 @@ inline Shading ParseShading(const std::string& text) {
 }
 
 inline Interpolation ParseInterpolation(const std::string& text) {
-    if (text == "screen") return Interpolation::Screen;
-    if (text == "perspective") return Interpolation::Perspective;
+    if (auto i = InterpolationFromName(text)) return *i;
     throw InputError("--interpolation", "unknown interpolation '" + text + "' (screen, perspective)");
 }
 
 inline SpanEval ParseSpanEval(const std::string& text) {
-    if (text == "direct") return SpanEval::Direct;
-    if (text == "incremental") return SpanEval::Incremental;
+    if (auto e = SpanEvalFromName(text)) return *e;
     throw InputError("--span", "unknown span evaluation '" + text + "' (direct, incremental)");
 }
 
