@@ -107,6 +107,12 @@ TEST(LessonModel, StepSpanEvalAndInterpolation) {
     const std::string ei = ErrorOf(step(R"(, "interpolation": "hyperbolic")"), "a.json");
     EXPECT_EQ(ei.rfind("a.json: steps[0].interpolation: ", 0), 0u) << ei;
     EXPECT_NE(ei.find("perspective"), std::string::npos) << ei;
+    // As a figure's parameter too.
+    EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"interpolation": "sideways"})"), "f.json"),
+              "f.json: figures[0].set.interpolation: unknown value 'sideways' (screen, perspective)");
+    EXPECT_EQ(ParseLesson(Minimal(std::string(kGoodFigure) + R"(, "set": {"interpolation": "perspective"})"), "f.json")
+                  .figures[0].set.at("interpolation").text,
+              "perspective");
     // The default lesson's incremental step asks for it.
     bool incremental_step = false;
     for (const LessonStep& s : LoadLesson("03-gouraud").steps)
