@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "app/actions.h"
 #include "app/panels.h"
@@ -145,6 +147,10 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
         for (int y = vy0; y <= vy1; ++y) dl->AddLine(map(float(vx0), float(y)), map(float(vx1), float(y)), gc);
     }
 
+    // The geometry overlays (wireframe, the traced polygons, the current edge) are clipped to the
+    // image: a polygon partly off screen has vertices outside it, and its outline drawn into the
+    // panel's margin showed edges the rasterizer never scanned.
+    dl->PushClipRect(ImVec2(std::floor(i0.x), std::floor(i0.y)), ImVec2(std::ceil(i1.x), std::ceil(i1.y)), true);
     // Wireframe of every polygon (projected by the app with the renderer's camera)
     if (s.show_wireframe) {
         const ImU32 wc = IM_COL32(120, 170, 255, 70);
@@ -176,6 +182,7 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
     }
 
     // The edge the current event works on, its end points named 1 and 2 as in its equation
+    std::vector<std::pair<ImVec2, const char*>> end_names;
     if (const Event* e = s.replay.current(); s.show_edges && e && e->edge >= 0) {
         for (const ActiveEdge& a : s.replay.ActiveEdges()) {
             if (!a.current) continue;
@@ -188,12 +195,16 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
             dl->AddLine(v1, v2, IM_COL32(255, 140, 60, 255), 3.0f);
             for (const auto& [v, name] : {std::pair{v1, "1"}, std::pair{v2, "2"}}) {
                 dl->AddCircleFilled(v, 5.0f, IM_COL32(255, 140, 60, 255));
-                dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + 7, v.y - 20),
-                            IM_COL32(255, 180, 110, 255), name);
+                // (The name beside an end point inside the image, drawn past the image's clip.)
+                if (v.x >= i0.x && v.x <= i1.x && v.y >= i0.y && v.y <= i1.y) end_names.push_back({v, name});
             }
             break;
         }
     }
+
+    dl->PopClipRect();
+    for (const auto& [v, name] : end_names)
+        dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + 7, v.y - 20), IM_COL32(255, 180, 110, 255), name);
 
     // Current scanline (through the pixel centres) and points 4, 5
     if (trace && !s.replay.empty()) {
