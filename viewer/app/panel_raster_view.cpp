@@ -212,7 +212,16 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
         dl->AddLine(ImVec2(p0.x, map(0, yc).y), ImVec2(p0.x + size.x, map(0, yc).y), IM_COL32(80, 220, 255, 150), 1.0f);
         char lbl[48];
         std::snprintf(lbl, sizeof lbl, "scanline y = %d", s.scanline);
-        dl->AddText(ImVec2(p0.x + 6, map(0, yc).y - 17), IM_COL32(120, 230, 255, 255), lbl);
+        // At the panel's left end, or its right end when the current pixel (and its "p") or a
+        // span end is under the label there.
+        const float label_w = ImGui::CalcTextSize(lbl).x;
+        float label_x = p0.x + 6;
+        auto under_label = [&](float x) { return x > label_x - 12 && x < label_x + label_w + 24; };
+        bool covered = false;
+        if (const Event* e = s.replay.current(); e && e->x >= 0) covered = under_label(map(float(e->x), yc).x);
+        for (const auto& [x, name] : SpanEnds(s)) covered = covered || under_label(map(float(x), yc).x);
+        if (covered) label_x = p0.x + size.x - label_w - 6;
+        dl->AddText(ImVec2(label_x, map(0, yc).y - 17), IM_COL32(120, 230, 255, 255), lbl);
         auto point = [&](double x, const char* name) {
             const ImVec2 c = map(float(x), yc);
             dl->AddCircleFilled(c, 5.0f, IM_COL32(80, 220, 255, 255));
