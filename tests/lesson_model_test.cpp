@@ -107,6 +107,12 @@ TEST(LessonModel, StepSpanEvalAndInterpolation) {
     const std::string ei = ErrorOf(step(R"(, "interpolation": "hyperbolic")"), "a.json");
     EXPECT_EQ(ei.rfind("a.json: steps[0].interpolation: ", 0), 0u) << ei;
     EXPECT_NE(ei.find("perspective"), std::string::npos) << ei;
+    // The side panel a step opens: one of the viewer's five, or unset.
+    EXPECT_EQ(ParseLesson(step(R"(, "tab": "rays")"), "x.json").steps[0].tab, "rays");
+    EXPECT_EQ(ParseLesson(step(""), "x.json").steps[0].tab, "");
+    EXPECT_EQ(ErrorOf(step(R"(, "tab": "rayz")"), "a.json"),
+              "a.json: steps[0].tab: unknown panel 'rayz' (edges, pixel, rays, error, classroom)");
+    EXPECT_EQ(ErrorOf(step(R"(, "tab": 3)"), "a.json").rfind("a.json: steps[0].tab: ", 0), 0u);
     // As a figure's parameter too.
     EXPECT_EQ(ErrorOf(Minimal(std::string(kGoodFigure) + R"(, "set": {"interpolation": "sideways"})"), "f.json"),
               "f.json: figures[0].set.interpolation: unknown value 'sideways' (screen, perspective)");

@@ -287,7 +287,7 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
     r.RequireObject(j, field);
     r.CheckKeys(j, field, {"title", "text", "scene", "slices", "weighting", "shading", "scanline", "pixel",
                            "equation", "width", "height", "figure", "fast_phong", "guard_tolerance", "span_eval",
-                           "interpolation"});
+                           "interpolation", "tab"});
     LessonStep s;
     s.title = r.String(j, "title", field, true);
     s.text = r.String(j, "text", field, true);
@@ -316,6 +316,9 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
         s.span_eval = SpanEvalFromName(r.Param("span_eval", *e, Reader::Join(field, "span_eval")).text);
     if (const json* e = r.Find(j, "interpolation"))
         s.interpolation = InterpolationFromName(r.Param("interpolation", *e, Reader::Join(field, "interpolation")).text);
+    s.tab = r.String(j, "tab", field, false);
+    if (!s.tab.empty())
+        r.OneOf(s.tab, Reader::Join(field, "tab"), {"edges", "pixel", "rays", "error", "classroom"}, "panel");
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

@@ -38,6 +38,10 @@ struct LessonStep {
     std::optional<SpanEval> span_eval;
     // Screen-space interpolation as in the textbook, or perspective-correct. Unset: screen.
     std::optional<Interpolation> interpolation;
+    // The viewer's side panel the step opens (the script's `set tab` words): "edges" (the edge
+    // table), "pixel" (one pixel by every method), "rays" (the ray paths), "error", "classroom";
+    // "": the panel the user has open stays.
+    std::string tab;
 };
 
 // A parameter value: a number or a word ("blinn", "area", "gouraud").

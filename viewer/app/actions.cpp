@@ -182,6 +182,8 @@ void ApplyLessonStep(AppState& s, int step) {
     s.options.span_eval = st.span_eval.value_or(RenderOptions{}.span_eval);
     s.options.interpolation = st.interpolation.value_or(RenderOptions{}.interpolation);
     s.equation_focus = st.equation;
+    for (SideTab tab : {SideTab::EdgeTable, SideTab::PixelMethods, SideTab::RayPath, SideTab::Error, SideTab::Classroom})
+        if (st.tab == SideTabName(tab)) s.tab = tab;  // (checked when the lesson was read)
     s.scanline = std::clamp(st.scanline.value_or(st.pixel ? (*st.pixel)[1] : s.options.height / 2), 0,
                             s.options.height - 1);
     if (st.pixel) {

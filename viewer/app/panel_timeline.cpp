@@ -2,6 +2,7 @@
 // polygon, forward and back; seek; play and pause at a chosen speed.
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "app/actions.h"
 #include "app/panels.h"
@@ -112,8 +113,16 @@ void DrawTimeline(AppState& s, const PanelRect& r) {
             else if (e->y >= 0) where += ", scanline " + std::to_string(e->y);
             ImGui::TextUnformatted(where.c_str());
         }
+    } else if (!s.render_error.empty()) {
+        ImGui::TextDisabled("no trace: the render failed");
+    } else if (s.frame && s.frame->trace && !IsScanline(s.options.shading)) {
+        // (The ray tracer records ray trees, no scanline events: nothing will arrive here.)
+        ImGui::TextDisabled("%s has no scanline steps: the picked pixel's rays are in the Ray paths tab",
+                            std::string(ShadingName(s.options.shading)).c_str());
+    } else if (s.frame && s.frame->trace) {
+        ImGui::TextDisabled("scanline %d crosses no polygon: nothing to step through", s.scanline);
     } else {
-        ImGui::TextDisabled(s.render_error.empty() ? "waiting for the trace..." : "no trace: the render failed");
+        ImGui::TextDisabled("waiting for the trace...");
     }
     ImGui::End();
 }

@@ -29,6 +29,7 @@ std::string DumpState(const AppState& s) {
     j["height"] = s.options.height;
     j["span_eval"] = std::string(SpanEvalName(s.options.span_eval));
     j["interpolation"] = std::string(InterpolationName(s.options.interpolation));
+    j["tab"] = SideTabName(s.tab);
     j["scanline"] = s.scanline;
     j["render_error"] = s.render_error;
     {
