@@ -40,7 +40,7 @@ struct LessonStep {
     std::optional<Interpolation> interpolation;
     // The viewer's side panel the step opens (the script's `set tab` words): "edges" (the edge
     // table), "pixel" (one pixel by every method), "rays" (the ray paths), "error", "classroom";
-    // "": the panel the user has open stays.
+    // "": the panel the user has open stays (a lesson opens on the edge table).
     std::string tab;
 };
 

@@ -59,7 +59,8 @@ grep -q '"interpolation": "perspective"' persp_state.json && grep -q '"interpola
   { echo "FAIL: lesson 04 step 4 does not set its interpolation"; grep interpolation persp_state.json screen_state.json; exit 1; }
 
 # Lesson 06's ray steps open the ray paths, its last step the pixel by every method; a step
-# without a tab leaves the one the user chose (the first step, after `set tab error`).
+# without a tab leaves the one the user chose (the first step, after `set tab error`); the next
+# lesson opens on the edge table.
 cat > tabs.txt <<SCRIPT
 open $HERE/../../lessons/06-ray-tracing.json
 set tab error
@@ -69,8 +70,11 @@ lesson-step 1
 dump tab1.json
 lesson-step 3
 dump tab3.json
+open $HERE/../../lessons/05-fast-phong.json
+dump tab5.json
 SCRIPT
 view --script tabs.txt
 grep -q '"tab": "error"' tab0.json && grep -q '"tab": "rays"' tab1.json && grep -q '"tab": "pixel"' tab3.json ||
   { echo "FAIL: lesson 06's steps do not open their panels"; grep '"tab"' tab0.json tab1.json tab3.json; exit 1; }
+grep -q '"tab": "edges"' tab5.json || { echo "FAIL: the next lesson kept lesson 06's panel"; grep '"tab"' tab5.json; exit 1; }
 echo "scanline_test: ok"

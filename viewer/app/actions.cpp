@@ -139,6 +139,9 @@ void OpenTarget(AppState& s, const std::string& target) {
         if (lesson.steps.empty()) throw InputError(lesson.path, "the lesson has no steps to show");
         s.lesson = std::move(lesson);
         s.target = target;
+        // A lesson starts on the edge table (not on a panel the last lesson's steps opened),
+        // unless its first step opens another.
+        s.tab = SideTab::EdgeTable;
         ApplyLessonStep(s, 0);
         SetStatus(s, "opened lesson " + s.lesson->title);
         return;

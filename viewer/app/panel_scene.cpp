@@ -3,6 +3,7 @@
 // change re-renders in the background.
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "app/actions.h"
 #include "app/panels.h"
@@ -36,9 +37,14 @@ void LessonBox(AppState& s) {
     if (s.lesson_step >= 0 && s.lesson_step < n) {
         const lessons::LessonStep& st = l.steps[size_t(s.lesson_step)];
         ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "%s", st.title.c_str());
-        ImGui::BeginChild("lesson_text", ImVec2(0, 120), true);
+        // As tall as the text (the lecturer reads it whole), up to 260 px; longer texts scroll.
+        const std::string text = U(s, st.text);
+        const ImGuiStyle& style = ImGui::GetStyle();
+        const float wrap = std::max(40.0f, ImGui::GetContentRegionAvail().x - 2.0f * style.WindowPadding.x - style.ScrollbarSize);
+        const float height = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap).y + 2.0f * style.WindowPadding.y + 4.0f;
+        ImGui::BeginChild("lesson_text", ImVec2(0, std::clamp(height, 60.0f, 260.0f)), true);
         ImGui::PushTextWrapPos(0.0f);
-        ImGui::TextUnformatted(U(s, st.text).c_str());
+        ImGui::TextUnformatted(text.c_str());
         ImGui::PopTextWrapPos();
         ImGui::EndChild();
     }
