@@ -409,6 +409,50 @@ TEST(RayTree, ContributionsSumToThePixel) {
     }
 }
 
+// Whitted's recursion read off the tree at the glass sphere's centre pixel: local + k_r I_r +
+// k_t I_t is the pixel, k_r and k_t are the glass's reflectivity 0.1 and transparency 0.9 (no
+// Fresnel weighting in this scene), the local part is the primary's own contribution and its two
+// shadow rays', and every node lands in exactly one part.
+TEST(RayTree, WhittedSplitAtThePrimaryHit) {
+    Scene s = LoadScene("glass-sphere");
+    RenderOptions o = Options(Shading::Raytrace, 80, 60);
+    RenderResult r;
+    const Trace t = RayTraceRecord(s, o, Selection::Pixel(40, 30), &r);
+    ASSERT_EQ(t.rays.size(), 1u);
+    const RayTree& tree = t.rays[0];
+    ASSERT_EQ(tree.nodes[0].kind, RayKind::Primary);
+    ASSERT_TRUE(tree.nodes[0].hit);
+    ASSERT_EQ(s.objects[size_t(tree.nodes[0].object)].material.transparency, 0.9f) << "the primary ray hits the glass";
+    const WhittedSplit w = SplitAtPrimaryHit(tree);
+    EXPECT_EQ(w.primaries, 1);
+    EXPECT_EQ(w.local_rays + w.reflected_rays + w.refracted_rays, int(tree.nodes.size()));
+    ASSERT_GE(w.reflection, 0);
+    ASSERT_GE(w.refraction, 0);
+    EXPECT_EQ(tree.nodes[size_t(w.reflection)].kind, RayKind::Reflection);
+    EXPECT_EQ(tree.nodes[size_t(w.refraction)].kind, RayKind::Refraction);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(w.k_r[c], 0.1f, 1e-6f);
+        EXPECT_NEAR(w.k_t[c], 0.9f, 1e-6f);
+        EXPECT_NEAR(w.Sum()[c], tree.pixel[c], 2e-6f * (1.0f + tree.pixel[c])) << "channel " << c;
+        EXPECT_GT(w.refracted[c], 0.0f) << "light comes through the glass";
+    }
+    // The local part by hand: the primary's own term and its shadow rays' (its direct children).
+    Color local = tree.nodes[0].contribution;
+    int shadow_children = 0;
+    for (const RayNode& n : tree.nodes)
+        if (n.parent == 0 && n.kind == RayKind::Shadow) local += n.contribution, ++shadow_children;
+    EXPECT_EQ(w.local_rays, 1 + shadow_children);
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(w.local[c], local[c]);
+    // Supersampled: the parts still sum to the pixel, and k_r, k_t are left at zero.
+    o.supersample = 2;
+    const Trace t2 = RayTraceRecord(s, o, Selection::Pixel(40, 30), &r);
+    const WhittedSplit w2 = SplitAtPrimaryHit(t2.rays[0]);
+    EXPECT_EQ(w2.primaries, 4);
+    EXPECT_EQ(w2.k_t, Color(0.0f));
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(w2.Sum()[c], t2.rays[0].pixel[c], 2e-6f * (1.0f + t2.rays[0].pixel[c])) << "channel " << c;
+}
+
 TEST(RayTracer, BitIdenticalForAnyThreadCount) {
     for (const char* name : {"mirror-sphere", "soft-shadow"}) {
         Scene s = LoadScene(name);

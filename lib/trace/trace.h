@@ -221,6 +221,23 @@ struct RayTree {
     std::vector<RayNode> nodes;  // nodes[0] is the primary ray (or the first of the subsamples)
 };
 
+// Whitted's recursion at the primary hit, read off a recorded ray tree: the pixel is the local
+// illumination there (its ambient term and the lights its shadow rays reach) plus k_r times what
+// the reflected ray brings back plus k_t times what the refracted ray brings back. Each part is
+// the sum of its subtree's contributions, which the ray tracer has already weighted by the
+// reflectivities and transparencies along the path (RayNode::weight), so local + reflected +
+// refracted is the pixel. With several primary rays (supersampling) the parts sum over all of
+// them and k_r, k_t stay zero (each primary has its own).
+struct WhittedSplit {
+    Color local{0.0f}, reflected{0.0f}, refracted{0.0f};  // each as it adds to the pixel
+    Color k_r{0.0f}, k_t{0.0f};  // the reflected and refracted rays' weights over the primary's
+    int reflection = -1, refraction = -1;  // the primary's reflected and refracted rays (node ids)
+    int local_rays = 0, reflected_rays = 0, refracted_rays = 0;  // nodes in each part
+    int primaries = 0;
+    Color Sum() const { return local + reflected + refracted; }
+};
+WhittedSplit SplitAtPrimaryHit(const RayTree& tree);
+
 // What a recorder selects. Empty selection means nothing; the fields combine with AND.
 struct Selection {
     int scanline_min = 0, scanline_max = -1;   // inclusive range; empty when max < min

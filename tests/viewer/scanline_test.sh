@@ -77,4 +77,9 @@ view --script tabs.txt
 grep -q '"tab": "error"' tab0.json && grep -q '"tab": "rays"' tab1.json && grep -q '"tab": "pixel"' tab3.json ||
   { echo "FAIL: lesson 06's steps do not open their panels"; grep '"tab"' tab0.json tab1.json tab3.json; exit 1; }
 grep -q '"tab": "edges"' tab5.json || { echo "FAIL: the next lesson kept lesson 06's panel"; grep '"tab"' tab5.json; exit 1; }
+# Under ray tracing the equation panel reads the picked pixel as Whitted's I = I_local + k_r I_r +
+# k_t I_t at the primary hit (the glass ball: k_r 0.1, k_t 0.9); the parts add up to the rendered
+# pixel, which is `shadelab render`'s.
+"$SHADELAB" render "$HERE/../../lessons/scenes/ray-demo.json" --shading raytrace --size 480x360 --out ray_demo.png --no-progress
+"$CHECK" whitted tab1.json ray_demo.png 0.1 0.9
 echo "scanline_test: ok"

@@ -145,6 +145,37 @@ int CheckPixel(const std::string& state_path, const std::string& render_png, con
     return failures ? 1 : 0;
 }
 
+// The state's Whitted split under ray tracing: its parts add up to the rendered pixel, the
+// weights are the hit material's (k_r, k_t given), and the pixel is the ray-traced PNG's.
+int CheckWhitted(const std::string& state_path, const std::string& ray_png, double k_r, double k_t) {
+    const json st = json::parse(ReadWholeFile(state_path));
+    const json& px = st.at("pixel");
+    const json& w = px.at("whitted");
+    if (!w.is_object()) {
+        Fail("no Whitted split in " + state_path);
+        return 1;
+    }
+    const int x = px.at("x").get<int>(), y = px.at("y").get<int>();
+    const Image img = ReadPng(ray_png);
+    for (int c = 0; c < 3; ++c) {
+        const double local = w.at("local")[c].get<double>(), refl = w.at("reflected")[c].get<double>();
+        const double refr = w.at("refracted")[c].get<double>(), rendered = w.at("rendered")[c].get<double>();
+        if (std::fabs(local + refl + refr - rendered) > 1e-5)
+            Fail("channel " + std::to_string(c) + ": local + k_r I_r + k_t I_t = " + std::to_string(local + refl + refr) +
+                 ", rendered " + std::to_string(rendered));
+        if (std::fabs(w.at("k_r")[c].get<double>() - k_r) > 1e-6 || std::fabs(w.at("k_t")[c].get<double>() - k_t) > 1e-6)
+            Fail("channel " + std::to_string(c) + ": k_r " + w.at("k_r")[c].dump() + ", k_t " + w.at("k_t")[c].dump());
+        if (!(refr > 0.0)) Fail("nothing comes through the refracted ray in channel " + std::to_string(c));
+        const int want = int(std::lround(img.at(x, y)[c] * 255.0f));
+        if (ToByte(rendered) != want)
+            Fail("channel " + std::to_string(c) + ": rendered " + std::to_string(rendered) + ", " + ray_png + " " +
+                 std::to_string(want));
+    }
+    if (!failures)
+        std::printf("viewer_check: Whitted split at (%d, %d) sums to %s\n", x, y, w.at("rendered").dump().c_str());
+    return failures ? 1 : 0;
+}
+
 int CheckLlvmpipeBench(const char* path) {
     const json records = json::parse(ReadWholeFile(path));
     auto find = [&](const std::string& method) -> const json* {
@@ -186,6 +217,7 @@ int main(int argc, char** argv) {
         if (mode == "step" && argc == 4) return CheckStep(argv[2], argv[3]);
         if (mode == "pixel" && (argc == 4 || argc == 5)) return CheckPixel(argv[2], argv[3], argc == 5 ? argv[4] : nullptr);
         if (mode == "llvmpipe-bench" && argc == 3) return CheckLlvmpipeBench(argv[2]);
+        if (mode == "whitted" && argc == 6) return CheckWhitted(argv[2], argv[3], std::atof(argv[4]), std::atof(argv[5]));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "viewer_check: %s\n", e.what());
         return 1;

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <string>
 
+#include "app/actions.h"
 #include "app/equation_text.h"
 #include "app/panels.h"
 
@@ -41,6 +43,90 @@ void OperandTable(const Event& e, bool hide_result) {
     ImGui::EndTable();
 }
 
+// A weight as the panel writes it: one number when the channels agree, else the triple.
+std::string Weight(const Color& k) {
+    if (k.r == k.g && k.g == k.b) return FormatValueCompact(Value(double(k.r)), 4);
+    return FormatValueCompact(Value(k), 4);
+}
+
+// What a part brought back before its weight (I_r from k_r I_r), or the weighted value when the
+// weight is zero in a channel.
+Color Unweighted(const Color& part, const Color& k) {
+    return Color(k.r > 0.0f ? part.r / k.r : part.r, k.g > 0.0f ? part.g / k.g : part.g,
+                 k.b > 0.0f ? part.b / k.b : part.b);
+}
+
+// Ray tracing has no scanline steps: for the picked pixel, Whitted's recursion at the primary
+// ray's hit, I = I_local + k_r I_r + k_t I_t, with the ray tree's numbers (SplitAtPrimaryHit).
+void WhittedEquation(const AppState& s, const RayTree& tree) {
+    const WhittedSplit w = SplitAtPrimaryHit(tree);
+    ImGui::PushFont(UiFonts().big);
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "Ray tracing: the pixel (%d, %d) from its ray tree", tree.x,
+                       tree.y);
+    ImGui::PopTextWrapPos();
+    ImGui::PopFont();
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(0.0f);
+    if (w.primaries != 1) {
+        ImGui::TextUnformatted(U(s, "I = sum over the " + std::to_string(w.primaries) +
+                                        " primary rays of their local terms and what their reflected and "
+                                        "refracted rays bring back, each weighted along its path")
+                                   .c_str());
+    } else {
+        const RayNode& primary = tree.nodes[0];
+        std::string hit = primary.hit && primary.object >= 0 && size_t(primary.object) < s.scene->objects.size()
+                              ? "the primary ray hits " + s.scene->objects[size_t(primary.object)].name
+                              : "the primary ray misses: the background";
+        ImGui::TextDisabled("%s", hit.c_str());
+        ImGui::PushFont(UiFonts().big);
+        ImGui::TextUnformatted(U(s, "I = I_local + k_r\u00b7I_r + k_t\u00b7I_t").c_str());
+        ImGui::PopFont();
+        ImGui::PushFont(UiFonts().mono);
+        const std::string numeric = "  = " + FormatValueCompact(Value(w.local), 5) + " + " + Weight(w.k_r) +
+                                    "\u00b7" + FormatValueCompact(Value(Unweighted(w.reflected, w.k_r)), 5) + " + " +
+                                    Weight(w.k_t) + "\u00b7" +
+                                    FormatValueCompact(Value(Unweighted(w.refracted, w.k_t)), 5);
+        ImGui::TextUnformatted(U(s, numeric).c_str());
+        ImGui::PopFont();
+    }
+    ImGui::PushFont(UiFonts().big);
+    ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValueCompact(Value(w.Sum()), 7).c_str());
+    ImGui::PopFont();
+    ImGui::PopTextWrapPos();
+    ImGui::PushFont(UiFonts().mono);
+    const Color d = w.Sum() - tree.pixel;
+    ImGui::Text("rendered    %s", FormatValueCompact(Value(tree.pixel), 7).c_str());
+    ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "difference  %.3g", std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}));
+    ImGui::PopFont();
+    if (!ImGui::BeginTable("whitted", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
+                                             ImGuiTableFlags_SizingStretchProp))
+        return;
+    ImGui::TableSetupColumn("part", ImGuiTableColumnFlags_WidthFixed, 90.0f);
+    ImGui::TableSetupColumn("rays", ImGuiTableColumnFlags_WidthFixed, 40.0f);
+    ImGui::TableSetupColumn("adds to the pixel");
+    ImGui::TableHeadersRow();
+    ImGui::PushFont(UiFonts().mono);
+    const struct { const char* name; int rays; Color value; } rows[] = {
+        {"I_local", w.local_rays, w.local}, {"k_r\u00b7I_r", w.reflected_rays, w.reflected},
+        {"k_t\u00b7I_t", w.refracted_rays, w.refracted}};
+    for (const auto& row : rows) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(U(s, row.name).c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%d", row.rays);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(FormatValueCompact(Value(row.value), 7).c_str());
+    }
+    ImGui::PopFont();
+    ImGui::EndTable();
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("I_local: the ambient term and the lights the shadow rays reach at the hit; "
+                        "each ray's share in the Ray paths tab.");
+    ImGui::PopTextWrapPos();
+}
+
 }  // namespace
 
 void DrawEquationPanel(AppState& s, const PanelRect& r) {
@@ -51,6 +137,13 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
     const Event* e = s.replay.current();
     if (!e) {
         ImGui::PushTextWrapPos(0.0f);
+        const RayTree* tree = !IsScanline(s.options.shading) ? PickedRayTree(s) : nullptr;
+        if (tree) {
+            ImGui::PopTextWrapPos();
+            WhittedEquation(s, *tree);
+            ImGui::End();
+            return;
+        }
         if (s.frame && s.frame->trace && !IsScanline(s.options.shading))
             ImGui::TextDisabled("%s is not a scanline method: there are no scanline steps. Pick a pixel and see its "
                                 "rays in the Ray paths tab.",

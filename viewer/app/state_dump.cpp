@@ -93,6 +93,19 @@ std::string DumpState(const AppState& s) {
     for (Shading m : AllMethods())
         if (auto c = MethodColor(s, m)) methods[std::string(ShadingName(m))] = ToJson(*c);
     px["methods"] = methods;
+    // Under ray tracing, what the equation panel shows: Whitted's I = I_local + k_r I_r + k_t I_t
+    // at the primary hit, each part as it adds to the pixel.
+    const RayTree* tree = !IsScanline(s.options.shading) ? PickedRayTree(s) : nullptr;
+    if (tree) {
+        const WhittedSplit w = SplitAtPrimaryHit(*tree);
+        px["whitted"] = {{"local", ToJson(w.local)},         {"reflected", ToJson(w.reflected)},
+                         {"refracted", ToJson(w.refracted)}, {"k_r", ToJson(w.k_r)},
+                         {"k_t", ToJson(w.k_t)},             {"sum", ToJson(w.Sum())},
+                         {"rendered", ToJson(tree->pixel)},  {"primaries", w.primaries},
+                         {"rays", {w.local_rays, w.reflected_rays, w.refracted_rays}}};
+    } else {
+        px["whitted"] = nullptr;
+    }
     j["pixel"] = px;
 
     json t;
