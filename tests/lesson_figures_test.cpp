@@ -210,6 +210,25 @@ TEST(LessonFigures, ForwardDifferenceTableAddsUp) {
     for (int r = 0; r < rows; ++r) EXPECT_NEAR(v["step[" + std::to_string(r) + "].f"], v["step[" + std::to_string(r) + "].exact"], 0.05);
 }
 
+// Lesson 06's ray tree prints Whitted's split at the primary hit (the glass ball: k_r 0.1 and
+// k_t 0.9, its material's), and the three parts add up to the pixel it names.
+TEST(LessonFigures, RayTreeGivesWhittedsSplit) {
+    Lesson l = LoadLesson("06-ray-tracing");
+    FigureOptions o;
+    o.quick = true;
+    FigureResult fig = BuildFigure(l, Figure(l, "ray-tree"), o);
+    std::map<std::string, double> v(fig.values.begin(), fig.values.end());
+    ASSERT_TRUE(v.count("k_t")) << "no Whitted split in the figure";
+    EXPECT_NEAR(v["k_r"], 0.1, 1e-6);
+    EXPECT_NEAR(v["k_t"], 0.9, 1e-6);
+    for (const char* c : {".r", ".g", ".b"}) {
+        const std::string ch(c);
+        const double sum = v["whitted_local" + ch] + v["whitted_reflected" + ch] + v["whitted_refracted" + ch];
+        EXPECT_NEAR(sum, v["pixel" + ch], 2e-6) << ch;
+        EXPECT_GT(v["whitted_refracted" + ch], v["whitted_reflected" + ch]) << "the glass passes more than it reflects";
+    }
+}
+
 // Lesson 07's frame-phases bars carry the bench file's own medians, and a bench file from before
 // the phases were measured is refused with a one-line error naming it.
 TEST(LessonFigures, FramePhasesAreTheBenchFilesMedians) {

@@ -960,7 +960,28 @@ FigureResult RayTreeDiagram(const FigureSpec& spec, const FigureOptions& o) {
     d.Text(Vec2(10.0f, 18.0f), "Ray tree of pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) + "): pixel = " +
                                    IStr(Value(tree.pixel)) + " = sum of the contributions",
            Label(11.0f, kInk, Anchor::Start, true));
-    float top = 40.0f, bottom = float(H) - 30.0f;
+    // Whitted's recursion at the primary hit, as the viewer's equation panel reads it: the same
+    // sum grouped into the local term and the weighted reflected and refracted parts.
+    const WhittedSplit w = SplitAtPrimaryHit(tree);
+    float top = 40.0f;
+    if (w.primaries == 1) {
+        auto k_times = [](const Color& k, const Color& part) {
+            const Color u(k.r > 0.0f ? part.r / k.r : part.r, k.g > 0.0f ? part.g / k.g : part.g,
+                          k.b > 0.0f ? part.b / k.b : part.b);
+            return (IsGrey(Value(k)) ? FormatNumber(k.r, 3) : IStr(Value(k))) + "\u00b7" + IStr(Value(u));
+        };
+        d.Text(Vec2(10.0f, 34.0f),
+               "Whitted at the primary hit: I = I_local + k_r\u00b7I_r + k_t\u00b7I_t = " + IStr(Value(w.local)) + " + " +
+                   k_times(w.k_r, w.reflected) + " + " + k_times(w.k_t, w.refracted),
+               Label(10.0f, kInk, Anchor::Start));
+        top = 52.0f;
+        PushValue(out, "whitted_local", Value(w.local));
+        PushValue(out, "whitted_reflected", Value(w.reflected));
+        PushValue(out, "whitted_refracted", Value(w.refracted));
+        PushValue(out, "k_r", Value(w.k_r));
+        PushValue(out, "k_t", Value(w.k_t));
+    }
+    float bottom = float(H) - 30.0f;
     float row = (bottom - top) / float(std::max(1, max_depth + 1));
     float col = (float(W) - 20.0f) / float(std::max(1, leaves));
     float bw = std::min(150.0f, col - 6.0f), bh = std::min(54.0f, row - 14.0f);
