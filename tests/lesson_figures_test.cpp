@@ -34,6 +34,15 @@ double ValueOf(const FigureResult& r, const std::string& key) {
     return std::nan("");
 }
 
+// A lesson figure built at the tests' quick size, and the values it records by name.
+std::map<std::string, double> QuickFigureValues(const std::string& lesson, const std::string& figure) {
+    const Lesson l = LoadLesson(lesson);
+    FigureOptions o;
+    o.quick = true;
+    const FigureResult fig = BuildFigure(l, Figure(l, figure), o);
+    return {fig.values.begin(), fig.values.end()};
+}
+
 double MeanOf(const Image& img) {
     double s = 0.0;
     for (const Color& c : img.pixels) s += (double(c.x) + c.y + c.z) / 3.0;
@@ -192,11 +201,7 @@ TEST(LessonFigures, MachBandProfileIsPiecewiseLinear) {
 // Fast Phong's table: each row follows from the one above by two additions (Eq 14-48 by forward
 // differences), and the values stay close to exact Phong.
 TEST(LessonFigures, ForwardDifferenceTableAddsUp) {
-    Lesson l = LoadLesson("05-fast-phong");
-    FigureOptions o;
-    o.quick = true;
-    FigureResult fig = BuildFigure(l, Figure(l, "forward-differences"), o);
-    std::map<std::string, double> v(fig.values.begin(), fig.values.end());
+    std::map<std::string, double> v = QuickFigureValues("05-fast-phong", "forward-differences");
     int rows = 0;
     while (v.count("step[" + std::to_string(rows) + "].f")) ++rows;
     ASSERT_GE(rows, 3);
@@ -213,11 +218,7 @@ TEST(LessonFigures, ForwardDifferenceTableAddsUp) {
 // Lesson 06's ray tree prints Whitted's split at the primary hit (the glass ball: k_r 0.1 and
 // k_t 0.9, its material's), and the three parts add up to the pixel it names.
 TEST(LessonFigures, RayTreeGivesWhittedsSplit) {
-    Lesson l = LoadLesson("06-ray-tracing");
-    FigureOptions o;
-    o.quick = true;
-    FigureResult fig = BuildFigure(l, Figure(l, "ray-tree"), o);
-    std::map<std::string, double> v(fig.values.begin(), fig.values.end());
+    std::map<std::string, double> v = QuickFigureValues("06-ray-tracing", "ray-tree");
     ASSERT_TRUE(v.count("k_t")) << "no Whitted split in the figure";
     EXPECT_NEAR(v["k_r"], 0.1, 1e-6);
     EXPECT_NEAR(v["k_t"], 0.9, 1e-6);
