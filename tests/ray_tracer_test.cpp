@@ -435,6 +435,8 @@ TEST(RayTree, WhittedSplitAtThePrimaryHit) {
         EXPECT_NEAR(w.k_t[c], 0.9f, 1e-6f);
         EXPECT_NEAR(w.Sum()[c], tree.pixel[c], 2e-6f * (1.0f + tree.pixel[c])) << "channel " << c;
         EXPECT_GT(w.refracted[c], 0.0f) << "light comes through the glass";
+        EXPECT_NEAR(w.k_r[c] * w.I_r[c], w.reflected[c], 1e-7f) << "channel " << c;
+        EXPECT_NEAR(w.k_t[c] * w.I_t[c], w.refracted[c], 1e-7f) << "channel " << c;
     }
     // The local part by hand: the primary's own term and its shadow rays' (its direct children).
     Color local = tree.nodes[0].contribution;

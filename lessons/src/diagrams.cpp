@@ -965,14 +965,12 @@ FigureResult RayTreeDiagram(const FigureSpec& spec, const FigureOptions& o) {
     const WhittedSplit w = SplitAtPrimaryHit(tree);
     float top = 40.0f;
     if (w.primaries == 1) {
-        auto k_times = [](const Color& k, const Color& part) {
-            const Color u(k.r > 0.0f ? part.r / k.r : part.r, k.g > 0.0f ? part.g / k.g : part.g,
-                          k.b > 0.0f ? part.b / k.b : part.b);
-            return (IsGrey(Value(k)) ? FormatNumber(k.r, 3) : IStr(Value(k))) + "\u00b7" + IStr(Value(u));
+        auto k_times = [](const Color& k, const Color& I) {
+            return (IsGrey(Value(k)) ? FormatNumber(k.r, 3) : IStr(Value(k))) + "\u00b7" + IStr(Value(I));
         };
         d.Text(Vec2(10.0f, 34.0f),
                "Whitted at the primary hit: I = I_local + k_r\u00b7I_r + k_t\u00b7I_t = " + IStr(Value(w.local)) + " + " +
-                   k_times(w.k_r, w.reflected) + " + " + k_times(w.k_t, w.refracted),
+                   k_times(w.k_r, w.I_r) + " + " + k_times(w.k_t, w.I_t),
                Label(10.0f, kInk, Anchor::Start));
         top = 52.0f;
         PushValue(out, "whitted_local", Value(w.local));

@@ -60,48 +60,37 @@ std::string_view RayKindName(RayKind kind) { return kRayKindNames[size_t(kind) &
 WhittedSplit SplitAtPrimaryHit(const RayTree& tree) {
     WhittedSplit w;
     const std::vector<RayNode>& nodes = tree.nodes;
-    // Which part each node's contribution belongs to: the primary's own (and its shadow rays'),
-    // or the subtree of its reflected or refracted ray. A node is placed by its ancestor one
-    // level below a primary ray; nodes are found by id (parents before children, but an id is
-    // not assumed to be the index).
-    enum Part : int8_t { kLocal, kReflected, kRefracted };
-    auto index_of = [&](int32_t id) -> int {
-        if (id >= 0 && size_t(id) < nodes.size() && nodes[size_t(id)].id == id) return id;
-        for (size_t i = 0; i < nodes.size(); ++i)
-            if (nodes[i].id == id) return int(i);
-        return -1;
-    };
+    // Each node's part, in one pass (parents come first): a primary ray and its shadow rays are
+    // local; a primary's reflected or refracted ray starts that part; any other node is in its
+    // parent's part.
+    enum Part : uint8_t { kLocal, kReflected, kRefracted };
+    std::vector<Part> part(nodes.size(), kLocal);
+    auto earlier = [&](size_t i) { return nodes[i].parent >= 0 && size_t(nodes[i].parent) < i; };
     for (size_t i = 0; i < nodes.size(); ++i) {
-        // Up the chain to the node whose parent is a primary ray (at most the tree's depth).
-        int at = int(i);
-        int8_t p = kLocal;
-        for (int guard = 0; at >= 0 && guard <= int(nodes.size()); ++guard) {
-            const RayNode& n = nodes[size_t(at)];
-            if (n.kind == RayKind::Primary || n.parent < 0) { p = kLocal; break; }
-            const int parent = index_of(n.parent);
-            if (parent < 0) { p = kLocal; break; }
-            if (nodes[size_t(parent)].kind == RayKind::Primary) {
-                p = n.kind == RayKind::Reflection ? kReflected : n.kind == RayKind::Refraction ? kRefracted : kLocal;
-                break;
-            }
-            at = parent;
-        }
         const RayNode& n = nodes[i];
-        if (n.kind == RayKind::Primary) ++w.primaries;
-        Color& sum = p == kReflected ? w.reflected : p == kRefracted ? w.refracted : w.local;
-        int& count = p == kReflected ? w.reflected_rays : p == kRefracted ? w.refracted_rays : w.local_rays;
-        sum += n.contribution;
-        ++count;
+        if (n.kind == RayKind::Primary) {
+            ++w.primaries;
+        } else if (earlier(i)) {
+            const RayNode& parent = nodes[size_t(n.parent)];
+            part[i] = parent.kind != RayKind::Primary ? part[size_t(n.parent)]
+                      : n.kind == RayKind::Reflection ? kReflected
+                      : n.kind == RayKind::Refraction ? kRefracted
+                                                      : kLocal;
+        }
+        (part[i] == kReflected ? w.reflected : part[i] == kRefracted ? w.refracted : w.local) += n.contribution;
+        ++(part[i] == kReflected ? w.reflected_rays : part[i] == kRefracted ? w.refracted_rays : w.local_rays);
     }
     if (w.primaries != 1) return w;
-    for (const RayNode& n : nodes) {
-        const int parent = n.parent >= 0 ? index_of(n.parent) : -1;
-        if (parent < 0 || nodes[size_t(parent)].kind != RayKind::Primary) continue;
-        const Color pw = nodes[size_t(parent)].weight;
-        const Color k(pw.r > 0.0f ? n.weight.r / pw.r : 0.0f, pw.g > 0.0f ? n.weight.g / pw.g : 0.0f,
-                      pw.b > 0.0f ? n.weight.b / pw.b : 0.0f);
-        if (n.kind == RayKind::Reflection) { w.k_r = k; w.reflection = n.id; }
-        if (n.kind == RayKind::Refraction) { w.k_t = k; w.refraction = n.id; }
+    // k: the ray's weight over the primary's, per channel; I = the part over k.
+    auto ratio = [](const Color& a, const Color& b) {
+        return Color(b.r > 0.0f ? a.r / b.r : 0.0f, b.g > 0.0f ? a.g / b.g : 0.0f, b.b > 0.0f ? a.b / b.b : 0.0f);
+    };
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        const RayNode& n = nodes[i];
+        if (!earlier(i) || nodes[size_t(n.parent)].kind != RayKind::Primary) continue;
+        const Color k = ratio(n.weight, nodes[size_t(n.parent)].weight);
+        if (n.kind == RayKind::Reflection) { w.k_r = k; w.I_r = ratio(w.reflected, k); w.reflection = n.id; }
+        if (n.kind == RayKind::Refraction) { w.k_t = k; w.I_t = ratio(w.refracted, k); w.refraction = n.id; }
     }
     return w;
 }

@@ -227,10 +227,13 @@ struct RayTree {
 // the sum of its subtree's contributions, which the ray tracer has already weighted by the
 // reflectivities and transparencies along the path (RayNode::weight), so local + reflected +
 // refracted is the pixel. With several primary rays (supersampling) the parts sum over all of
-// them and k_r, k_t stay zero (each primary has its own).
+// them and k_r, k_t stay zero (each primary has its own). Node parents are indices into
+// tree.nodes, parents before children (as the ray tracer records them); a node whose parent is
+// not an earlier node counts as local.
 struct WhittedSplit {
     Color local{0.0f}, reflected{0.0f}, refracted{0.0f};  // each as it adds to the pixel
     Color k_r{0.0f}, k_t{0.0f};  // the reflected and refracted rays' weights over the primary's
+    Color I_r{0.0f}, I_t{0.0f};  // what those rays bring back, before k_r and k_t (0 where k is)
     int reflection = -1, refraction = -1;  // the primary's reflected and refracted rays (node ids)
     int local_rays = 0, reflected_rays = 0, refracted_rays = 0;  // nodes in each part
     int primaries = 0;

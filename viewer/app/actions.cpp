@@ -116,6 +116,12 @@ const char* SideTabName(SideTab tab) {
     return "";
 }
 
+std::optional<SideTab> SideTabFromName(std::string_view name) {
+    for (SideTab tab : {SideTab::EdgeTable, SideTab::PixelMethods, SideTab::RayPath, SideTab::Error, SideTab::Classroom})
+        if (name == SideTabName(tab)) return tab;
+    return std::nullopt;
+}
+
 void SetStatus(AppState& s, const std::string& message) {
     s.status = message;
     s.status_frames = 0;
@@ -185,8 +191,7 @@ void ApplyLessonStep(AppState& s, int step) {
     s.options.span_eval = st.span_eval.value_or(RenderOptions{}.span_eval);
     s.options.interpolation = st.interpolation.value_or(RenderOptions{}.interpolation);
     s.equation_focus = st.equation;
-    for (SideTab tab : {SideTab::EdgeTable, SideTab::PixelMethods, SideTab::RayPath, SideTab::Error, SideTab::Classroom})
-        if (st.tab == SideTabName(tab)) s.tab = tab;  // (checked when the lesson was read)
+    if (auto tab = SideTabFromName(st.tab)) s.tab = *tab;  // (checked when the lesson was read; "": unchanged)
     s.scanline = std::clamp(st.scanline.value_or(st.pixel ? (*st.pixel)[1] : s.options.height / 2), 0,
                             s.options.height - 1);
     if (st.pixel) {
@@ -384,11 +389,9 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         if (!(x > 0.0f && x <= 10000.0f)) throw InputError("set speed", "must be in (0, 10000] events per second");
         s.speed = x;
     } else if (key == "tab") {
-        const std::string t = one();
-        bool found = false;
-        for (SideTab tab : {SideTab::EdgeTable, SideTab::PixelMethods, SideTab::RayPath, SideTab::Error, SideTab::Classroom})
-            if (t == SideTabName(tab)) { s.tab = tab; found = true; }
-        if (!found) throw InputError("set tab", "edges, pixel, rays, error or classroom");
+        const auto tab = SideTabFromName(one());
+        if (!tab) throw InputError("set tab", "edges, pixel, rays, error or classroom");
+        s.tab = *tab;
     } else if (key == "classroom") {
         s.classroom.enabled = ParseBool(key, one());
         s.classroom.revealed_upto = s.replay.cursor();

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ namespace shadelab::app {
 
 enum class SideTab { EdgeTable, PixelMethods, RayPath, Error, Classroom };
 const char* SideTabName(SideTab tab);
+std::optional<SideTab> SideTabFromName(std::string_view name);  // the script's and lessons' words
 
 // A GL texture the app uploads images into (the id is a GLuint; 0 = none).
 struct Texture {

@@ -49,13 +49,6 @@ std::string Weight(const Color& k) {
     return FormatValueCompact(Value(k), 4);
 }
 
-// What a part brought back before its weight (I_r from k_r I_r), or the weighted value when the
-// weight is zero in a channel.
-Color Unweighted(const Color& part, const Color& k) {
-    return Color(k.r > 0.0f ? part.r / k.r : part.r, k.g > 0.0f ? part.g / k.g : part.g,
-                 k.b > 0.0f ? part.b / k.b : part.b);
-}
-
 // Ray tracing has no scanline steps: for the picked pixel, Whitted's recursion at the primary
 // ray's hit, I = I_local + k_r I_r + k_t I_t, with the ray tree's numbers (SplitAtPrimaryHit).
 void WhittedEquation(const AppState& s, const RayTree& tree) {
@@ -84,9 +77,8 @@ void WhittedEquation(const AppState& s, const RayTree& tree) {
         ImGui::PopFont();
         ImGui::PushFont(UiFonts().mono);
         const std::string numeric = "  = " + FormatValueCompact(Value(w.local), 5) + " + " + Weight(w.k_r) +
-                                    "\u00b7" + FormatValueCompact(Value(Unweighted(w.reflected, w.k_r)), 5) + " + " +
-                                    Weight(w.k_t) + "\u00b7" +
-                                    FormatValueCompact(Value(Unweighted(w.refracted, w.k_t)), 5);
+                                    "\u00b7" + FormatValueCompact(Value(w.I_r), 5) + " + " + Weight(w.k_t) +
+                                    "\u00b7" + FormatValueCompact(Value(w.I_t), 5);
         ImGui::TextUnformatted(U(s, numeric).c_str());
         ImGui::PopFont();
     }
