@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "app/actions.h"
 #include "app/equation_text.h"
 #include "app/replay.h"
 #include "app/script.h"
@@ -210,4 +211,22 @@ TEST(Script, ParsesActionsAndRejectsBadLinesWithTheirNumber) {
         EXPECT_STREQ(e.what(), "s.txt:2: unknown action 'fly'");
     }
     EXPECT_THROW(ParseScript("pick 1\n", "s.txt"), InputError);
+}
+
+// The side tabs' words (the script's `set tab`, a lesson step's "tab") name each tab both ways,
+// and a wrong one is a one-line error naming it.
+TEST(Script, TabWordsRoundTripAndABadOneIsNamed) {
+    for (SideTab t : {SideTab::EdgeTable, SideTab::PixelMethods, SideTab::RayPath, SideTab::Error, SideTab::Classroom})
+        EXPECT_EQ(SideTabFromName(SideTabName(t)), t) << SideTabName(t);
+    EXPECT_FALSE(SideTabFromName("").has_value());
+    AppState s;
+    SetParam(s, "tab", {"rays"});
+    EXPECT_EQ(s.tab, SideTab::RayPath);
+    try {
+        SetParam(s, "tab", {"nope"});
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_STREQ(e.what(), "set tab: unknown tab 'nope' (edges, pixel, rays, error, classroom)");
+    }
+    EXPECT_EQ(s.tab, SideTab::RayPath) << "a bad word changes nothing";
 }

@@ -389,8 +389,9 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         if (!(x > 0.0f && x <= 10000.0f)) throw InputError("set speed", "must be in (0, 10000] events per second");
         s.speed = x;
     } else if (key == "tab") {
-        const auto tab = SideTabFromName(one());
-        if (!tab) throw InputError("set tab", "edges, pixel, rays, error or classroom");
+        const std::string word = one();
+        const auto tab = SideTabFromName(word);
+        if (!tab) throw InputError("set tab", "unknown tab '" + word + "' (edges, pixel, rays, error, classroom)");
         s.tab = *tab;
     } else if (key == "classroom") {
         s.classroom.enabled = ParseBool(key, one());
