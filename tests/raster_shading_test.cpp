@@ -351,14 +351,21 @@ TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
 // Flat, screen-space Gouraud and fast Phong spans take sixteen AVX-512 lanes where the processor
 // has them, four SSE2 lanes otherwise: the same image either way, also where spans end at the
 // row's end (the sphere pushed half out of the picture, odd widths) and where later polygons fail
-// the depth test (back faces drawn too), and the same pixel counts.
+// the depth test (back faces drawn too), and the same pixel counts. Phong with bench-sphere's one
+// light is shaded in place on sixteen lanes (PhongSpanInPlaceAvx512) and queued in batches on
+// four: the same image too, screen-space and perspective-correct.
 TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
     Scene scene = BenchSphere(24);
     for (Vec3& P : scene.objects[0].mesh.positions) P.x += 0.9f;  // half out on the right
-    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::FastPhong}) {
+    const std::pair<Shading, Interpolation> cases[] = {
+        {Shading::Flat, Interpolation::Screen},  {Shading::Gouraud, Interpolation::Screen},
+        {Shading::FastPhong, Interpolation::Screen}, {Shading::Phong, Interpolation::Screen},
+        {Shading::Phong, Interpolation::Perspective}};
+    for (const auto& [s, interpolation] : cases) {
         for (bool cull : {true, false}) {
             RenderOptions o = Opts(s, 203, 157);
             o.cull_backfaces = cull;
+            o.interpolation = interpolation;
             unsetenv("SHADELAB_NO_AVX512");
             RenderResult wide = Render(scene, o);
             setenv("SHADELAB_NO_AVX512", "1", 1);

@@ -92,6 +92,34 @@
         t.base = L::Select(t.visible, base, zero);
         return t;
     }
+    // One lane group of the one-pass path (PixelShader::one_pass: one light, Phong's V.R fused,
+    // specular by repeated squaring): each lane's colour from its interpolated N and P, in
+    // registers. The one-pass loop below and the rasterizer's in-place Phong spans
+    // (PhongSpanInPlaceAvx512, raster/scan.h) both call it: the same arithmetic, the same bits.
+    template <class F4>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)(
+        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4& out_r, F4& out_g, F4& out_b) const {
+        using L = LaneOps<F4>;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        const PointLight& l = lights[0];
+        const FusedView<F4> v = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(nx, ny, nz, px, py, pz);     // 1'.
+        const FusedLight<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(l, nx, ny, nz, px, py, pz, v);  // 2'.
+        F4 cr = L::Splat(ambient.r) + t.dr, cg = L::Splat(ambient.g) + t.dg, cb = L::Splat(ambient.b) + t.db;
+        // 3., 4. (skipped where no lane of the group has a highlight: every term is 0)
+        if (L::Any(t.visible & t.lit)) {
+            F4 square = t.base, power = one;
+            for (unsigned e = unsigned(int_n); e;) {
+                if (e & 1u) power *= square;
+                e >>= 1u;
+                if (e) square *= square;
+            }
+            const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, zero);
+            cr = cr + t.Ir * ks * L::Splat(ks_Os.r);
+            cg = cg + t.Ig * ks * L::Splat(ks_Os.g);
+            cb = cb + t.Ib * ks * L::Splat(ks_Os.b);
+        }
+        out_r = cr; out_g = cg; out_b = cb;
+    }
     template <class F4>  // the lane type: F4, F8 or F16
     SHADELAB_LANES_TARGET void SHADELAB_LANES_NAME(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz,
                                                    float* r, float* g, float* b, float* rgb) const {
@@ -113,27 +141,12 @@
         // case): the passes below in one, group by group, every value in registers (the passes
         // keep a dozen arrays of the chunk in memory between them). The same operations in the
         // same order, lane by lane: the same bits.
-        if (fused && lights.size() == 1 && !Nux && k_s != 0.0f && int_n > 0) {
-            const PointLight& l = lights[0];
+        if (one_pass && !Nux) {
             for (int j = 0; j < lanes; j += W) {
                 const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
                 const F4 px = L::Load(in.attr[3] + j), py = L::Load(in.attr[4] + j), pz = L::Load(in.attr[5] + j);
-                const FusedView<F4> v = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(nx, ny, nz, px, py, pz);     // 1'.
-                const FusedLight<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(l, nx, ny, nz, px, py, pz, v);  // 2'.
-                F4 cr = L::Splat(ambient.r) + t.dr, cg = L::Splat(ambient.g) + t.dg, cb = L::Splat(ambient.b) + t.db;
-                // 3., 4. (skipped where no lane of the group has a highlight: every term is 0)
-                if (L::Any(t.visible & t.lit)) {
-                    F4 square = t.base, power = one;
-                    for (unsigned e = unsigned(int_n); e;) {
-                        if (e & 1u) power *= square;
-                        e >>= 1u;
-                        if (e) square *= square;
-                    }
-                    const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, zero);
-                    cr = cr + t.Ir * ks * L::Splat(ks_Os.r);
-                    cg = cg + t.Ig * ks * L::Splat(ks_Os.g);
-                    cb = cb + t.Ib * ks * L::Splat(ks_Os.b);
-                }
+                F4 cr, cg, cb;
+                SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)(nx, ny, nz, px, py, pz, cr, cg, cb);
                 L::Store(r + j, cr); L::Store(g + j, cg); L::Store(b + j, cb);
                 if (rgb) InterleaveRGB(cr, cg, cb, rgb + 3 * j);  // 5.
             }

@@ -369,6 +369,68 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
 #endif
 
 #if SHADELAB_HAS_AVX2_PATH
+// A plain Phong span shaded in place, sixteen pixels at a time on AVX-512, when the shader
+// takes its one-pass path (PixelShader::one_pass: one light, Phong's V.R, an integer exponent;
+// bench-sphere's case): the depth test and the depth and id writes where it passes, N and P
+// ([Eq 14-39], divided by q when perspective-correct) in registers, the illumination model on
+// them in registers (the shader's Group: the same arithmetic as its chunks, so the same bits as
+// the queue) and the colours stored into the row as ColourSpanAvx512 stores Gouraud's. Against
+// the queue (QueuePhongSpanAvx512) this leaves idle the lanes past a span's end (a 25-pixel span
+// shades 32 lanes) but spares each pixel six queued floats stored and loaded again, its run and
+// its colour copied twice: a Phong frame of bench-sphere 64 at 1024 x 1024 went from 2.61 to
+// 2.29 ms (one thread, the frame harness). The queue stays for the other shaders and for the
+// four- and eight-lane paths. Returns the number of pixels written.
+template <bool Persp>
+SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32_t id, float* d, int32_t* pid,
+                                                     float* rgb, const PixelShader& shader) {
+    constexpr int NA = 6 + (Persp ? 1 : 0);
+    using L = LaneOps<F16>;
+    const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    // Float f of colour word k belongs to pixel (16 k + f) / 3 (as in ColourSpanAvx512).
+    const I16 pixel_of_float[3] = {{0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5},
+                                   {5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10},
+                                   {10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15}};
+    const __m512i ids = _mm512_set1_epi32(id);
+    F16 a0[NA], dadx[NA];
+    for (int k = 0; k < NA; ++k) { a0[k] = L::Splat(s.a0[k]); dadx[k] = L::Splat(s.dadx[k]); }
+    const F16 Z0 = L::Splat(s.z0), DZ = L::Splat(s.dzdx);
+    size_t written = 0;
+    for (int i = 0; i < n; i += 16) {
+        const int m = n - i < 16 ? n - i : 16;
+        const __mmask16 inside = __mmask16(m == 16 ? 0xFFFFu : (1u << m) - 1u);
+        const F16 idx = L::Splat(float(i)) + lane;  // i .. i + 15 (exact)
+        const F16 z = Z0 + idx * DZ;                  // depth: linear in screen space
+        const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d + i), _CMP_LT_OS);
+        if (!pass) continue;
+        _mm512_mask_storeu_ps(d + i, pass, z);
+        _mm512_mask_storeu_epi32(pid + i, pass, ids);
+        F16 a[NA];
+        for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // I0 + i dI/dx
+        if constexpr (Persp) {  // (a/w) / (1/w), as the queue's
+            const F16 w = F16(_mm512_div_ps(_mm512_set1_ps(1.0f), __m512(a[NA - 1])));
+            for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
+        }
+        F16 ch[3];
+        shader.ShadeChunkLanesAvx512Group<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        F16 w[3];
+        InterleaveRGBWords(ch[0], ch[1], ch[2], w);
+        float* out = rgb + 3 * i;
+        if (pass == 0xFFFFu) {
+            for (int k = 0; k < 3; ++k) _mm512_storeu_ps(out + 16 * k, w[k]);
+        } else {
+            const I16 passed = I16(_mm512_movm_epi32(pass));  // -1 in the lanes that passed
+            for (int k = 0; k < 3; ++k) {
+                const I16 floats = __builtin_shuffle(passed, pixel_of_float[k]);  // each float its pixel's
+                _mm512_mask_storeu_ps(out + 16 * k, _mm512_movepi32_mask(__m512i(floats)), w[k]);
+            }
+        }
+        written += size_t(__builtin_popcount(unsigned(pass)));
+    }
+    return written;
+}
+#endif
+
+#if SHADELAB_HAS_AVX2_PATH
 // The Phong queue's colours (rgb: three floats a pixel, in queue order) into the frame, a run of
 // neighbouring pixels at a time, by whole and masked 16-float moves (a span's 27 pixels are 81
 // floats: no call a run).
@@ -602,13 +664,21 @@ struct Scanner {
                 // Phong, plain span: the depth test and the depth and id writes now, four pixels at
                 // a time; N and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]; divided
                 // by q when perspective-correct) of the pixels that passed go to the queue, whose
-                // batches the shader renormalizes and lights (FlushPhong).
+                // batches the shader renormalizes and lights (FlushPhong). On AVX-512 a span whose
+                // shader takes the one-pass path is shaded in place instead (PhongSpanInPlaceAvx512).
                 PhongQueue& q = phong;
                 if (q.shader != shader) FlushPhong();
                 q.shader = shader;
                 const uint32_t row = uint32_t(size_t(y) * size_t(t.width));
 #if SHADELAB_HAS_AVX2_PATH
                 if constexpr (!Incr) {
+                    if (shader->avx512 && shader->one_pass) {  // shaded in place, sixteen pixels at a time
+                        FlushPhong();
+                        shaded += PhongSpanInPlaceAvx512<Persp>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
+                        counters.pixels_tested += size_t(n);
+                        counters.pixels_shaded += shaded;
+                        return;
+                    }
                     if (shader->avx512) {  // the same loop sixteen pixels at a time
                         shaded += QueuePhongSpanAvx512<Persp>(s, n, x0, row, id, drow, prow, q, [this] { FlushPhong(); });
                         counters.pixels_tested += size_t(n);
