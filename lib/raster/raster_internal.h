@@ -100,6 +100,7 @@ struct RasterPolygon {
     const Material* material = nullptr;
     int fast = -1;           // fast Phong: index into its set-up block's `fast` (-1: none)
     int fast_depth = 0;
+    int info = -1;           // trace mode: index into its set-up block's `fast_info` (-1: not kept)
     bool wanted = false;     // the recorder wants this polygon (trace mode)
     // Where the scanner finds them, set when their block is done (their arrays stay where the
     // set-up made them, in its SetupChunk): the screen vertices, the edge table, and for fast
@@ -183,7 +184,9 @@ struct SetupChunk {
     std::vector<ScreenVertex> vertices;
     std::vector<Edge> edges;
     std::vector<FastQuads> fast;
-    std::vector<FastPhongTriangle> fast_info;  // trace mode: the full set-up, same indices
+    // Trace mode: the full set-ups of the fast-Phong polygons the selection can reach
+    // (RasterPolygon::info), the others' are not kept.
+    std::vector<FastPhongTriangle> fast_info;
     std::vector<Event> events;     // trace mode: polygon-level events (culled, degenerate)
     Counters counters;
     // Filled when the block is done (by the thread that made it): per band, how many of its

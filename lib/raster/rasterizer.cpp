@@ -265,7 +265,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                 p.edges = out.edges.data() + p.first_edge;
                 if (p.fast >= 0) {
                     p.quads = &out.fast[size_t(p.fast)];
-                    if (!out.fast_info.empty()) p.fast_info = &out.fast_info[size_t(p.fast)];
+                    if (p.info >= 0) p.fast_info = &out.fast_info[size_t(p.info)];
                 }
                 for (int b = FirstBand(p); b <= LastBand(p); ++b) ++out.band_count[size_t(b)];
             }

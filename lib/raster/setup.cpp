@@ -199,7 +199,7 @@ void Setup::FastPhong(const RasterPolygon& proto, const FastPhongVertex tri[3], 
     }
     const LaneSampler lanes(*f.shaders[size_t(proto.object)]);
     FastPhongTriangle t = SetupFastPhong(tri, vertex_I, scene, *proto.material, f.options.fast_phong,
-                                         f.options.fast_phong_tolerance, depth, lanes.get(), keep_info);
+                                         f.options.fast_phong_tolerance, depth, lanes.get(), keep_this);
     PlaceFastPhong(proto, tri, sv, depth, t);
 }
 
@@ -258,15 +258,19 @@ void Setup::PlaceFastPhong(const RasterPolygon& proto, const FastPhongVertex tri
         p.attrs = 0;
         p.fast = int(out.fast.size());
         out.fast.emplace_back(t);
-        if (keep_info) out.fast_info.push_back(t);
+        if (keep_this) {
+            p.info = int(out.fast_info.size());
+            out.fast_info.push_back(t);
+        }
     } else {
         ++out.counters.fp_fallback;
         p.kind = Kind::Phong;
         p.attrs = 6;
-        if (f.options.shading == Shading::FastPhong && keep_info) {
+        if (f.options.shading == Shading::FastPhong && keep_this) {
             t.decision = FastPhongDecision::Fallback;
             p.fast = int(out.fast.size());   // kept for the trace's guard decision
             out.fast.emplace_back(t);
+            p.info = int(out.fast_info.size());
             out.fast_info.push_back(t);
         }
     }
@@ -313,7 +317,7 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
             for (int k = 0; k < 3; ++k) vI[k] = f.vertex_I[object][idx[kFan[t][k]]];
         // (Their own T0..T5 only if the quad is refused: the quad's fit replaces them.)
         return SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
-                              f.options.fast_phong_tolerance, 0, lanes.get(), keep_info, false);
+                              f.options.fast_phong_tolerance, 0, lanes.get(), keep_this, false);
     };
     // (Built in place: a set-up is 1.5 KB, and assigning them into a default array zeroed and
     // copied each twice more.)
@@ -332,7 +336,10 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
         p.attrs = 0;
         p.fast = int(out.fast.size());
         out.fast.emplace_back(q);
-        if (keep_info) out.fast_info.push_back(q);
+        if (keep_this) {
+            p.info = int(out.fast_info.size());
+            out.fast_info.push_back(q);
+        }
         AddPolygon(p, screen.data(), 4);
         return true;
     }
@@ -459,6 +466,23 @@ void Setup::Face(size_t object, size_t face, bool wanted) {
     // 4. Degenerate and back-facing polygons.
     const double area2 = SignedArea2(screen.data(), m);
     if (near_clip && rejected_by_area(area2)) return;  // (otherwise decided above)
+
+    // Trace mode: whether the selection can reach this face (its screen bounds, a pixel wider
+    // all round, against the selected rows and rectangle), so that its fast-Phong set-ups are
+    // kept whole (keep_this).
+    keep_this = false;
+    if (keep_info && wanted && shading == Shading::FastPhong) {
+        keep_this = true;
+        if (const Selection* sel = f.selection) {
+            double x0 = screen[0].x, x1 = x0, y0 = screen[0].y, y1 = y0;
+            for (int i = 1; i < m; ++i) {
+                x0 = std::min(x0, screen[size_t(i)].x); x1 = std::max(x1, screen[size_t(i)].x);
+                y0 = std::min(y0, screen[size_t(i)].y); y1 = std::max(y1, screen[size_t(i)].y);
+            }
+            keep_this = sel->WantsRows(int(std::floor(y0)) - 1, int(std::ceil(y1)) + 2) &&
+                        (!sel->HasRect() || (x1 >= sel->rect_x0 - 1 && x0 <= sel->rect_x1 + 2));
+        }
+    }
 
     if (proto.kind == Kind::Flat) {
         // One intensity per polygon: the model at the centroid with the face normal.

@@ -27,7 +27,11 @@ struct Setup {
     SetupChunk& out;
     std::vector<ClipVertex> poly, scratch;
     std::vector<ScreenVertex> screen;
-    bool keep_info = false;  // trace mode: keep each fast-Phong triangle's full set-up
+    bool keep_info = false;  // trace mode
+    // Trace mode and the current face may be recorded (wanted, and its screen bounds reach the
+    // selection's rows and rectangle): keep its fast-Phong set-ups whole. Recording one scanline
+    // so sets up in full the few dozen polygons on it, not every polygon of the frame.
+    bool keep_this = false;
     // Sets up face `face` of object `object` (wanted: the recorder wants this polygon).
     void Face(size_t object, size_t face, bool wanted);
     void AddPolygon(const RasterPolygon& proto, const ScreenVertex* v, int n);
