@@ -436,16 +436,13 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                          SkipRun before = Traced(sphere, with(Shading::Gouraud), Selection{});
                          TimePair(before, Plain(sphere, with(Shading::Gouraud)), reps, warm, r);
                      }});
-    items.push_back({"one recorded scanline (gouraud)", "RenderTrace Scanline(512)", "Render (NullRecorder)",
-                     [&](SkipRecord& r) {
-                         SkipRun before = Traced(sphere, with(Shading::Gouraud), Selection::Scanline(512));
-                         TimePair(before, Plain(sphere, with(Shading::Gouraud)), reps, warm, r);
-                     }});
-    items.push_back({"one recorded scanline (phong)", "RenderTrace Scanline(512)", "Render (NullRecorder)",
-                     [&](SkipRecord& r) {
-                         SkipRun before = Traced(sphere, with(Shading::Phong), Selection::Scanline(512));
-                         TimePair(before, Plain(sphere, with(Shading::Phong)), reps, warm, r);
-                     }});
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        items.push_back({"one recorded scanline (" + std::string(ShadingName(s)) + ")", "RenderTrace Scanline(512)",
+                         "Render (NullRecorder)", [&, s](SkipRecord& r) {
+                             SkipRun before = Traced(sphere, with(s), Selection::Scanline(512));
+                             TimePair(before, Plain(sphere, with(s)), reps, warm, r);
+                         }});
+    }
     for (Shading s : {Shading::Gouraud, Shading::Phong, Shading::Raytrace}) {
         items.push_back({"2 threads (" + std::string(ShadingName(s)) + ")", "1 thread", "2 threads",
                          [&, s](SkipRecord& r) {

@@ -248,7 +248,7 @@ std::vector<TargetCheck> CheckTargets(const std::vector<BenchRecord>& records,
              return Format("%+.1f%%", (s.ratio() - 1.0) * 100.0) + Format(" (cpu %+.1f%%)", (s.cpu_ratio() - 1.0) * 100.0);
          },
          true, 1.02);
-    for (const char* m : {"gouraud", "phong"}) {
+    for (const char* m : {"flat", "gouraud", "phong", "fast-phong"}) {
         skip(std::string("one recorded scanline (") + m + ")",
              std::string("one recorded scanline <= 5% over a plain frame (") + m + ")",
              [](const SkipRecord& s) { return s.ratio() <= 1.05; },
