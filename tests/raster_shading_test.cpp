@@ -416,14 +416,15 @@ TEST(RasterDeterminism, FastPhongTablePowerAgreesOnSixteenAndFourLanes) {
     }
 }
 
-// The Phong shader's one-pass path (one light, fused, an integer exponent, no unit normals asked
-// for: bench-sphere's case) does the passes' arithmetic group by group in registers: the same
-// bits as the passes (taken when the caller asks for the unit normals), on every lane width, for
-// a point light with and without attenuation, a directional light and an orthographic view, with
-// lanes whose normal is zero, whose point is on the light or on the eye, and lanes in highlight.
+// The Phong shader's one-pass path (fused, at most two lights, no specular or an integer
+// exponent, no unit normals asked for: bench-sphere's case) does the passes' arithmetic group by
+// group in registers: the same bits as the passes (taken when the caller asks for the unit
+// normals), on every lane width, for a point light with and without attenuation, a directional
+// light, an orthographic view, two lights (the second attenuated) and k_s = 0, with lanes whose
+// normal is zero, whose point is on the light or on the eye, and lanes in highlight.
 TEST(RasterDeterminism, PhongOnePassEqualsThePassesBitForBit) {
     constexpr int n = raster::PixelShader::kChunk;
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < 6; ++variant) {
         Scene scene = BenchSphere(8);
         if (variant == 1) scene.lights[0].attenuation = Attenuation{true, 0.5f, 0.3f, 0.1f};
         if (variant == 2) {
@@ -434,9 +435,18 @@ TEST(RasterDeterminism, PhongOnePassEqualsThePassesBitForBit) {
             scene.camera.projection = Projection::Orthographic;
             scene.camera.ortho_height = 2.5f;
         }
+        if (variant == 4) {
+            Light second = scene.lights[0];
+            second.position = Vec3(-2.0f, 1.5f, 2.5f);
+            second.intensity = Color(0.4f, 0.3f, 0.8f);
+            second.attenuation = Attenuation{true, 0.6f, 0.2f, 0.05f};
+            scene.lights.push_back(second);
+        }
+        if (variant == 5) scene.objects[0].material.k_s = 0.0f;
         const raster::PixelShader base(scene, scene.objects[0].material);
-        ASSERT_TRUE(base.fused && base.lights.size() == 1 && base.k_s != 0.0f && base.int_n > 0)
-            << "bench-sphere must take the one-pass path";
+        ASSERT_TRUE(base.one_pass && base.fused) << "variant " << variant << " must take the one-pass path";
+        ASSERT_EQ(base.lights.size(), variant == 4 ? 2u : 1u);
+        ASSERT_EQ(base.k_s == 0.0f, variant == 5);
         alignas(64) float attr[6][n];
         for (int j = 0; j < n; ++j) {
             const float t = float(j) / n;

@@ -35,8 +35,8 @@ struct PixelShader {
     static constexpr float kMinReciprocalProduct = 1e-30f, kMaxReciprocalProduct = 1e30f;
     bool blinn = false, ortho = false;
     bool fused = false;   // Phong's V.R from unnormalized dot products, at most two lights (lanes .inc)
-    // ... and with one light, k_s > 0 and an integer exponent the passes run as one, lane group
-    // by lane group in registers (ShadeChunk, and the rasterizer's in-place Phong spans).
+    // ... and with no specular or an integer exponent the passes run as one, lane group by lane
+    // group in registers (ShadeChunk, and the rasterizer's in-place Phong spans).
     bool one_pass = false;
     bool avx2 = false;    // ShadeChunk takes the eight-lane AVX2 path
     bool avx512 = false;  // ... or the sixteen-lane AVX-512 path
@@ -69,7 +69,7 @@ struct PixelShader {
         blinn = scene.specular == SpecularModel::Blinn;
         ortho = scene.camera.projection == Projection::Orthographic;
         fused = !blinn && lights.size() <= 2;
-        one_pass = fused && lights.size() == 1 && k_s != 0.0f && int_n > 0;
+        one_pass = fused && (k_s == 0.0f || int_n > 0);
 #if SHADELAB_HAS_AVX2_PATH
         avx2 = ProcessorHasAvx2();
         avx512 = ProcessorHasAvx512();

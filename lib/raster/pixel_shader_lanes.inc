@@ -92,33 +92,67 @@
         t.base = L::Select(t.visible, base, zero);
         return t;
     }
-    // One lane group of the one-pass path (PixelShader::one_pass: one light, Phong's V.R fused,
-    // specular by repeated squaring): each lane's colour from its interpolated N and P, in
-    // registers. The one-pass loop below and the rasterizer's in-place Phong spans
-    // (PhongSpanInPlaceAvx512, raster/scan.h) both call it: the same arithmetic, the same bits.
+    // One lane group of the one-pass path (PixelShader::one_pass: Phong's V.R fused, at most two
+    // lights, no specular or an integer exponent by repeated squaring): each lane's colour from
+    // its interpolated N and P, in registers. The passes' operations in their order, light by
+    // light (ambient, then each light's diffuse and specular added), so the same bits; a light
+    // whose specular no lane of the group sees adds nothing (the passes skip it per chunk: every
+    // term is +0). The one-pass loop below and the rasterizer's in-place Phong spans
+    // (PhongSpanInPlaceAvx512, raster/scan.h) both call it.
     template <class F4>
-    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)(
-        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4& out_r, F4& out_g, F4& out_b) const {
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, AddLight)(
+        const PointLight& l, F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, const FusedView<F4>& v, F4& cr, F4& cg,
+        F4& cb) const {
         using L = LaneOps<F4>;
-        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
-        const PointLight& l = lights[0];
-        const FusedView<F4> v = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(nx, ny, nz, px, py, pz);     // 1'.
         const FusedLight<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(l, nx, ny, nz, px, py, pz, v);  // 2'.
-        F4 cr = L::Splat(ambient.r) + t.dr, cg = L::Splat(ambient.g) + t.dg, cb = L::Splat(ambient.b) + t.db;
-        // 3., 4. (skipped where no lane of the group has a highlight: every term is 0)
+        cr = cr + t.dr, cg = cg + t.dg, cb = cb + t.db;
+        // 3., 4. (skipped where no lane of the group has a highlight: every term is 0; with
+        // k_s = 0 no lane is `visible`)
         if (L::Any(t.visible & t.lit)) {
-            F4 square = t.base, power = one;
+            F4 square = t.base, power = L::Splat(1.0f);
             for (unsigned e = unsigned(int_n); e;) {
                 if (e & 1u) power *= square;
                 e >>= 1u;
                 if (e) square *= square;
             }
-            const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, zero);
+            const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, L::Splat(0.0f));
             cr = cr + t.Ir * ks * L::Splat(ks_Os.r);
             cg = cg + t.Ig * ks * L::Splat(ks_Os.g);
             cb = cb + t.Ib * ks * L::Splat(ks_Os.b);
         }
-        out_r = cr; out_g = cg; out_b = cb;
+    }
+    // OneLight (lights.size() == 1, bench-sphere's case) as a template argument, so that the loop
+    // chooses it once: with the light loop in the group, a Phong frame took 4-7% longer.
+    template <class F4, bool OneLight>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)(
+        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4& out_r, F4& out_g, F4& out_b) const {
+        using L = LaneOps<F4>;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        const FusedView<F4> v = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, View)(nx, ny, nz, px, py, pz);  // 1'.
+        if constexpr (OneLight) {
+            // AddLight's operations written out (the same bits): through AddLight the compiler
+            // kept fewer values in registers, and a Phong frame took 3% longer.
+            const FusedLight<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Light)(lights[0], nx, ny, nz, px, py, pz, v);  // 2'.
+            F4 cr = L::Splat(ambient.r) + t.dr, cg = L::Splat(ambient.g) + t.dg, cb = L::Splat(ambient.b) + t.db;
+            if (L::Any(t.visible & t.lit)) {  // 3., 4.
+                F4 square = t.base, power = one;
+                for (unsigned e = unsigned(int_n); e;) {
+                    if (e & 1u) power *= square;
+                    e >>= 1u;
+                    if (e) square *= square;
+                }
+                const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, zero);
+                cr = cr + t.Ir * ks * L::Splat(ks_Os.r);
+                cg = cg + t.Ig * ks * L::Splat(ks_Os.g);
+                cb = cb + t.Ib * ks * L::Splat(ks_Os.b);
+            }
+            out_r = cr; out_g = cg; out_b = cb;
+        } else {
+            F4 cr = L::Splat(ambient.r), cg = L::Splat(ambient.g), cb = L::Splat(ambient.b);
+            for (const PointLight& l : lights)
+                SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, AddLight)(l, nx, ny, nz, px, py, pz, v, cr, cg, cb);
+            out_r = cr; out_g = cg; out_b = cb;
+        }
     }
     template <class F4>  // the lane type: F4, F8 or F16
     SHADELAB_LANES_TARGET void SHADELAB_LANES_NAME(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz,
@@ -137,16 +171,18 @@
         // two square roots a pixel and a light, and the three reciprocals from one division of
         // their product (as below for N and V; lanes far from 1 divide three times). The general
         // passes take three square roots and two divisions a pixel and a light.
-        // One light, fused, specular by repeated squaring, no unit normals wanted (bench-sphere's
+        // Fused, no specular or an integer exponent, no unit normals wanted (bench-sphere's
         // case): the passes below in one, group by group, every value in registers (the passes
         // keep a dozen arrays of the chunk in memory between them). The same operations in the
         // same order, lane by lane: the same bits.
         if (one_pass && !Nux) {
+            const bool one_light = lights.size() == 1;
             for (int j = 0; j < lanes; j += W) {
                 const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
                 const F4 px = L::Load(in.attr[3] + j), py = L::Load(in.attr[4] + j), pz = L::Load(in.attr[5] + j);
                 F4 cr, cg, cb;
-                SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)(nx, ny, nz, px, py, pz, cr, cg, cb);
+                if (one_light) SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)<F4, true>(nx, ny, nz, px, py, pz, cr, cg, cb);
+                else SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, Group)<F4, false>(nx, ny, nz, px, py, pz, cr, cg, cb);
                 L::Store(r + j, cr); L::Store(g + j, cg); L::Store(b + j, cb);
                 if (rgb) InterleaveRGB(cr, cg, cb, rgb + 3 * j);  // 5.
             }

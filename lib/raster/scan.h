@@ -370,17 +370,18 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
 
 #if SHADELAB_HAS_AVX2_PATH
 // A plain Phong span shaded in place, sixteen pixels at a time on AVX-512, when the shader
-// takes its one-pass path (PixelShader::one_pass: one light, Phong's V.R, an integer exponent;
-// bench-sphere's case): the depth test and the depth and id writes where it passes, N and P
+// takes its one-pass path (PixelShader::one_pass: Phong's V.R, at most two lights, no specular
+// or an integer exponent; bench-sphere's case): the depth test and the depth and id writes where it passes, N and P
 // ([Eq 14-39], divided by q when perspective-correct) in registers, the illumination model on
 // them in registers (the shader's Group: the same arithmetic as its chunks, so the same bits as
 // the queue) and the colours stored into the row as ColourSpanAvx512 stores Gouraud's. Against
 // the queue (QueuePhongSpanAvx512) this leaves idle the lanes past a span's end (a 25-pixel span
 // shades 32 lanes) but spares each pixel six queued floats stored and loaded again, its run and
 // its colour copied twice: a Phong frame of bench-sphere 64 at 1024 x 1024 went from 2.61 to
-// 2.29 ms (one thread, the frame harness). The queue stays for the other shaders and for the
-// four- and eight-lane paths. Returns the number of pixels written.
-template <bool Persp>
+// 2.22 ms (one thread, the frame harness). The queue stays for the other shaders (Blinn, more
+// than two lights, a checkerboard, an exponent that is not an integer) and for the four- and
+// eight-lane paths. Returns the number of pixels written.
+template <bool Persp, bool OneLight>
 SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32_t id, float* d, int32_t* pid,
                                                      float* rgb, const PixelShader& shader) {
     constexpr int NA = 6 + (Persp ? 1 : 0);
@@ -411,7 +412,7 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
             for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
         }
         F16 ch[3];
-        shader.ShadeChunkLanesAvx512Group<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        shader.ShadeChunkLanesAvx512Group<F16, OneLight>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
         F16 w[3];
         InterleaveRGBWords(ch[0], ch[1], ch[2], w);
         float* out = rgb + 3 * i;
@@ -674,7 +675,9 @@ struct Scanner {
                 if constexpr (!Incr) {
                     if (shader->avx512 && shader->one_pass) {  // shaded in place, sixteen pixels at a time
                         FlushPhong();
-                        shaded += PhongSpanInPlaceAvx512<Persp>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
+                        shaded += shader->lights.size() == 1
+                                      ? PhongSpanInPlaceAvx512<Persp, true>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader)
+                                      : PhongSpanInPlaceAvx512<Persp, false>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
                         counters.pixels_tested += size_t(n);
                         counters.pixels_shaded += shaded;
                         return;
