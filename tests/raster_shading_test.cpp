@@ -352,8 +352,9 @@ TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
 // has them, four SSE2 lanes otherwise: the same image either way, also where spans end at the
 // row's end (the sphere pushed half out of the picture, odd widths) and where later polygons fail
 // the depth test (back faces drawn too), and the same pixel counts. Phong with bench-sphere's one
-// light is shaded in place on sixteen lanes (PhongSpanInPlaceAvx512) and queued in batches on
-// four: the same image too, screen-space and perspective-correct.
+// light is shaded in place on sixteen lanes (PhongSpanInPlaceAvx512) and on eight (AVX2,
+// PhongSpanInPlaceAvx2), and queued in batches on four: the same image on all three,
+// screen-space and perspective-correct.
 TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
     Scene scene = BenchSphere(24);
     for (Vec3& P : scene.objects[0].mesh.positions) P.x += 0.9f;  // half out on the right
@@ -370,8 +371,13 @@ TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
             RenderResult wide = Render(scene, o);
             setenv("SHADELAB_NO_AVX512", "1", 1);
             RenderResult narrow = Render(scene, o);
+            setenv("SHADELAB_NO_AVX2", "1", 1);
+            RenderResult four = Render(scene, o);  // (Phong: the four-lane queue; the others: as narrow)
+            unsetenv("SHADELAB_NO_AVX2");
             unsetenv("SHADELAB_NO_AVX512");
             EXPECT_TRUE(SameFramebuffer(wide.framebuffer, narrow.framebuffer)) << ShadingName(s) << " cull " << cull;
+            EXPECT_TRUE(SameFramebuffer(narrow.framebuffer, four.framebuffer)) << ShadingName(s) << " cull " << cull;
+            EXPECT_EQ(narrow.stats.pixels_shaded, four.stats.pixels_shaded) << ShadingName(s);
             EXPECT_EQ(wide.stats.pixels_shaded, narrow.stats.pixels_shaded) << ShadingName(s);
             EXPECT_EQ(wide.stats.pixels_tested, narrow.stats.pixels_tested) << ShadingName(s);
             EXPECT_GT(wide.stats.pixels_shaded, 3000u);

@@ -432,6 +432,60 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
 #endif
 
 #if SHADELAB_HAS_AVX2_PATH
+// The same eight pixels at a time on AVX2 (processors without AVX-512): masked loads and stores
+// (vmaskmov) at the span's end, the four-lane queue's arithmetic lane for lane, so the same bits.
+// bench-sphere 64 at 1024 x 1024 with SHADELAB_NO_AVX512 (the frame harness): Phong 3.72 -> 3.08 ms.
+template <bool Persp, bool OneLight>
+SHADELAB_AVX2 inline size_t PhongSpanInPlaceAvx2(const Span& s, int n, int32_t id, float* d, int32_t* pid, float* rgb,
+                                                 const PixelShader& shader) {
+    constexpr int NA = 6 + (Persp ? 1 : 0);
+    using L = LaneOps<F8>;
+    const F8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    const I8 lane_i = {0, 1, 2, 3, 4, 5, 6, 7};
+    // Float f of colour word k belongs to pixel (8 k + f) / 3.
+    const I8 pixel_of_float[3] = {{0, 0, 0, 1, 1, 1, 2, 2}, {2, 3, 3, 3, 4, 4, 4, 5}, {5, 5, 6, 6, 6, 7, 7, 7}};
+    const I8 ids = {id, id, id, id, id, id, id, id};
+    F8 a0[NA], dadx[NA];
+    for (int k = 0; k < NA; ++k) { a0[k] = L::Splat(s.a0[k]); dadx[k] = L::Splat(s.dadx[k]); }
+    const F8 Z0 = L::Splat(s.z0), DZ = L::Splat(s.dzdx);
+    size_t written = 0;
+    for (int i = 0; i < n; i += 8) {
+        const int m = n - i;
+        const I8 inside = lane_i < I8{m, m, m, m, m, m, m, m};
+        const F8 idx = L::Splat(float(i)) + lane;  // i .. i + 7 (exact)
+        const F8 z = Z0 + idx * DZ;                 // depth: linear in screen space
+        const F8 zbuf = F8(_mm256_maskload_ps(d + i, __m256i(inside)));
+        const I8 pass = inside & (z < zbuf);
+        const int bits = _mm256_movemask_ps(__m256(pass));
+        if (!bits) continue;
+        _mm256_maskstore_ps(d + i, __m256i(pass), __m256(z));
+        _mm256_maskstore_epi32(pid + i, __m256i(pass), __m256i(ids));
+        F8 a[NA];
+        for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // I0 + i dI/dx
+        if constexpr (Persp) {  // (a/w) / (1/w), as the queue's
+            const F8 w = L::Splat(1.0f) / a[NA - 1];
+            for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
+        }
+        F8 ch[3];
+        shader.ShadeChunkLanesAvx2Group<F8, OneLight>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        alignas(32) float out[24];
+        InterleaveRGB(ch[0], ch[1], ch[2], out);
+        float* row = rgb + 3 * i;
+        if (bits == 0xFF) {
+            std::memcpy(row, out, sizeof out);
+        } else {
+            for (int k = 0; k < 3; ++k) {
+                const I8 floats = __builtin_shuffle(pass, pixel_of_float[k]);  // each float its pixel's
+                _mm256_maskstore_ps(row + 8 * k, __m256i(floats), _mm256_load_ps(out + 8 * k));
+            }
+        }
+        written += size_t(__builtin_popcount(unsigned(bits)));
+    }
+    return written;
+}
+#endif
+
+#if SHADELAB_HAS_AVX2_PATH
 // The Phong queue's colours (rgb: three floats a pixel, in queue order) into the frame, a run of
 // neighbouring pixels at a time, by whole and masked 16-float moves (a span's 27 pixels are 81
 // floats: no call a run).
@@ -678,6 +732,15 @@ struct Scanner {
                         shaded += shader->lights.size() == 1
                                       ? PhongSpanInPlaceAvx512<Persp, true>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader)
                                       : PhongSpanInPlaceAvx512<Persp, false>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
+                        counters.pixels_tested += size_t(n);
+                        counters.pixels_shaded += shaded;
+                        return;
+                    }
+                    if (!shader->avx512 && shader->avx2 && shader->one_pass) {  // in place, eight at a time
+                        FlushPhong();
+                        shaded += shader->lights.size() == 1
+                                      ? PhongSpanInPlaceAvx2<Persp, true>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader)
+                                      : PhongSpanInPlaceAvx2<Persp, false>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
                         counters.pixels_tested += size_t(n);
                         counters.pixels_shaded += shaded;
                         return;
