@@ -323,6 +323,9 @@ TEST(RasterDeterminism, LaneLoopsEqualTheRecordedScalarLoop) {
 // arithmetic: the same image whichever the processor takes (SHADELAB_NO_AVX512 turns the
 // AVX-512 path off, SHADELAB_NO_AVX2 both). On a processor without them the paths coincide and
 // the test compares a path with itself.
+// With AVX-512 or AVX2 each span is shaded in place by the shader's lane groups (two lights with
+// Phong's V.R: the fused group; Blinn's N.H or four lights: the general one), on SSE2 queued for
+// the passes: the same bits.
 TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
     Scene scene = BenchSphere(24);
     scene.lights.push_back(scene.lights[0]);
@@ -330,8 +333,19 @@ TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
     scene.lights[1].intensity = Color(0.3f, 0.5f, 0.9f);
     scene.lights[1].attenuation.enabled = true;
     scene.lights[1].attenuation.a1 = 0.2f;
-    for (SpecularModel model : {SpecularModel::Phong, SpecularModel::Blinn}) {
+    for (int variant = 0; variant < 3; ++variant) {
+        const SpecularModel model = variant == 1 ? SpecularModel::Blinn : SpecularModel::Phong;
         scene.specular = model;
+        if (variant == 2) {  // four lights, one of them directional: past the fused shader's two
+            scene.lights.push_back(scene.lights[0]);
+            scene.lights[2].position = Vec3(2.0f, -2.5f, 1.5f);
+            scene.lights[2].intensity = Color(0.1f, 0.7f, 0.2f);
+            Light sun;
+            sun.kind = LightKind::Directional;
+            sun.direction = glm::normalize(Vec3(0.3f, -1.0f, -0.5f));
+            sun.intensity = Color(0.4f, 0.3f, 0.2f);
+            scene.lights.push_back(sun);
+        }
         RenderOptions o = Opts(Shading::Phong, 160, 120);
         unsetenv("SHADELAB_NO_AVX2");
         unsetenv("SHADELAB_NO_AVX512");
@@ -342,9 +356,12 @@ TEST(RasterDeterminism, Avx512Avx2AndSse2PhongLanesAgreeBitForBit) {
         RenderResult lanes4 = Render(scene, o);
         unsetenv("SHADELAB_NO_AVX2");
         unsetenv("SHADELAB_NO_AVX512");
-        EXPECT_TRUE(SameFramebuffer(lanes16.framebuffer, lanes8.framebuffer));
-        EXPECT_TRUE(SameFramebuffer(lanes8.framebuffer, lanes4.framebuffer));
+        EXPECT_TRUE(SameFramebuffer(lanes16.framebuffer, lanes8.framebuffer)) << "variant " << variant;
+        EXPECT_TRUE(SameFramebuffer(lanes8.framebuffer, lanes4.framebuffer)) << "variant " << variant;
         EXPECT_GT(lanes8.stats.pixels_shaded, 5000u);
+        const raster::PixelShader shader(scene, scene.objects[0].material);
+        EXPECT_EQ(shader.fused, variant == 0) << "variant " << variant;  // the fused group, or the general one
+        EXPECT_TRUE(shader.vectorizable());
     }
 }
 

@@ -154,6 +154,97 @@
             out_r = cr; out_g = cg; out_b = cb;
         }
     }
+    // One lane group of the general passes below (not fused: Blinn's N.H, or more than two
+    // lights; no specular, or an integer exponent, or n = 0): 1. the renormalized normal and V,
+    // then per light 2. L, f, N.L, the diffuse term and the specular base, 3. base^n and 4. the
+    // specular term, in the passes' order, so the same bits (a light whose specular no lane of
+    // the group sees adds nothing, as the passes skip it per chunk). For the rasterizer's in-place
+    // Phong spans (raster/scan.h).
+    template <class F4>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralGroup)(
+        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4& out_r, F4& out_g, F4& out_b) const {
+        using L = LaneOps<F4>;
+        using I4 = typename L::I;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        // 1.
+        const F4 len2 = nx * nx + ny * ny + nz * nz;
+        const F4 na = L::Sqrt(L::Select(len2 > zero, len2, one));  // |N|
+        F4 inv;                                                      // 1 / |N|
+        F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z);
+        if (!ortho) {
+            const F4 dx = L::Splat(eye.x) - px, dy = L::Splat(eye.y) - py, dz = L::Splat(eye.z) - pz;
+            const F4 d2 = dx * dx + dy * dy + dz * dz;
+            const I4 ok = d2 > zero;
+            const F4 vb = L::Sqrt(L::Select(ok, d2, one));  // |eye - P|
+            const F4 nv = na * vb;
+            const I4 safe = (nv > L::Splat(kMinReciprocalProduct)) & (nv < L::Splat(kMaxReciprocalProduct));
+            const F4 q = one / nv;
+            inv = vb * q;
+            F4 vinv = na * q;
+            if (L::Any(~safe)) {
+                inv = L::Select(safe, inv, one / na);
+                vinv = L::Select(safe, vinv, one / vb);
+            }
+            vx = L::Select(ok, dx * vinv, vx); vy = L::Select(ok, dy * vinv, vy); vz = L::Select(ok, dz * vinv, vz);
+        } else {
+            inv = one / na;
+        }
+        const F4 ux = nx * inv, uy = ny * inv, uz = nz * inv;
+        F4 cr = L::Splat(ambient.r), cg = L::Splat(ambient.g), cb = L::Splat(ambient.b);
+        for (const PointLight& l : lights) {
+            // 2.
+            F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), f = one;
+            if (!l.directional) {
+                const F4 dx = L::Splat(l.position.x) - px, dy = L::Splat(l.position.y) - py, dz = L::Splat(l.position.z) - pz;
+                const F4 d2 = dx * dx + dy * dy + dz * dz;
+                const I4 ok = d2 > zero;
+                const F4 d = L::Sqrt(L::Select(ok, d2, one));
+                const F4 dinv = one / d;
+                lx = L::Select(ok, dx * dinv, zero);  // a light exactly on the surface lights nothing
+                ly = L::Select(ok, dy * dinv, zero);
+                lz = L::Select(ok, dz * dinv, zero);
+                if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
+                    const F4 dd = L::Select(ok, d, zero);
+                    const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
+                    f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
+                }
+            }
+            const F4 NdotL = ux * lx + uy * ly + uz * lz;
+            const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
+            const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
+            const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
+            cr = cr + Ir * diff * L::Splat(kd_Od.r);
+            cg = cg + Ig * diff * L::Splat(kd_Od.g);
+            cb = cb + Ib * diff * L::Splat(kd_Od.b);
+            if (k_s == 0.0f) continue;
+            F4 base;
+            if (!blinn) {  // V.R, R = 2 (N.L) N - L
+                const F4 two = L::Splat(2.0f);
+                const F4 rx = two * NdotL * ux - lx, ry = two * NdotL * uy - ly, rz = two * NdotL * uz - lz;
+                base = vx * rx + vy * ry + vz * rz;
+            } else {  // N.H, H = (L + V)/|L + V|
+                const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
+                const F4 h2 = hx * hx + hy * hy + hz * hz;
+                const I4 ok = h2 > zero;
+                base = L::Select(ok, (ux * hx + uy * hy + uz * hz) / L::Sqrt(L::Select(ok, h2, one)), zero);
+            }
+            const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
+            if (int_n > 0 && !L::Any(visible & lit)) continue;  // every term of the group is 0
+            // 3. base^n by repeated squaring (n = 0: 1).
+            F4 square = L::Select(visible, base, zero), power = one;
+            for (unsigned e = unsigned(int_n); e;) {
+                if (e & 1u) power *= square;
+                e >>= 1u;
+                if (e) square *= square;
+            }
+            // 4.
+            const F4 ks = L::Select(lit, L::Splat(k_s) * power, zero);
+            cr = cr + Ir * ks * L::Splat(ks_Os.r);
+            cg = cg + Ig * ks * L::Splat(ks_Os.g);
+            cb = cb + Ib * ks * L::Splat(ks_Os.b);
+        }
+        out_r = cr; out_g = cg; out_b = cb;
+    }
     template <class F4>  // the lane type: F4, F8 or F16
     SHADELAB_LANES_TARGET void SHADELAB_LANES_NAME(int lanes, const Input& in, float* Nux, float* Nuy, float* Nuz,
                                                    float* r, float* g, float* b, float* rgb) const {

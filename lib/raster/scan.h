@@ -183,7 +183,9 @@ inline size_t CountLanes(I4 passed) {  // `passed` holds minus the number of wri
 // on its own leaves lanes idle and gives the processor too little independent work (on eight AVX2
 // lanes, a batch of 8 cost 3.3 ns a pixel, of 16 or 32 2.9 ns: BM_PhongShaderBatch). Each pixel's
 // arithmetic is the same whatever batch it is in, so the image is the same bits as shading span
-// by span.
+// by span. (Measured again on AVX-512 and AVX2 in the fourteenth session, shading each span in
+// place won over the queue: PhongSpanInPlace below. The queue is the SSE2 path's and the
+// incremental spans'.)
 struct PhongQueue {
     static constexpr int kCapacity = PixelShader::kChunk;
     alignas(32) float attr[6][kCapacity];
@@ -209,60 +211,6 @@ struct PhongQueue {
             for (int j = 0; j < kCapacity; ++j) attr[k][j] = k == 2 ? 1.0f : 0.0f;  // idle lanes: N = z
     }
 };
-
-#if SHADELAB_HAS_AVX2_PATH
-// A plain Phong span with direct span values ([Eq 14-39]), sixteen pixels at a time on AVX-512:
-// the depth test and the depth and id writes where it passes, then N and P of the pixels that
-// passed (divided by q when perspective-correct) compressed into the queue in pixel order
-// (vcompressps), the same floats the four-lane loop in Scanner::ShadeSpan queues. `flush` shades
-// and empties the queue; it is called whenever the queue could not take sixteen more. Returns the
-// number of pixels written.
-template <bool Persp, class Flush>
-SHADELAB_AVX512 size_t QueuePhongSpanAvx512(const Span& s, int n, int x0, uint32_t row, int32_t id, float* drow,
-                                             int32_t* prow, PhongQueue& q, Flush&& flush) {
-    constexpr int NA = 6 + (Persp ? 1 : 0);
-    const __m512 lane = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    __m512 a0[NA], dadx[NA];
-    for (int k = 0; k < NA; ++k) { a0[k] = _mm512_set1_ps(s.a0[k]); dadx[k] = _mm512_set1_ps(s.dadx[k]); }
-    const __m512 z0 = _mm512_set1_ps(s.z0), dzdx = _mm512_set1_ps(s.dzdx);
-    const __m512i ids = _mm512_set1_epi32(id);
-    size_t written = 0;
-    if (q.n > PhongQueue::kCapacity - 16) flush();  // room for sixteen whole stores (below)
-    for (int i = 0; i < n; i += 16) {
-        const int m = n - i < 16 ? n - i : 16;
-        const __mmask16 inside = __mmask16(m == 16 ? 0xFFFFu : (1u << m) - 1u);
-        const __m512 idx = _mm512_add_ps(_mm512_set1_ps(float(i)), lane);  // i .. i + 15 (exact)
-        const __m512 z = _mm512_add_ps(z0, _mm512_mul_ps(idx, dzdx));    // depth: linear in screen space
-        float* d = drow + x0 + i;
-        const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d), _CMP_LT_OS);
-        if (!pass) continue;
-        _mm512_mask_storeu_ps(d, pass, z);
-        _mm512_mask_storeu_epi32(prow + x0 + i, pass, ids);
-        __m512 a[NA];
-        for (int k = 0; k < NA; ++k) a[k] = _mm512_add_ps(a0[k], _mm512_mul_ps(idx, dadx[k]));  // I0 + i dI/dx
-        if constexpr (Persp) {
-            const __m512 w = _mm512_div_ps(_mm512_set1_ps(1.0f), a[NA - 1]);  // (a/w) / (1/w)
-            for (int k = 0; k < 6; ++k) a[k] = _mm512_mul_ps(a[k], w);
-        }
-        // Compressed in registers and stored whole (the queue always has room for sixteen more;
-        // the lanes past the passed ones are zeros, overwritten by the next pixels or idle):
-        // 1.3% of a Phong frame faster than compressing stores to memory.
-        for (int k = 0; k < 6; ++k) _mm512_storeu_ps(q.attr[k] + q.n, _mm512_maskz_compress_ps(pass, a[k]));
-        // Where they go: the passing lanes' runs (usually one: the whole group).
-        const uint32_t at = row + uint32_t(x0 + i);
-        for (unsigned m = pass; m;) {
-            const int first = __builtin_ctz(m), count = __builtin_ctz(~(m >> first));
-            q.AddRun(at + uint32_t(first), count);
-            m &= ~(((1u << count) - 1u) << first);
-        }
-        const int passed = __builtin_popcount(unsigned(pass));
-        q.n += passed;
-        written += size_t(passed);
-        if (q.n > PhongQueue::kCapacity - 16) flush();
-    }
-    return written;
-}
-#endif
 
 #if SHADELAB_HAS_AVX2_PATH
 // Flat, screen-space Gouraud and fast Phong's plain spans sixteen pixels at a time: the four-lane
@@ -369,19 +317,25 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
 #endif
 
 #if SHADELAB_HAS_AVX2_PATH
-// A plain Phong span shaded in place, sixteen pixels at a time on AVX-512, when the shader
-// takes its one-pass path (PixelShader::one_pass: Phong's V.R, at most two lights, no specular
-// or an integer exponent; bench-sphere's case): the depth test and the depth and id writes where it passes, N and P
-// ([Eq 14-39], divided by q when perspective-correct) in registers, the illumination model on
-// them in registers (the shader's Group: the same arithmetic as its chunks, so the same bits as
-// the queue) and the colours stored into the row as ColourSpanAvx512 stores Gouraud's. Against
-// the queue (QueuePhongSpanAvx512) this leaves idle the lanes past a span's end (a 25-pixel span
-// shades 32 lanes) but spares each pixel six queued floats stored and loaded again, its run and
-// its colour copied twice: a Phong frame of bench-sphere 64 at 1024 x 1024 went from 2.61 to
-// 2.22 ms (one thread, the frame harness). The queue stays for the other shaders (Blinn, more
-// than two lights, a checkerboard, an exponent that is not an integer) and for the four- and
-// eight-lane paths. Returns the number of pixels written.
-template <bool Persp, bool OneLight>
+// Which of the shader's lane groups an in-place Phong span calls, chosen once per span: the
+// one-pass group (PixelShader::one_pass: Phong's V.R fused, at most two lights; bench-sphere's
+// case, with one light) or the general one (Blinn's N.H, more than two lights).
+enum class LaneModel { OnePassOneLight, OnePass, General };
+inline LaneModel LaneModelOf(const PixelShader& s) {
+    return s.one_pass ? (s.lights.size() == 1 ? LaneModel::OnePassOneLight : LaneModel::OnePass) : LaneModel::General;
+}
+
+// A plain Phong span shaded in place, sixteen pixels at a time on AVX-512: the depth test and the
+// depth and id writes where it passes, N and P ([Eq 14-39], divided by q when perspective-correct)
+// in registers, the illumination model on them in registers (the shader's lane groups: the same
+// arithmetic as its passes over a chunk, so the same bits as the four-lane queue) and the colours
+// stored into the row as ColourSpanAvx512 stores Gouraud's. Against queueing the pixels for
+// batches of 128 (PhongQueue: how every Phong span was shaded until the fourteenth session, and
+// still is on SSE2 and for incremental spans) this leaves idle the lanes past a span's end (a
+// 25-pixel span shades 32 lanes) but spares each pixel six queued floats stored and loaded again,
+// its run and its colour copied twice: a Phong frame of bench-sphere 64 at 1024 x 1024 went from
+// 2.61 to 2.22 ms (one thread, the frame harness). Returns the number of pixels written.
+template <bool Persp, LaneModel M>
 SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32_t id, float* d, int32_t* pid,
                                                      float* rgb, const PixelShader& shader) {
     constexpr int NA = 6 + (Persp ? 1 : 0);
@@ -412,7 +366,11 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
             for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
         }
         F16 ch[3];
-        shader.ShadeChunkLanesAvx512Group<F16, OneLight>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        if constexpr (M == LaneModel::General)
+            shader.ShadeChunkLanesAvx512GeneralGroup<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        else
+            shader.ShadeChunkLanesAvx512Group<F16, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5],
+                                                                                  ch[0], ch[1], ch[2]);
         F16 w[3];
         InterleaveRGBWords(ch[0], ch[1], ch[2], w);
         float* out = rgb + 3 * i;
@@ -434,8 +392,8 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
 #if SHADELAB_HAS_AVX2_PATH
 // The same eight pixels at a time on AVX2 (processors without AVX-512): masked loads and stores
 // (vmaskmov) at the span's end, the four-lane queue's arithmetic lane for lane, so the same bits.
-// bench-sphere 64 at 1024 x 1024 with SHADELAB_NO_AVX512 (the frame harness): Phong 3.72 -> 3.08 ms.
-template <bool Persp, bool OneLight>
+// bench-sphere 64 at 1024 x 1024 with SHADELAB_NO_AVX512 (the frame harness): Phong 3.75 -> 3.08 ms.
+template <bool Persp, LaneModel M>
 SHADELAB_AVX2 inline size_t PhongSpanInPlaceAvx2(const Span& s, int n, int32_t id, float* d, int32_t* pid, float* rgb,
                                                  const PixelShader& shader) {
     constexpr int NA = 6 + (Persp ? 1 : 0);
@@ -467,7 +425,11 @@ SHADELAB_AVX2 inline size_t PhongSpanInPlaceAvx2(const Span& s, int n, int32_t i
             for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
         }
         F8 ch[3];
-        shader.ShadeChunkLanesAvx2Group<F8, OneLight>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        if constexpr (M == LaneModel::General)
+            shader.ShadeChunkLanesAvx2GeneralGroup<F8>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+        else
+            shader.ShadeChunkLanesAvx2Group<F8, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0],
+                                                                               ch[1], ch[2]);
         alignas(32) float out[24];
         InterleaveRGB(ch[0], ch[1], ch[2], out);
         float* row = rgb + 3 * i;
@@ -482,6 +444,23 @@ SHADELAB_AVX2 inline size_t PhongSpanInPlaceAvx2(const Span& s, int n, int32_t i
         written += size_t(__builtin_popcount(unsigned(bits)));
     }
     return written;
+}
+#endif
+
+#if SHADELAB_HAS_AVX2_PATH
+// A plain Phong span in place on the widest lanes the shader has, with its lane model.
+template <bool Persp>
+inline size_t PhongSpanInPlace(const Span& s, int n, int32_t id, float* d, int32_t* pid, float* rgb,
+                               const PixelShader& shader) {
+    const LaneModel m = LaneModelOf(shader);
+    if (shader.avx512) {
+        return m == LaneModel::OnePassOneLight ? PhongSpanInPlaceAvx512<Persp, LaneModel::OnePassOneLight>(s, n, id, d, pid, rgb, shader)
+               : m == LaneModel::OnePass       ? PhongSpanInPlaceAvx512<Persp, LaneModel::OnePass>(s, n, id, d, pid, rgb, shader)
+                                               : PhongSpanInPlaceAvx512<Persp, LaneModel::General>(s, n, id, d, pid, rgb, shader);
+    }
+    return m == LaneModel::OnePassOneLight ? PhongSpanInPlaceAvx2<Persp, LaneModel::OnePassOneLight>(s, n, id, d, pid, rgb, shader)
+           : m == LaneModel::OnePass       ? PhongSpanInPlaceAvx2<Persp, LaneModel::OnePass>(s, n, id, d, pid, rgb, shader)
+                                           : PhongSpanInPlaceAvx2<Persp, LaneModel::General>(s, n, id, d, pid, rgb, shader);
 }
 #endif
 
@@ -719,34 +698,17 @@ struct Scanner {
                 // Phong, plain span: the depth test and the depth and id writes now, four pixels at
                 // a time; N and P ([Eq 14-39] for each component, or stepped by [Eq 14-41]; divided
                 // by q when perspective-correct) of the pixels that passed go to the queue, whose
-                // batches the shader renormalizes and lights (FlushPhong). On AVX-512 a span whose
-                // shader takes the one-pass path is shaded in place instead (PhongSpanInPlaceAvx512).
+                // batches the shader renormalizes and lights (FlushPhong). On AVX-512 and AVX2 a
+                // direct span is shaded in place instead (PhongSpanInPlace).
                 PhongQueue& q = phong;
                 if (q.shader != shader) FlushPhong();
                 q.shader = shader;
                 const uint32_t row = uint32_t(size_t(y) * size_t(t.width));
 #if SHADELAB_HAS_AVX2_PATH
                 if constexpr (!Incr) {
-                    if (shader->avx512 && shader->one_pass) {  // shaded in place, sixteen pixels at a time
+                    if (shader->avx512 || shader->avx2) {  // shaded in place, sixteen or eight pixels at a time
                         FlushPhong();
-                        shaded += shader->lights.size() == 1
-                                      ? PhongSpanInPlaceAvx512<Persp, true>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader)
-                                      : PhongSpanInPlaceAvx512<Persp, false>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
-                        counters.pixels_tested += size_t(n);
-                        counters.pixels_shaded += shaded;
-                        return;
-                    }
-                    if (!shader->avx512 && shader->avx2 && shader->one_pass) {  // in place, eight at a time
-                        FlushPhong();
-                        shaded += shader->lights.size() == 1
-                                      ? PhongSpanInPlaceAvx2<Persp, true>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader)
-                                      : PhongSpanInPlaceAvx2<Persp, false>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
-                        counters.pixels_tested += size_t(n);
-                        counters.pixels_shaded += shaded;
-                        return;
-                    }
-                    if (shader->avx512) {  // the same loop sixteen pixels at a time
-                        shaded += QueuePhongSpanAvx512<Persp>(s, n, x0, row, id, drow, prow, q, [this] { FlushPhong(); });
+                        shaded += PhongSpanInPlace<Persp>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
                         counters.pixels_tested += size_t(n);
                         counters.pixels_shaded += shaded;
                         return;
