@@ -213,6 +213,42 @@ struct PhongQueue {
 };
 
 #if SHADELAB_HAS_AVX2_PATH
+// The z-buffer test of sixteen pixels of a span, the first `left` of them in it (all sixteen
+// when left >= 16; masked loads and stores, so the row may end there): z = z0 + idx dz/dx, linear
+// in screen space; depth and polygon id written where it passes. Returns the passing lanes.
+SHADELAB_AVX512 inline __mmask16 DepthTestAndWrite16(int left, F16 idx, F16 z0, F16 dzdx, float* d, int32_t* pid,
+                                                     __m512i ids) {
+    const __mmask16 inside = __mmask16(left >= 16 ? 0xFFFFu : (1u << left) - 1u);
+    const F16 z = z0 + idx * dzdx;
+    const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d), _CMP_LT_OS);
+    if (pass) {
+        _mm512_mask_storeu_ps(d, pass, z);
+        _mm512_mask_storeu_epi32(pid, pass, ids);
+    }
+    return pass;
+}
+// Sixteen pixels' colours (channels ch[0..2]) into a row of Colors from `out` on, where `pass`
+// has the pixel's bit: three whole stores when all sixteen passed, else each float masked by its
+// pixel's bit (float f of colour word k belongs to pixel (16 k + f) / 3).
+SHADELAB_AVX512 inline void StoreColours16(float* out, __mmask16 pass, const F16 ch[3]) {
+    const I16 pixel_of_float[3] = {{0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5},
+                                   {5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10},
+                                   {10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15}};
+    F16 w[3];
+    InterleaveRGBWords(ch[0], ch[1], ch[2], w);
+    if (pass == 0xFFFFu) {
+        for (int k = 0; k < 3; ++k) _mm512_storeu_ps(out + 16 * k, w[k]);
+    } else {
+        const I16 passed = I16(_mm512_movm_epi32(pass));  // -1 in the lanes that passed
+        for (int k = 0; k < 3; ++k) {
+            const I16 floats = __builtin_shuffle(passed, pixel_of_float[k]);  // each float its pixel's
+            _mm512_mask_storeu_ps(out + 16 * k, _mm512_movepi32_mask(__m512i(floats)), w[k]);
+        }
+    }
+}
+#endif
+
+#if SHADELAB_HAS_AVX2_PATH
 // Flat, screen-space Gouraud and fast Phong's plain spans sixteen pixels at a time: the four-lane
 // loops' arithmetic lane for lane (so the same bits). Channel c of pixel i of the span is
 // a[c] (Degree 0: flat), a[c] + i b[c] (Degree 1: Gouraud, [Eq 14-39] as I0 + i dI/dx) or
@@ -233,10 +269,6 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
                                         const PixelTerm* term = nullptr) {
     using L = LaneOps<F16>;
     const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    // Float f of colour word k belongs to pixel (16 k + f) / 3.
-    const I16 pixel_of_float[3] = {{0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5},
-                                   {5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10},
-                                   {10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15}};
     const __m512i ids = _mm512_set1_epi32(id);
     F16 A[3], B[3], C[3];
     for (int k = 0; k < 3; ++k) {
@@ -247,14 +279,9 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
     const F16 Z0 = L::Splat(z0), DZ = L::Splat(dzdx);
     size_t written = 0;
     for (int i = 0; i < n; i += 16) {
-        const int m = n - i < 16 ? n - i : 16;
-        const __mmask16 inside = __mmask16(m == 16 ? 0xFFFFu : (1u << m) - 1u);
         const F16 idx = L::Splat(float(i)) + lane;  // i .. i + 15 (exact)
-        const F16 z = Z0 + idx * DZ;                  // depth: linear in screen space
-        const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d + i), _CMP_LT_OS);
+        const __mmask16 pass = DepthTestAndWrite16(n - i, idx, Z0, DZ, d + i, pid + i, ids);
         if (!pass) continue;
-        _mm512_mask_storeu_ps(d + i, pass, z);
-        _mm512_mask_storeu_epi32(pid + i, pass, ids);
         F16 ch[3];
         for (int k = 0; k < 3; ++k) {
             if constexpr (Degree == 0) ch[k] = A[k];
@@ -286,7 +313,7 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
                     const F16 t1 = F16(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), below1, _mm512_add_epi32(k, _mm512_set1_epi32(1)), table, 4));
                     w = _mm512_maskz_mov_ps(below1, t0 + t * (t1 - t0));
                     // F >= 1 (rare: the quadratic past the highlight's peak): the table's own pow.
-                    if (const __mmask16 above = positive & ~below1 & inside) {
+                    if (const __mmask16 above = positive & ~below1 & pass) {
                         alignas(64) float lanes[16], out[16];
                         L::Store(lanes, F);
                         L::Store(out, w);
@@ -298,18 +325,7 @@ SHADELAB_AVX512 size_t ColourSpanAvx512(int n, int32_t id, float z0, float dzdx,
                 for (int k = 0; k < 3; ++k) ch[k] = ch[k] + L::Splat(term->scale[k]) * w;
             }
         }
-        F16 w[3];
-        InterleaveRGBWords(ch[0], ch[1], ch[2], w);
-        float* out = rgb + 3 * i;
-        if (pass == 0xFFFFu) {
-            for (int k = 0; k < 3; ++k) _mm512_storeu_ps(out + 16 * k, w[k]);
-        } else {
-            const I16 passed = I16(_mm512_movm_epi32(pass));  // -1 in the lanes that passed
-            for (int k = 0; k < 3; ++k) {
-                const I16 floats = __builtin_shuffle(passed, pixel_of_float[k]);  // each float its pixel's
-                _mm512_mask_storeu_ps(out + 16 * k, _mm512_movepi32_mask(__m512i(floats)), w[k]);
-            }
-        }
+        StoreColours16(rgb + 3 * i, pass, ch);
         written += size_t(__builtin_popcount(unsigned(pass)));
     }
     return written;
@@ -341,24 +357,15 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
     constexpr int NA = 6 + (Persp ? 1 : 0);
     using L = LaneOps<F16>;
     const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    // Float f of colour word k belongs to pixel (16 k + f) / 3 (as in ColourSpanAvx512).
-    const I16 pixel_of_float[3] = {{0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5},
-                                   {5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10},
-                                   {10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15}};
     const __m512i ids = _mm512_set1_epi32(id);
     F16 a0[NA], dadx[NA];
     for (int k = 0; k < NA; ++k) { a0[k] = L::Splat(s.a0[k]); dadx[k] = L::Splat(s.dadx[k]); }
     const F16 Z0 = L::Splat(s.z0), DZ = L::Splat(s.dzdx);
     size_t written = 0;
     for (int i = 0; i < n; i += 16) {
-        const int m = n - i < 16 ? n - i : 16;
-        const __mmask16 inside = __mmask16(m == 16 ? 0xFFFFu : (1u << m) - 1u);
         const F16 idx = L::Splat(float(i)) + lane;  // i .. i + 15 (exact)
-        const F16 z = Z0 + idx * DZ;                  // depth: linear in screen space
-        const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, _mm512_maskz_loadu_ps(inside, d + i), _CMP_LT_OS);
+        const __mmask16 pass = DepthTestAndWrite16(n - i, idx, Z0, DZ, d + i, pid + i, ids);
         if (!pass) continue;
-        _mm512_mask_storeu_ps(d + i, pass, z);
-        _mm512_mask_storeu_epi32(pid + i, pass, ids);
         F16 a[NA];
         for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // I0 + i dI/dx
         if constexpr (Persp) {  // (a/w) / (1/w), as the queue's
@@ -371,18 +378,7 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
         else
             shader.ShadeChunkLanesAvx512Group<F16, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5],
                                                                                   ch[0], ch[1], ch[2]);
-        F16 w[3];
-        InterleaveRGBWords(ch[0], ch[1], ch[2], w);
-        float* out = rgb + 3 * i;
-        if (pass == 0xFFFFu) {
-            for (int k = 0; k < 3; ++k) _mm512_storeu_ps(out + 16 * k, w[k]);
-        } else {
-            const I16 passed = I16(_mm512_movm_epi32(pass));  // -1 in the lanes that passed
-            for (int k = 0; k < 3; ++k) {
-                const I16 floats = __builtin_shuffle(passed, pixel_of_float[k]);  // each float its pixel's
-                _mm512_mask_storeu_ps(out + 16 * k, _mm512_movepi32_mask(__m512i(floats)), w[k]);
-            }
-        }
+        StoreColours16(rgb + 3 * i, pass, ch);
         written += size_t(__builtin_popcount(unsigned(pass)));
     }
     return written;
