@@ -91,8 +91,10 @@ struct PixelShader {
     // GCC vector extensions: the compiler would not vectorize float compares under
     // -ftrapping-math; the passes are in raster/pixel_shader_lanes.inc). One pixel's model is a
     // long chain of dependent divisions and square roots; in passes, the groups of a chunk are
-    // independent work the processor overlaps, so the chunk should be full (the rasterizer
-    // queues pixels from many spans into one chunk: PhongQueue in raster/scan.h). 32 pixels cost
+    // independent work the processor overlaps, so the chunk should be full (on SSE2 and for
+    // incremental spans the rasterizer queues pixels from many spans into one chunk: PhongQueue
+    // in raster/scan.h; on AVX2 and AVX-512 it shades each span in place by the same lane groups,
+    // Group and GeneralGroup, which measured faster there). 32 pixels cost
     // 88 ns on eight AVX2 lanes and 60-63 ns on sixteen AVX-512 lanes (BM_PhongShaderBatch/32).
     // Every division and square root is unconditional on a safe operand, selects come after;
     // the arithmetic is Illuminate()'s, lane by lane, except that unit vectors are formed with
