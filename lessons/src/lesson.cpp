@@ -318,7 +318,8 @@ LessonStep ReadStep(const Reader& r, const json& j, const std::string& field) {
         s.interpolation = InterpolationFromName(r.Param("interpolation", *e, Reader::Join(field, "interpolation")).text);
     s.tab = r.String(j, "tab", field, false);
     if (!s.tab.empty())
-        r.OneOf(s.tab, Reader::Join(field, "tab"), {"edges", "pixel", "rays", "error", "classroom"}, "panel");
+        r.OneOf(s.tab, Reader::Join(field, "tab"), std::vector<const char*>(kLessonTabs.begin(), kLessonTabs.end()),
+                "panel");
     if (s.scanline && s.height && *s.scanline >= s.height)
         r.Fail(Reader::Join(field, "scanline"), std::to_string(*s.scanline) + " is outside the image (height " +
                                                     std::to_string(s.height) + ")");

@@ -18,6 +18,10 @@
 
 namespace shadelab::lessons {
 
+// The viewer's side panels a lesson step may open (LessonStep::tab), in the viewer's order: the
+// one list the lesson reader checks against and the viewer's SideTab names are.
+inline constexpr std::array<const char*, 5> kLessonTabs = {"edges", "pixel", "rays", "error", "classroom"};
+
 // One narrative step: what the viewer shows while the lecturer talks about `text`.
 struct LessonStep {
     std::string title, text;
@@ -38,9 +42,10 @@ struct LessonStep {
     std::optional<SpanEval> span_eval;
     // Screen-space interpolation as in the textbook, or perspective-correct. Unset: screen.
     std::optional<Interpolation> interpolation;
-    // The viewer's side panel the step opens (the script's `set tab` words): "edges" (the edge
-    // table), "pixel" (one pixel by every method), "rays" (the ray paths), "error", "classroom";
-    // "": the panel the user has open stays (a lesson opens on the edge table).
+    // The viewer's side panel the step opens, one of kLessonTabs (the script's `set tab` words
+    // too): "edges" (the edge table), "pixel" (one pixel by every method), "rays" (the ray paths),
+    // "error", "classroom"; "": the panel the user has open stays (a lesson opens on the edge
+    // table).
     std::string tab;
 };
 

@@ -105,21 +105,21 @@ void ResetResults(AppState& s) {
 
 }  // namespace
 
-const char* SideTabName(SideTab tab) {
-    switch (tab) {
-        case SideTab::EdgeTable: return "edges";
-        case SideTab::PixelMethods: return "pixel";
-        case SideTab::RayPath: return "rays";
-        case SideTab::Error: return "error";
-        case SideTab::Classroom: return "classroom";
-    }
-    return "";
-}
+// The tabs' words are the lesson format's (lessons::kLessonTabs), in SideTab's order.
+static_assert(size_t(SideTab::Classroom) + 1 == lessons::kLessonTabs.size(), "one word per side tab");
+
+const char* SideTabName(SideTab tab) { return lessons::kLessonTabs[size_t(tab)]; }
 
 std::optional<SideTab> SideTabFromName(std::string_view name) {
-    for (SideTab tab : {SideTab::EdgeTable, SideTab::PixelMethods, SideTab::RayPath, SideTab::Error, SideTab::Classroom})
-        if (name == SideTabName(tab)) return tab;
+    for (size_t i = 0; i < lessons::kLessonTabs.size(); ++i)
+        if (name == lessons::kLessonTabs[i]) return SideTab(i);
     return std::nullopt;
+}
+
+std::string SideTabWords() {
+    std::string words;
+    for (const char* w : lessons::kLessonTabs) words += (words.empty() ? "" : ", ") + std::string(w);
+    return words;
 }
 
 void SetStatus(AppState& s, const std::string& message) {
@@ -391,7 +391,7 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
     } else if (key == "tab") {
         const std::string word = one();
         const auto tab = SideTabFromName(word);
-        if (!tab) throw InputError("set tab", "unknown tab '" + word + "' (edges, pixel, rays, error, classroom)");
+        if (!tab) throw InputError("set tab", "unknown tab '" + word + "' (" + SideTabWords() + ")");
         s.tab = *tab;
     } else if (key == "classroom") {
         s.classroom.enabled = ParseBool(key, one());

@@ -26,6 +26,7 @@ namespace shadelab::app {
 enum class SideTab { EdgeTable, PixelMethods, RayPath, Error, Classroom };
 const char* SideTabName(SideTab tab);
 std::optional<SideTab> SideTabFromName(std::string_view name);  // the script's and lessons' words
+std::string SideTabWords();  // "edges, pixel, rays, error, classroom"
 
 // A GL texture the app uploads images into (the id is a GLuint; 0 = none).
 struct Texture {
