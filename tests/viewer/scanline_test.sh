@@ -82,4 +82,22 @@ grep -q '"tab": "edges"' tab5.json || { echo "FAIL: the next lesson kept lesson 
 # pixel, which is `shadelab render`'s.
 "$SHADELAB" render "$HERE/../../lessons/scenes/ray-demo.json" --shading raytrace --size 480x360 --out ray_demo.png --no-progress
 "$CHECK" whitted tab1.json ray_demo.png 0.1 0.9
+
+# Classroom mode under ray tracing: switched on, the pixel already shown counts as revealed; a new
+# pick's I is the question, hidden in the equation panel until R reveals it, and the answer scored
+# is the red channel of Whitted's sum at that pixel.
+cat > classroom.txt <<SCRIPT
+open $HERE/../../lessons/06-ray-tracing.json
+lesson-step 1
+set classroom on
+dump class0.json
+pick 200 150
+dump class1.json
+key r
+wait 2
+dump class2.json
+SCRIPT
+view --script classroom.txt
+grep -q '"hidden": false' class0.json || { echo "FAIL: the pixel on screen when classroom mode began is hidden"; exit 1; }
+"$CHECK" classroom class1.json class2.json
 echo "scanline_test: ok"

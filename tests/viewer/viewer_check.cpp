@@ -176,6 +176,29 @@ int CheckWhitted(const std::string& state_path, const std::string& ray_png, doub
     return failures ? 1 : 0;
 }
 
+// Classroom mode under ray tracing: before the reveal the picked pixel's I is the open, hidden
+// question; after it the answer scored is the red channel of Whitted's sum at that pixel.
+int CheckClassroom(const std::string& before_path, const std::string& after_path) {
+    const json before = json::parse(ReadWholeFile(before_path)), after = json::parse(ReadWholeFile(after_path));
+    const json& b = before.at("classroom");
+    const json& a = after.at("classroom");
+    if (!b.at("enabled").get<bool>() || !b.at("hidden").get<bool>() || b.at("question") != "I")
+        Fail(before_path + ": the picked pixel's I is not a hidden question: " + b.dump());
+    if (a.at("hidden").get<bool>()) Fail(after_path + ": still hidden after the reveal");
+    const json& w = after.at("pixel").at("whitted");
+    if (!w.is_object()) {
+        Fail("no Whitted split in " + after_path);
+        return 1;
+    }
+    const double truth = a.at("last_truth").get<double>(), sum = w.at("sum")[0].get<double>();
+    if (std::fabs(truth - sum) > 1e-9 || !(sum > 0.0))
+        Fail(after_path + ": revealed " + std::to_string(truth) + ", Whitted's sum (red) " + std::to_string(sum));
+    if (before.at("pixel").at("x") != after.at("pixel").at("x") || before.at("pixel").at("y") != after.at("pixel").at("y"))
+        Fail("the pick moved between " + before_path + " and " + after_path);
+    if (!failures) std::printf("viewer_check: classroom revealed I (red) = %.7g\n", truth);
+    return failures ? 1 : 0;
+}
+
 int CheckLlvmpipeBench(const char* path) {
     const json records = json::parse(ReadWholeFile(path));
     auto find = [&](const std::string& method) -> const json* {
@@ -218,10 +241,12 @@ int main(int argc, char** argv) {
         if (mode == "pixel" && (argc == 4 || argc == 5)) return CheckPixel(argv[2], argv[3], argc == 5 ? argv[4] : nullptr);
         if (mode == "llvmpipe-bench" && argc == 3) return CheckLlvmpipeBench(argv[2]);
         if (mode == "whitted" && argc == 6) return CheckWhitted(argv[2], argv[3], std::atof(argv[4]), std::atof(argv[5]));
+        if (mode == "classroom" && argc == 4) return CheckClassroom(argv[2], argv[3]);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "viewer_check: %s\n", e.what());
         return 1;
     }
-    std::fprintf(stderr, "usage: viewer_check png SHOT W H | step STATE TRACE | pixel STATE RENDER [RAY] | llvmpipe-bench SIDE\n");
+    std::fprintf(stderr, "usage: viewer_check png SHOT W H | step STATE TRACE | pixel STATE RENDER [RAY] | llvmpipe-bench SIDE"
+                         " | whitted STATE PNG K_R K_T | classroom BEFORE AFTER\n");
     return 2;
 }

@@ -395,7 +395,7 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         s.tab = *tab;
     } else if (key == "classroom") {
         s.classroom.enabled = ParseBool(key, one());
-        s.classroom.revealed_upto = s.replay.cursor();
+        ClassroomStartsHere(s);
     } else if (key == "grid") {
         s.show_grid = ParseBool(key, one());
     } else if (key == "edges") {
@@ -519,6 +519,21 @@ const RayTree* PickedRayTree(const AppState& s) {
     auto it = s.methods.find(Shading::Raytrace);
     if (it != s.methods.end()) return find(it->second.trace.get());
     return nullptr;
+}
+
+const RayTree* RayQuestion(const AppState& s) {
+    return s.replay.current() || IsScanline(s.options.shading) ? nullptr : PickedRayTree(s);
+}
+
+void ClassroomStartsHere(AppState& s) {
+    s.classroom.revealed_upto = s.replay.cursor();
+    s.classroom.ray_revealed_x = s.pick_x;
+    s.classroom.ray_revealed_y = s.pick_y;
+}
+
+bool RayAnswerHidden(const AppState& s, const RayTree& tree) {
+    const ClassroomState& c = s.classroom;
+    return c.enabled && !(c.ray_revealed_x == tree.x && c.ray_revealed_y == tree.y);
 }
 
 }  // namespace shadelab::app

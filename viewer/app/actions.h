@@ -47,5 +47,13 @@ std::optional<Color> PickedRasterColor(const AppState& s);
 std::optional<Color> MethodColor(const AppState& s, Shading shading);
 // The ray tree of the picked pixel (the raytrace method's, or the main trace's).
 const RayTree* PickedRayTree(const AppState& s);
+// Classroom mode under ray tracing (no scanline steps): the picked pixel's ray tree the question
+// is about (null: a scanline step is the question, or there is none), and whether its answer,
+// the pixel's I, is still hidden.
+const RayTree* RayQuestion(const AppState& s);
+// When classroom mode is switched on, what the panels show already counts as revealed: the
+// current step, and the picked pixel's I under ray tracing.
+void ClassroomStartsHere(AppState& s);
+bool RayAnswerHidden(const AppState& s, const RayTree& tree);
 
 }  // namespace shadelab::app

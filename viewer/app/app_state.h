@@ -37,6 +37,9 @@ struct Texture {
 struct ClassroomState {
     bool enabled = false;
     int revealed_upto = -1;      // events up to this index have been revealed
+    // Under ray tracing there are no steps: the question is the picked pixel's I (red), from
+    // Whitted's parts; revealed for the pixel (x, y) here.
+    int ray_revealed_x = -1, ray_revealed_y = -1;
     double guess = 0.0;
     bool has_guess = false;
     // The last reveal: what was asked, the guess, the truth.

@@ -82,15 +82,21 @@ void WhittedEquation(const AppState& s, const RayTree& tree) {
         ImGui::TextUnformatted(U(s, numeric).c_str());
         ImGui::PopFont();
     }
+    const bool hidden = RayAnswerHidden(s, tree);  // classroom mode: the class adds the parts first
     ImGui::PushFont(UiFonts().big);
-    ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValueCompact(Value(w.Sum()), 7).c_str());
+    if (hidden)
+        ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "  = ?   (classroom: predict, then reveal with R)");
+    else
+        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValueCompact(Value(w.Sum()), 7).c_str());
     ImGui::PopFont();
     ImGui::PopTextWrapPos();
-    ImGui::PushFont(UiFonts().mono);
-    const Color d = w.Sum() - tree.pixel;
-    ImGui::Text("rendered    %s", FormatValueCompact(Value(tree.pixel), 7).c_str());
-    ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "difference  %.3g", std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}));
-    ImGui::PopFont();
+    if (!hidden) {
+        ImGui::PushFont(UiFonts().mono);
+        const Color d = w.Sum() - tree.pixel;
+        ImGui::Text("rendered    %s", FormatValueCompact(Value(tree.pixel), 7).c_str());
+        ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "difference  %.3g", std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}));
+        ImGui::PopFont();
+    }
     if (!ImGui::BeginTable("whitted", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                              ImGuiTableFlags_SizingStretchProp))
         return;

@@ -57,7 +57,7 @@ void HandleShortcuts(AppState& s) {
     if (pressed(GLFW_KEY_H)) s.view_error = !s.view_error;
     if (pressed(GLFW_KEY_C)) {
         s.classroom.enabled = !s.classroom.enabled;
-        s.classroom.revealed_upto = s.replay.cursor();
+        ClassroomStartsHere(s);
         if (s.classroom.enabled) s.tab = SideTab::Classroom;
     }
     if (pressed(GLFW_KEY_R)) RevealStep(s);

@@ -70,7 +70,7 @@ void DrawMenuBar(AppState& s) {
         ImGui::MenuItem("Error heat map", "H", &s.view_error);
         if (ImGui::MenuItem("Fit image", "F")) s.fit_pending = true;
         ImGui::Separator();
-        if (ImGui::MenuItem("Classroom mode", "C", &s.classroom.enabled)) s.classroom.revealed_upto = s.replay.cursor();
+        if (ImGui::MenuItem("Classroom mode", "C", &s.classroom.enabled)) ClassroomStartsHere(s);
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Help")) {

@@ -108,6 +108,21 @@ std::string DumpState(const AppState& s) {
     }
     j["pixel"] = px;
 
+    // Classroom mode: the open question (a step's label, or under ray tracing the picked pixel's
+    // I), whether its answer is hidden, and the last reveal.
+    const ClassroomState& c = s.classroom;
+    json cl;
+    cl["enabled"] = c.enabled;
+    const Event* step = s.replay.current();
+    const RayTree* question = RayQuestion(s);
+    cl["question"] = question ? json("I") : step ? json(step->label) : json(nullptr);
+    cl["hidden"] = question ? RayAnswerHidden(s, *question) : step && c.enabled && s.replay.cursor() > c.revealed_upto;
+    cl["last_label"] = c.last_label.empty() ? json(nullptr) : json(c.last_label);
+    cl["last_truth"] = c.last_truth;
+    cl["last_guess"] = c.has_last ? json(c.last_guess) : json(nullptr);
+    cl["predictions"] = c.predictions;
+    j["classroom"] = cl;
+
     json t;
     t["frames"] = s.timing.frames;
     t["ui_frame_ms_avg"] = s.timing.frames ? s.timing.sum_ms / s.timing.frames : 0.0;
