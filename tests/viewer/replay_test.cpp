@@ -230,3 +230,21 @@ TEST(Script, TabWordsRoundTripAndABadOneIsNamed) {
     }
     EXPECT_EQ(s.tab, SideTab::RayPath) << "a bad word changes nothing";
 }
+
+// What the ray view frames: the picked pixel's rays by default, the scene when asked; a wrong
+// word is named and changes nothing.
+TEST(Script, RayFrameWords) {
+    AppState s;
+    EXPECT_TRUE(s.orbit.frame_rays);
+    SetParam(s, "ray-frame", {"scene"});
+    EXPECT_FALSE(s.orbit.frame_rays);
+    try {
+        SetParam(s, "ray-frame", {"pixel"});
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_STREQ(e.what(), "set ray-frame: unknown frame 'pixel' (rays, scene)");
+    }
+    EXPECT_FALSE(s.orbit.frame_rays) << "a bad word changes nothing";
+    SetParam(s, "ray-frame", {"rays"});
+    EXPECT_TRUE(s.orbit.frame_rays);
+}

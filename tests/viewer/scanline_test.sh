@@ -92,12 +92,16 @@ lesson-step 1
 set classroom on
 dump class0.json
 pick 200 150
+set ray-frame scene
 dump class1.json
 key r
 wait 2
 dump class2.json
 SCRIPT
 view --script classroom.txt
+grep -q '"ray_frame": "scene"' class1.json || { echo "FAIL: set ray-frame scene did not take"; exit 1; }
 grep -q '"hidden": false' class0.json || { echo "FAIL: the pixel on screen when classroom mode began is hidden"; exit 1; }
+# (The ray view frames the picked pixel's rays unless asked for the scene.)
+grep -q '"ray_frame": "rays"' class0.json || { echo "FAIL: the ray view does not frame the rays by default"; exit 1; }
 "$CHECK" classroom class1.json class2.json
 echo "scanline_test: ok"

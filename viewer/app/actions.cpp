@@ -393,6 +393,11 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         const auto tab = SideTabFromName(word);
         if (!tab) throw InputError("set tab", "unknown tab '" + word + "' (" + SideTabWords() + ")");
         s.tab = *tab;
+    } else if (key == "ray-frame") {  // what the ray view frames: rays (the picked pixel's) or scene
+        const std::string word = one();
+        if (word != "rays" && word != "scene") throw InputError("set ray-frame", "unknown frame '" + word + "' (rays, scene)");
+        s.orbit.frame_rays = word == "rays";
+        s.orbit.distance = 0.0f;
     } else if (key == "classroom") {
         s.classroom.enabled = ParseBool(key, one());
         ClassroomStartsHere(s);

@@ -52,6 +52,10 @@ struct ClassroomState {
 
 struct OrbitCamera {
     float yaw = 0.6f, pitch = 0.35f, distance = 0.0f;  // distance 0: fit on first use
+    // What the ray view frames: the picked pixel's rays (their hit points and origins; refitted
+    // when another pixel is picked) or the whole scene with the eye and the lights.
+    bool frame_rays = true;
+    int framed_x = -1, framed_y = -1;  // the pixel whose rays were framed
 };
 
 struct FrameTiming {

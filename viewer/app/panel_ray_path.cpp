@@ -35,12 +35,30 @@ void OrbitView(AppState& s, const RayTree* tree) {
         else { b.min = glm::min(b.min, ob.min); b.max = glm::max(b.max, ob.max); }
         first = false;
     }
-    const Vec3 centre = b.Center();
+    Vec3 centre = b.Center();
     float radius = std::max(0.5f * glm::length(b.max - b.min), 0.5f);
-    // Fit the eye and the lights too, so the primary and shadow rays are seen whole.
+    // The whole scene: fit the eye and the lights too, so the primary and shadow rays are seen
+    // whole. The rays: fit where the tree's rays start and hit beyond the primary's origin (the
+    // eye), so that a glass ball's refractions are not a speck in a scene-sized view; the eye,
+    // the lights and escaping rays run out of the view.
     float reach = glm::length(sc.camera.eye - centre);
     for (const Light& l : sc.lights)
         if (l.kind != LightKind::Directional) reach = std::max(reach, glm::length(l.position - centre));
+    const bool on_rays = s.orbit.frame_rays && tree && tree->nodes.size() > 0 && tree->nodes[0].hit;
+    if (on_rays) {
+        Bounds rb;
+        rb.min = rb.max = tree->nodes[0].point;
+        for (const RayNode& n : tree->nodes) {
+            if (n.kind != RayKind::Primary) { rb.min = glm::min(rb.min, n.origin); rb.max = glm::max(rb.max, n.origin); }
+            if (n.hit && n.kind != RayKind::Shadow) { rb.min = glm::min(rb.min, n.point); rb.max = glm::max(rb.max, n.point); }
+        }
+        centre = rb.Center();
+        radius = std::max(0.5f * glm::length(rb.max - rb.min), 0.05f * radius);
+        reach = 0.0f;
+        if (s.orbit.framed_x != tree->x || s.orbit.framed_y != tree->y) s.orbit.distance = 0.0f;  // a new pick
+        s.orbit.framed_x = tree->x;
+        s.orbit.framed_y = tree->y;
+    }
     if (s.orbit.distance <= 0.0f) {
         s.orbit.distance = std::max(3.2f * radius, reach * 2.3f);
         const Vec3 d = glm::normalize(sc.camera.eye - centre);
@@ -48,6 +66,11 @@ void OrbitView(AppState& s, const RayTree* tree) {
         s.orbit.pitch = std::asin(std::clamp(d.y, -1.0f, 1.0f)) + 0.35f;
     }
 
+    ImGui::TextDisabled("frame:");
+    ImGui::SameLine();
+    if (ImGui::RadioButton("rays", s.orbit.frame_rays)) { s.orbit.frame_rays = true; s.orbit.distance = 0.0f; }
+    ImGui::SameLine();
+    if (ImGui::RadioButton("scene", !s.orbit.frame_rays)) { s.orbit.frame_rays = false; s.orbit.distance = 0.0f; }
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     const ImVec2 size(ImGui::GetContentRegionAvail().x, 240.0f);
     ImGui::InvisibleButton("orbit", size);

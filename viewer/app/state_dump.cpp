@@ -30,6 +30,7 @@ std::string DumpState(const AppState& s) {
     j["span_eval"] = std::string(SpanEvalName(s.options.span_eval));
     j["interpolation"] = std::string(InterpolationName(s.options.interpolation));
     j["tab"] = SideTabName(s.tab);
+    j["ray_frame"] = s.orbit.frame_rays ? "rays" : "scene";
     j["scanline"] = s.scanline;
     j["render_error"] = s.render_error;
     {
