@@ -2,7 +2,8 @@
 //
 //  - span loops: Gouraud direct (Eq 14-39 as written, vectorizable) against incremental
 //    (Eq 14-41 style, a loop-carried add chain); Phong per pixel (normal lerp, normalize, the
-//    illumination model); fast Phong forward differences (Eq 14-48, two additions per pixel)
+//    illumination model; the rasterizer's shader on a batch, and its in-place span); fast Phong
+//    forward differences (Eq 14-48, two additions per pixel)
 //  - edge set-up: the textbook's per-edge x, dx/dy, I, dI/dy for a triangle's three edges
 //  - fast-Phong set-up: SetupFastPhong for each form (the rasterizer's own code)
 //  - BVH: build, closest-hit and any-hit traversal (the ray tracer's own code)
@@ -20,6 +21,7 @@
 
 #include "raster/pixel_shader.h"
 #include "raster/fast_phong.h"
+#include "raster/scan.h"
 #include "ray/bvh.h"
 #include "render/render.h"
 #include "scene/scene_loader.h"
@@ -116,6 +118,38 @@ void BM_PhongShaderBatch(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     state.SetItemsProcessed(state.iterations() * lanes);
+}
+
+void BM_PhongSpanInPlace(benchmark::State& state) {
+    // The rasterizer's plain Phong span on AVX-512 or AVX2 (raster/scan.h, PhongSpanInPlace): the
+    // depth test, N and P interpolated ([Eq 14-39]), the illumination model and the colour stores,
+    // group by group in registers, on a span of n pixels of bench-sphere's light and material.
+    // Each iteration first resets the span's depths (so every pixel passes again): n floats.
+    // Against BM_PhongShaderBatch: the shader alone on a full queued batch.
+    const int n = int(state.range(0));
+    const Scene scene = BenchSphere(8);
+    const raster::PixelShader shader(scene, scene.objects[0].material);
+    if (!(shader.avx512 || shader.avx2)) {
+        state.SkipWithError("no AVX2 or AVX-512 on this processor: spans are queued instead");
+        return;
+    }
+    raster::Span sp;
+    const Vec3 N4 = glm::normalize(Vec3(-0.5f, 0.2f, 0.8f)), N5 = glm::normalize(Vec3(0.5f, 0.1f, 0.9f));
+    for (int k = 0; k < 3; ++k) {
+        sp.a0[k] = sp.a0[k + 3] = N4[k];  // on the unit sphere: P = N
+        sp.dadx[k] = sp.dadx[k + 3] = (N5[k] - N4[k]) / float(n);
+    }
+    sp.z0 = 0.5f;
+    sp.dzdx = 1e-5f;
+    std::vector<float> depth(static_cast<size_t>(n));
+    std::vector<int32_t> ids(static_cast<size_t>(n));
+    std::vector<Color> rgb(static_cast<size_t>(n));
+    for (auto _ : state) {
+        std::fill(depth.begin(), depth.end(), 1.0f);
+        benchmark::DoNotOptimize(raster::PhongSpanInPlace<false>(sp, n, 7, depth.data(), ids.data(), &rgb[0].x, shader));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * n);
 }
 
 void BM_PhongSpanIlluminate(benchmark::State& state) {
@@ -354,6 +388,7 @@ BENCHMARK(BM_GouraudSpanIncremental)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_PhongSpanInline)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_PhongSpanIlluminate)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_PhongShaderBatch)->Arg(8)->Arg(16)->Arg(raster::PixelShader::kChunk)->Apply(Configure);
+BENCHMARK(BM_PhongSpanInPlace)->Arg(8)->Arg(25)->Arg(128)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_FastPhongSpanForwardDiff<float>)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_FastPhongSpanForwardDiff<double>)->Arg(64)->Arg(1024)->Apply(Configure);
 BENCHMARK(BM_FastPhongSpanDirect)->Arg(64)->Arg(1024)->Apply(Configure);
