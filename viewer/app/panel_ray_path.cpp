@@ -155,7 +155,12 @@ void OrbitView(AppState& s, const RayTree* tree) {
         dl->AddText(ImVec2(lx + 15, p0.y + size.y - 18), IM_COL32(200, 200, 200, 255), name);
         lx += 26 + ImGui::CalcTextSize(name).x;
     }
-    dl->AddText(ImVec2(p0.x + 8, p0.y + 6), IM_COL32(150, 150, 150, 255), "drag: orbit   wheel: zoom");
+    {  // the hint on a dark plate, legible over the wireframe behind it
+        const char* hint = "drag: orbit   wheel: zoom";
+        const ImVec2 at(p0.x + 8, p0.y + 6), ts = ImGui::CalcTextSize(hint);
+        dl->AddRectFilled(ImVec2(at.x - 3, at.y - 1), ImVec2(at.x + ts.x + 3, at.y + ts.y + 1), IM_COL32(20, 22, 28, 200));
+        dl->AddText(at, IM_COL32(150, 150, 150, 255), hint);
+    }
     dl->PopClipRect();
 }
 
