@@ -152,6 +152,14 @@ struct PixelShader {
         F4 base;             // the specular base V.R where visible, else 0
         typename LaneOps<F4>::I lit, visible;
     };
+    // What the general passes compute per lane group and light (GeneralLight): the attenuation
+    // f, I_l f per channel, the diffuse factor k_d N.L where lit, and (k_s > 0) the specular base
+    // where visible, else 0.
+    template <class F4>
+    struct GeneralLightTerms {
+        F4 f, I[3], diff, base;
+        typename LaneOps<F4>::I lit, visible;
+    };
 #define SHADELAB_LANES_CAT_(a, b) a##b
 #define SHADELAB_LANES_CAT(a, b) SHADELAB_LANES_CAT_(a, b)
     // ShadeChunkLanes<F4>, ShadeChunkLanesAvx2<F8>, ShadeChunkLanesAvx512<F16>: the same passes.

@@ -154,19 +154,15 @@
             out_r = cr; out_g = cg; out_b = cb;
         }
     }
-    // One lane group of the general passes below (not fused: Blinn's N.H, or more than two
-    // lights; no specular, or an integer exponent, or n = 0): 1. the renormalized normal and V,
-    // then per light 2. L, f, N.L, the diffuse term and the specular base, 3. base^n and 4. the
-    // specular term, in the passes' order, so the same bits (a light whose specular no lane of
-    // the group sees adds nothing, as the passes skip it per chunk). For the rasterizer's in-place
-    // Phong spans (raster/scan.h).
+    // The general passes' terms of one lane group (not fused: Blinn's N.H, or more than two
+    // lights), shared by the passes below and GeneralGroup. 1.: the renormalized normal u and V
+    // toward the eye (Camera::ToEye), N's and V's reciprocals from one division where safe.
     template <class F4>
-    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralGroup)(
-        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4& out_r, F4& out_g, F4& out_b) const {
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralView)(
+        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4 u[3], F4 v[3]) const {
         using L = LaneOps<F4>;
         using I4 = typename L::I;
         const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
-        // 1.
         const F4 len2 = nx * nx + ny * ny + nz * nz;
         const F4 na = L::Sqrt(L::Select(len2 > zero, len2, one));  // |N|
         F4 inv;                                                      // 1 / |N|
@@ -176,6 +172,11 @@
             const F4 d2 = dx * dx + dy * dy + dz * dz;
             const I4 ok = d2 > zero;
             const F4 vb = L::Sqrt(L::Select(ok, d2, one));  // |eye - P|
+            // Both reciprocals from one division, 1/|N| = vb/(na vb) and 1/vb = na/(na vb): the
+            // divider is the shader's bottleneck (a division of sixteen lanes takes as long as
+            // ten multiplications; 8% of the shader). Lanes whose product is far from 1 (near
+            // float's denormals or overflow) divide twice; a lane's result depends on that
+            // lane alone, so the four-, eight- and sixteen-lane paths agree.
             const F4 nv = na * vb;
             const I4 safe = (nv > L::Splat(kMinReciprocalProduct)) & (nv < L::Splat(kMaxReciprocalProduct));
             const F4 q = one / nv;
@@ -189,59 +190,85 @@
         } else {
             inv = one / na;
         }
-        const F4 ux = nx * inv, uy = ny * inv, uz = nz * inv;
+        u[0] = nx * inv; u[1] = ny * inv; u[2] = nz * inv;
+        v[0] = vx; v[1] = vy; v[2] = vz;
+    }
+    // 2.: one light's terms (GeneralLightTerms, raster/pixel_shader.h).
+    template <class F4>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline GeneralLightTerms<F4> SHADELAB_LANES_CAT(
+        SHADELAB_LANES_NAME, GeneralLight)(const PointLight& l, const F4 u[3], F4 px, F4 py, F4 pz, const F4 v[3]) const {
+        using L = LaneOps<F4>;
+        using I4 = typename L::I;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        GeneralLightTerms<F4> t;
+        F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z);
+        t.f = one;
+        if (!l.directional) {
+            const F4 dx = L::Splat(l.position.x) - px, dy = L::Splat(l.position.y) - py, dz = L::Splat(l.position.z) - pz;
+            const F4 d2 = dx * dx + dy * dy + dz * dz;
+            const I4 ok = d2 > zero;
+            const F4 d = L::Sqrt(L::Select(ok, d2, one));
+            const F4 inv = one / d;
+            lx = L::Select(ok, dx * inv, zero);  // a light exactly on the surface lights nothing
+            ly = L::Select(ok, dy * inv, zero);
+            lz = L::Select(ok, dz * inv, zero);
+            if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
+                const F4 dd = L::Select(ok, d, zero);
+                const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
+                t.f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
+            }
+        }
+        const F4 NdotL = u[0] * lx + u[1] * ly + u[2] * lz;
+        t.lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
+        t.I[0] = L::Splat(l.I_l.r) * t.f, t.I[1] = L::Splat(l.I_l.g) * t.f, t.I[2] = L::Splat(l.I_l.b) * t.f;
+        t.diff = L::Select(t.lit, L::Splat(k_d) * NdotL, zero);
+        t.base = zero;
+        t.visible = t.lit & ~t.lit;
+        if (k_s == 0.0f) return t;
+        F4 base;
+        if (!blinn) {  // V.R, R = 2 (N.L) N - L
+            const F4 two = L::Splat(2.0f);
+            const F4 rx = two * NdotL * u[0] - lx, ry = two * NdotL * u[1] - ly, rz = two * NdotL * u[2] - lz;
+            base = v[0] * rx + v[1] * ry + v[2] * rz;
+        } else {  // N.H, H = (L + V)/|L + V|
+            const F4 hx = lx + v[0], hy = ly + v[1], hz = lz + v[2];
+            const F4 len2 = hx * hx + hy * hy + hz * hz;
+            const I4 ok = len2 > zero;
+            base = L::Select(ok, (u[0] * hx + u[1] * hy + u[2] * hz) / L::Sqrt(L::Select(ok, len2, one)), zero);
+        }
+        t.visible = (base >= L::Splat(min_base)) & (base > zero);
+        t.base = L::Select(t.visible, base, zero);
+        return t;
+    }
+    // One lane group of the general passes, in registers, for the rasterizer's in-place Phong
+    // spans (raster/scan.h): 1., then per light 2., 3. base^n and 4. the specular term, in the
+    // passes' order, so the same bits (a light whose specular no lane of the group sees adds
+    // nothing, as the passes skip it per chunk).
+    template <class F4>
+    SHADELAB_LANES_TARGET __attribute__((always_inline)) inline void SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralGroup)(
+        F4 nx, F4 ny, F4 nz, F4 px, F4 py, F4 pz, F4& out_r, F4& out_g, F4& out_b) const {
+        using L = LaneOps<F4>;
+        const F4 one = L::Splat(1.0f), zero = L::Splat(0.0f);
+        F4 u[3], v[3];
+        SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralView)(nx, ny, nz, px, py, pz, u, v);  // 1.
         F4 cr = L::Splat(ambient.r), cg = L::Splat(ambient.g), cb = L::Splat(ambient.b);
         for (const PointLight& l : lights) {
-            // 2.
-            F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), f = one;
-            if (!l.directional) {
-                const F4 dx = L::Splat(l.position.x) - px, dy = L::Splat(l.position.y) - py, dz = L::Splat(l.position.z) - pz;
-                const F4 d2 = dx * dx + dy * dy + dz * dz;
-                const I4 ok = d2 > zero;
-                const F4 d = L::Sqrt(L::Select(ok, d2, one));
-                const F4 dinv = one / d;
-                lx = L::Select(ok, dx * dinv, zero);  // a light exactly on the surface lights nothing
-                ly = L::Select(ok, dy * dinv, zero);
-                lz = L::Select(ok, dz * dinv, zero);
-                if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
-                    const F4 dd = L::Select(ok, d, zero);
-                    const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
-                    f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
-                }
-            }
-            const F4 NdotL = ux * lx + uy * ly + uz * lz;
-            const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
-            const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
-            const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
-            cr = cr + Ir * diff * L::Splat(kd_Od.r);
-            cg = cg + Ig * diff * L::Splat(kd_Od.g);
-            cb = cb + Ib * diff * L::Splat(kd_Od.b);
+            const GeneralLightTerms<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralLight)(l, u, px, py, pz, v);  // 2.
+            cr = cr + t.I[0] * t.diff * L::Splat(kd_Od.r);
+            cg = cg + t.I[1] * t.diff * L::Splat(kd_Od.g);
+            cb = cb + t.I[2] * t.diff * L::Splat(kd_Od.b);
             if (k_s == 0.0f) continue;
-            F4 base;
-            if (!blinn) {  // V.R, R = 2 (N.L) N - L
-                const F4 two = L::Splat(2.0f);
-                const F4 rx = two * NdotL * ux - lx, ry = two * NdotL * uy - ly, rz = two * NdotL * uz - lz;
-                base = vx * rx + vy * ry + vz * rz;
-            } else {  // N.H, H = (L + V)/|L + V|
-                const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
-                const F4 h2 = hx * hx + hy * hy + hz * hz;
-                const I4 ok = h2 > zero;
-                base = L::Select(ok, (ux * hx + uy * hy + uz * hz) / L::Sqrt(L::Select(ok, h2, one)), zero);
-            }
-            const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
-            if (int_n > 0 && !L::Any(visible & lit)) continue;  // every term of the group is 0
-            // 3. base^n by repeated squaring (n = 0: 1).
-            F4 square = L::Select(visible, base, zero), power = one;
+            if (int_n > 0 && !L::Any(t.visible & t.lit)) continue;  // every term of the group is 0
+            F4 square = t.base, power = one;  // 3. base^n by repeated squaring (n = 0: 1)
             for (unsigned e = unsigned(int_n); e;) {
                 if (e & 1u) power *= square;
                 e >>= 1u;
                 if (e) square *= square;
             }
-            // 4.
-            const F4 ks = L::Select(lit, L::Splat(k_s) * power, zero);
-            cr = cr + Ir * ks * L::Splat(ks_Os.r);
-            cg = cg + Ig * ks * L::Splat(ks_Os.g);
-            cb = cb + Ib * ks * L::Splat(ks_Os.b);
+            const F4 ks = L::Select(t.lit, L::Splat(k_s) * power, zero);  // 4.
+            cr = cr + t.I[0] * ks * L::Splat(ks_Os.r);
+            cg = cg + t.I[1] * ks * L::Splat(ks_Os.g);
+            cb = cb + t.I[2] * ks * L::Splat(ks_Os.b);
         }
         out_r = cr; out_g = cg; out_b = cb;
     }
@@ -297,37 +324,12 @@
         } else {
             // 1. The renormalized interpolated normal; V toward the eye (Camera::ToEye); ambient.
             for (int j = 0; j < lanes; j += W) {
-                const F4 nx = L::Load(in.attr[0] + j), ny = L::Load(in.attr[1] + j), nz = L::Load(in.attr[2] + j);
-                const F4 len2 = nx * nx + ny * ny + nz * nz;
-                const F4 na = L::Sqrt(L::Select(len2 > zero, len2, one));  // |N|
-                F4 inv;                                                      // 1 / |N|
-                F4 vx = L::Splat(ortho_V.x), vy = L::Splat(ortho_V.y), vz = L::Splat(ortho_V.z);
-                if (!ortho) {
-                    const F4 dx = L::Splat(eye.x) - L::Load(in.attr[3] + j), dy = L::Splat(eye.y) - L::Load(in.attr[4] + j),
-                             dz = L::Splat(eye.z) - L::Load(in.attr[5] + j);
-                    const F4 d2 = dx * dx + dy * dy + dz * dz;
-                    const I4 ok = d2 > zero;
-                    const F4 vb = L::Sqrt(L::Select(ok, d2, one));  // |eye - P|
-                    // Both reciprocals from one division, 1/|N| = vb/(na vb) and 1/vb = na/(na vb): the
-                    // divider is the shader's bottleneck (a division of sixteen lanes takes as long as
-                    // ten multiplications; 8% of the shader). Lanes whose product is far from 1 (near
-                    // float's denormals or overflow) divide twice; a lane's result depends on that
-                    // lane alone, so the four-, eight- and sixteen-lane paths agree.
-                    const F4 nv = na * vb;
-                    const I4 safe = (nv > L::Splat(kMinReciprocalProduct)) & (nv < L::Splat(kMaxReciprocalProduct));
-                    const F4 q = one / nv;
-                    inv = vb * q;
-                    F4 vinv = na * q;
-                    if (L::Any(~safe)) {
-                        inv = L::Select(safe, inv, one / na);
-                        vinv = L::Select(safe, vinv, one / vb);
-                    }
-                    vx = L::Select(ok, dx * vinv, vx); vy = L::Select(ok, dy * vinv, vy); vz = L::Select(ok, dz * vinv, vz);
-                } else {
-                    inv = one / na;
-                }
-                L::Store(Nux + j, nx * inv); L::Store(Nuy + j, ny * inv); L::Store(Nuz + j, nz * inv);
-                L::Store(Vx + j, vx); L::Store(Vy + j, vy); L::Store(Vz + j, vz);
+                F4 u[3], v[3];
+                SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralView)(
+                    L::Load(in.attr[0] + j), L::Load(in.attr[1] + j), L::Load(in.attr[2] + j), L::Load(in.attr[3] + j),
+                    L::Load(in.attr[4] + j), L::Load(in.attr[5] + j), u, v);
+                L::Store(Nux + j, u[0]); L::Store(Nuy + j, u[1]); L::Store(Nuz + j, u[2]);
+                L::Store(Vx + j, v[0]); L::Store(Vy + j, v[1]); L::Store(Vz + j, v[2]);
                 L::Store(r + j, L::Splat(ambient.r)); L::Store(g + j, L::Splat(ambient.g)); L::Store(b + j, L::Splat(ambient.b));
             }
         }
@@ -353,49 +355,18 @@
             }
             // 2. L and the attenuation f; N.L and the diffuse term; the specular base.
             for (int j = 0; !fused && j < lanes; j += W) {
-                const F4 nx = L::Load(Nux + j), ny = L::Load(Nuy + j), nz = L::Load(Nuz + j);
-                F4 lx = L::Splat(l.L_dir.x), ly = L::Splat(l.L_dir.y), lz = L::Splat(l.L_dir.z), f = one;
-                if (!l.directional) {
-                    const F4 dx = L::Splat(l.position.x) - L::Load(in.attr[3] + j), dy = L::Splat(l.position.y) - L::Load(in.attr[4] + j),
-                             dz = L::Splat(l.position.z) - L::Load(in.attr[5] + j);
-                    const F4 d2 = dx * dx + dy * dy + dz * dz;
-                    const I4 ok = d2 > zero;
-                    const F4 d = L::Sqrt(L::Select(ok, d2, one));
-                    const F4 inv = one / d;
-                    lx = L::Select(ok, dx * inv, zero);  // a light exactly on the surface lights nothing
-                    ly = L::Select(ok, dy * inv, zero);
-                    lz = L::Select(ok, dz * inv, zero);
-                    if (l.att.enabled) {  // f(d) = min(1, 1/(a0 + a1 d + a2 d^2))
-                        const F4 dd = L::Select(ok, d, zero);
-                        const F4 denom = L::Splat(l.att.a0) + dd * (L::Splat(l.att.a1) + dd * L::Splat(l.att.a2));
-                        f = L::Select(denom <= one, one, one / L::Select(denom <= one, one, denom));
-                    }
-                }
-                const F4 NdotL = nx * lx + ny * ly + nz * lz;
-                const I4 lit = NdotL > zero;  // light behind the surface: no diffuse, no specular
-                const F4 Ir = L::Splat(l.I_l.r) * f, Ig = L::Splat(l.I_l.g) * f, Ib = L::Splat(l.I_l.b) * f;
-                const F4 diff = L::Select(lit, L::Splat(k_d) * NdotL, zero);
-                L::Store(r + j, L::Load(r + j) + Ir * diff * L::Splat(kd_Od.r));
-                L::Store(g + j, L::Load(g + j) + Ig * diff * L::Splat(kd_Od.g));
-                L::Store(b + j, L::Load(b + j) + Ib * diff * L::Splat(kd_Od.b));
+                const F4 u[3] = {L::Load(Nux + j), L::Load(Nuy + j), L::Load(Nuz + j)};
+                const F4 v[3] = {L::Load(Vx + j), L::Load(Vy + j), L::Load(Vz + j)};
+                const GeneralLightTerms<F4> t = SHADELAB_LANES_CAT(SHADELAB_LANES_NAME, GeneralLight)(
+                    l, u, L::Load(in.attr[3] + j), L::Load(in.attr[4] + j), L::Load(in.attr[5] + j), v);
+                L::Store(r + j, L::Load(r + j) + t.I[0] * t.diff * L::Splat(kd_Od.r));
+                L::Store(g + j, L::Load(g + j) + t.I[1] * t.diff * L::Splat(kd_Od.g));
+                L::Store(b + j, L::Load(b + j) + t.I[2] * t.diff * L::Splat(kd_Od.b));
                 if (k_s == 0.0f) continue;
-                const F4 vx = L::Load(Vx + j), vy = L::Load(Vy + j), vz = L::Load(Vz + j);
-                F4 base;
-                if (!blinn) {  // V.R, R = 2 (N.L) N - L
-                    const F4 two = L::Splat(2.0f);
-                    const F4 rx = two * NdotL * nx - lx, ry = two * NdotL * ny - ly, rz = two * NdotL * nz - lz;
-                    base = vx * rx + vy * ry + vz * rz;
-                } else {  // N.H, H = (L + V)/|L + V|
-                    const F4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
-                    const F4 len2 = hx * hx + hy * hy + hz * hz;
-                    const I4 ok = len2 > zero;
-                    base = L::Select(ok, (nx * hx + ny * hy + nz * hz) / L::Sqrt(L::Select(ok, len2, one)), zero);
-                }
-                const I4 visible = (base >= L::Splat(min_base)) & (base > zero);
-                L::Store(Base + j, L::Select(visible, base, zero));
-                L::Store(Fa + j, f);
-                L::Store(Lit + j, L::Select(lit, one, zero));
-                highlight |= visible & lit;
+                L::Store(Base + j, t.base);
+                L::Store(Fa + j, t.f);
+                L::Store(Lit + j, L::Select(t.lit, one, zero));
+                highlight |= t.visible & t.lit;
             }
             if (k_s == 0.0f) continue;
             // No highlight in the chunk: every specular term is 0 (for n >= 1; 0^0 = 1), so
