@@ -445,18 +445,22 @@ SHADELAB_AVX2 inline size_t PhongSpanInPlaceAvx2(const Span& s, int n, int32_t i
 
 #if SHADELAB_HAS_AVX2_PATH
 // A plain Phong span in place on the widest lanes the shader has, with its lane model.
+template <bool Persp, LaneModel M>
+inline size_t PhongSpanInPlaceLanes(const Span& s, int n, int32_t id, float* d, int32_t* pid, float* rgb,
+                                    const PixelShader& shader) {
+    return shader.avx512 ? PhongSpanInPlaceAvx512<Persp, M>(s, n, id, d, pid, rgb, shader)
+                         : PhongSpanInPlaceAvx2<Persp, M>(s, n, id, d, pid, rgb, shader);
+}
 template <bool Persp>
 inline size_t PhongSpanInPlace(const Span& s, int n, int32_t id, float* d, int32_t* pid, float* rgb,
                                const PixelShader& shader) {
-    const LaneModel m = LaneModelOf(shader);
-    if (shader.avx512) {
-        return m == LaneModel::OnePassOneLight ? PhongSpanInPlaceAvx512<Persp, LaneModel::OnePassOneLight>(s, n, id, d, pid, rgb, shader)
-               : m == LaneModel::OnePass       ? PhongSpanInPlaceAvx512<Persp, LaneModel::OnePass>(s, n, id, d, pid, rgb, shader)
-                                               : PhongSpanInPlaceAvx512<Persp, LaneModel::General>(s, n, id, d, pid, rgb, shader);
+    switch (LaneModelOf(shader)) {
+        case LaneModel::OnePassOneLight:
+            return PhongSpanInPlaceLanes<Persp, LaneModel::OnePassOneLight>(s, n, id, d, pid, rgb, shader);
+        case LaneModel::OnePass: return PhongSpanInPlaceLanes<Persp, LaneModel::OnePass>(s, n, id, d, pid, rgb, shader);
+        case LaneModel::General: break;
     }
-    return m == LaneModel::OnePassOneLight ? PhongSpanInPlaceAvx2<Persp, LaneModel::OnePassOneLight>(s, n, id, d, pid, rgb, shader)
-           : m == LaneModel::OnePass       ? PhongSpanInPlaceAvx2<Persp, LaneModel::OnePass>(s, n, id, d, pid, rgb, shader)
-                                           : PhongSpanInPlaceAvx2<Persp, LaneModel::General>(s, n, id, d, pid, rgb, shader);
+    return PhongSpanInPlaceLanes<Persp, LaneModel::General>(s, n, id, d, pid, rgb, shader);
 }
 #endif
 
@@ -696,14 +700,10 @@ struct Scanner {
                 // by q when perspective-correct) of the pixels that passed go to the queue, whose
                 // batches the shader renormalizes and lights (FlushPhong). On AVX-512 and AVX2 a
                 // direct span is shaded in place instead (PhongSpanInPlace).
-                PhongQueue& q = phong;
-                if (q.shader != shader) FlushPhong();
-                q.shader = shader;
-                const uint32_t row = uint32_t(size_t(y) * size_t(t.width));
 #if SHADELAB_HAS_AVX2_PATH
                 if constexpr (!Incr) {
                     if (shader->avx512 || shader->avx2) {  // shaded in place, sixteen or eight pixels at a time
-                        FlushPhong();
+                        FlushPhong();  // (the queue's pixels are older: their colours go first)
                         shaded += PhongSpanInPlace<Persp>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
                         counters.pixels_tested += size_t(n);
                         counters.pixels_shaded += shaded;
@@ -711,6 +711,10 @@ struct Scanner {
                     }
                 }
 #endif
+                PhongQueue& q = phong;
+                if (q.shader != shader) FlushPhong();
+                q.shader = shader;
+                const uint32_t row = uint32_t(size_t(y) * size_t(t.width));
                 const I4 ids = I4{id, id, id, id};
                 I4 passed = I4{0, 0, 0, 0};
                 // The span's constants in registers, and the queue's fill in a local (stores to

@@ -526,8 +526,14 @@ const RayTree* PickedRayTree(const AppState& s) {
     return nullptr;
 }
 
-const RayTree* RayQuestion(const AppState& s) {
-    return s.replay.current() || IsScanline(s.options.shading) ? nullptr : PickedRayTree(s);
+const RayTree* RayTracedPick(const AppState& s) {
+    return IsScanline(s.options.shading) ? nullptr : PickedRayTree(s);
+}
+
+const RayTree* RayQuestion(const AppState& s) { return s.replay.current() ? nullptr : RayTracedPick(s); }
+
+bool StepAnswerHidden(const AppState& s) {
+    return s.classroom.enabled && s.replay.current() && s.replay.cursor() > s.classroom.revealed_upto;
 }
 
 void ClassroomStartsHere(AppState& s) {

@@ -51,6 +51,11 @@ const RayTree* PickedRayTree(const AppState& s);
 // is about (null: a scanline step is the question, or there is none), and whether its answer,
 // the pixel's I, is still hidden.
 const RayTree* RayQuestion(const AppState& s);
+// The picked pixel's ray tree when the view is ray traced (the equation panel reads it as
+// Whitted's sum), else null.
+const RayTree* RayTracedPick(const AppState& s);
+// Classroom mode on and the current step not yet revealed: its result is hidden.
+bool StepAnswerHidden(const AppState& s);
 // When classroom mode is switched on, what the panels show already counts as revealed: the
 // current step, and the picked pixel's I under ray tracing.
 void ClassroomStartsHere(AppState& s);

@@ -16,10 +16,6 @@ namespace shadelab::app {
 
 namespace {
 
-bool Hidden(const AppState& s) {
-    return s.classroom.enabled && s.replay.cursor() > s.classroom.revealed_upto;
-}
-
 void OperandTable(const Event& e, bool hide_result) {
     if (!ImGui::BeginTable("operands", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                               ImGuiTableFlags_SizingStretchProp))
@@ -135,8 +131,7 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
     const Event* e = s.replay.current();
     if (!e) {
         ImGui::PushTextWrapPos(0.0f);
-        const RayTree* tree = !IsScanline(s.options.shading) ? PickedRayTree(s) : nullptr;
-        if (tree) {
+        if (const RayTree* tree = RayQuestion(s)) {  // (no step: e is null)
             ImGui::PopTextWrapPos();
             WhittedEquation(s, *tree);
             ImGui::End();
@@ -155,7 +150,7 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
         ImGui::End();
         return;
     }
-    const bool hide = Hidden(s);
+    const bool hide = StepAnswerHidden(s);
     const EquationText t = FormatEquation(*e);
     ImGui::PushFont(UiFonts().big);
     ImGui::PushTextWrapPos(0.0f);

@@ -96,7 +96,7 @@ std::string DumpState(const AppState& s) {
     px["methods"] = methods;
     // Under ray tracing, what the equation panel shows: Whitted's I = I_local + k_r I_r + k_t I_t
     // at the primary hit, each part as it adds to the pixel.
-    const RayTree* tree = !IsScanline(s.options.shading) ? PickedRayTree(s) : nullptr;
+    const RayTree* tree = RayTracedPick(s);
     if (tree) {
         const WhittedSplit w = SplitAtPrimaryHit(*tree);
         px["whitted"] = {{"local", ToJson(w.local)},         {"reflected", ToJson(w.reflected)},
@@ -117,7 +117,7 @@ std::string DumpState(const AppState& s) {
     const Event* step = s.replay.current();
     const RayTree* question = RayQuestion(s);
     cl["question"] = question ? json("I") : step ? json(step->label) : json(nullptr);
-    cl["hidden"] = question ? RayAnswerHidden(s, *question) : step && c.enabled && s.replay.cursor() > c.revealed_upto;
+    cl["hidden"] = question ? RayAnswerHidden(s, *question) : StepAnswerHidden(s);
     cl["last_label"] = c.last_label.empty() ? json(nullptr) : json(c.last_label);
     cl["last_truth"] = c.last_truth;
     cl["last_guess"] = c.has_last ? json(c.last_guess) : json(nullptr);
