@@ -258,6 +258,46 @@ TEST(RasterDeterminism, BitIdenticalForAnyThreadCountAndWithRecorder) {
     }
 }
 
+// RenderInto renders in the memory of the frame it is given when the size matches, and the image
+// is a fresh Render's whatever that memory held: here the last frame of another scene under
+// another shading (different colours, depths and polygon ids everywhere), and a frame of another
+// size (fresh memory). RenderTrace does the same with its result.
+TEST(RasterDeterminism, RenderIntoReusesTheFramebufferAndDrawsTheSameImage) {
+    const Scene sphere = BenchSphere(20);
+    const Scene other = LoadScene("polyhedron", SceneOptions{});
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
+        const std::string what(ShadingName(s));
+        const RenderResult fresh = Render(sphere, Opts(s, 200, 150));
+        RenderResult frame;
+        RenderInto(other, Opts(s == Shading::Flat ? Shading::Phong : Shading::Flat, 200, 150), frame);
+        ASSERT_FALSE(SameFramebuffer(frame.framebuffer, fresh.framebuffer)) << what;
+        const Color* memory = frame.framebuffer.color.pixels.data();
+        const float* depth = frame.framebuffer.depth.data();
+        RenderInto(sphere, Opts(s, 200, 150), frame);
+        EXPECT_EQ(frame.framebuffer.color.pixels.data(), memory) << what;  // the same memory
+        EXPECT_EQ(frame.framebuffer.depth.data(), depth) << what;
+        EXPECT_TRUE(SameFramebuffer(frame.framebuffer, fresh.framebuffer)) << what;
+        EXPECT_EQ(frame.stats.pixels_shaded, fresh.stats.pixels_shaded) << what;
+        // Another size: fresh memory, the right image.
+        RenderInto(sphere, Opts(s, 120, 90), frame);
+        EXPECT_EQ(frame.framebuffer.width(), 120);
+        EXPECT_EQ(frame.framebuffer.height(), 90);
+        EXPECT_TRUE(SameFramebuffer(frame.framebuffer, Render(sphere, Opts(s, 120, 90)).framebuffer)) << what;
+        // RenderTrace into a frame that holds another scene's image.
+        RenderInto(other, Opts(Shading::Gouraud, 200, 150), frame);
+        memory = frame.framebuffer.color.pixels.data();
+        const Trace t = RenderTrace(sphere, Opts(s, 200, 150), Selection::Scanline(75), &frame);
+        EXPECT_EQ(frame.framebuffer.color.pixels.data(), memory) << what;
+        EXPECT_TRUE(SameFramebuffer(frame.framebuffer, fresh.framebuffer)) << what;
+        EXPECT_GT(t.events.size(), 50u) << what;
+    }
+    // The ray tracer makes its own framebuffer: RenderInto gives Render's image all the same.
+    RenderResult frame;
+    RenderInto(sphere, Opts(Shading::Gouraud, 64, 48), frame);
+    RenderInto(sphere, Opts(Shading::Raytrace, 64, 48), frame);
+    EXPECT_TRUE(SameFramebuffer(frame.framebuffer, Render(sphere, Opts(Shading::Raytrace, 64, 48)).framebuffer));
+}
+
 // RenderStats::threads_used / threads_in_setup: the caller's thread always takes part; a pool
 // thread only if it comes in time (core/worker_pool.h), so with two threads it is one or two. The
 // second thread must take part in some of many back-to-back frames (each long enough for it to

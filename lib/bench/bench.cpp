@@ -109,24 +109,23 @@ Timing SummarizeTimes(std::vector<double> ms) {
 
 Timing TimeRender(const Scene& scene, const RenderOptions& options, int repeats, int warmups,
                   RenderResult* last) {
-    for (int i = 0; i < warmups; ++i) {
-        RenderResult r = Render(scene, options);
-        if (last && repeats <= 0 && i == warmups - 1) *last = std::move(r);
-    }
+    // Every run in the same framebuffer, as a viewer's frames would be (RenderInto).
+    RenderResult frame;
+    for (int i = 0; i < warmups; ++i) RenderInto(scene, options, frame);
     std::vector<double> ms;
     for (int i = 0; i < repeats; ++i) {
-        RenderResult r = Render(scene, options);
-        ms.push_back(r.stats.ms);
-        if (last && i == repeats - 1) *last = std::move(r);
+        RenderInto(scene, options, frame);
+        ms.push_back(frame.stats.ms);
     }
+    if (last && (repeats > 0 || warmups > 0)) *last = std::move(frame);
     return SummarizeTimes(std::move(ms));
 }
 
 Timing TimeRenderTrace(const Scene& scene, const RenderOptions& options, const Selection& selection,
                        int repeats, int warmups) {
     std::vector<double> ms;
+    RenderResult r;  // (every run in the same framebuffer, as TimeRender's)
     for (int i = 0; i < warmups + repeats; ++i) {
-        RenderResult r;
         RenderTrace(scene, options, selection, &r);
         if (i >= warmups) ms.push_back(r.stats.ms);
     }
@@ -234,7 +233,10 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
             done += 0.25;
         }
         // Scanline methods first, interleaved among themselves (a ray-traced frame between two
-        // 3 ms raster frames would leave the next one a cold cache), then the ray methods.
+        // 3 ms raster frames would leave the next one a cold cache), then the ray methods. Each
+        // frame in the last one's framebuffer (RenderInto), so that every method finds it in the
+        // same state, as a viewer's frames would.
+        RenderResult frame;
         for (const bool ray : {false, true}) {
             const int rounds = ray ? config.ray_repeats : config.repeats;
             for (int round = 0; round < rounds; ++round) {
@@ -245,7 +247,8 @@ std::vector<BenchRecord> RunBench(const std::vector<BenchCase>& cases, const Ben
                     if (!rec.available || IsRayMethod(config.methods[m]) != ray) continue;
                     try {
                         const double c0 = ProcessCpuMs();
-                        RenderResult r = Render(scene, options[m]);
+                        RenderInto(scene, options[m], frame);
+                        const RenderResult& r = frame;
                         cpu[m].push_back(ProcessCpuMs() - c0);
                         times[m].push_back(r.stats.ms);
                         setup[m].push_back(r.stats.setup_ms);
@@ -315,12 +318,16 @@ void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warm
               RenderStats* before_stats = nullptr, RenderStats* after_stats = nullptr,
               std::vector<RenderStats>* after_timed = nullptr) {
     std::vector<double> b, a, bc, ac;
-    auto once = [](const SkipRun& run, RenderStats* stats, std::vector<double>* cpu) {
+    // Both runs in one framebuffer: each finds the other's in the cache. (In a fresh one each, a
+    // pair measured where the heap put them: one run would reuse the last frame's memory and the
+    // other not, 0.2 ms of a 1.2 ms Gouraud frame either way; docs/bench.md.)
+    RenderResult frame;
+    auto once = [&frame](const SkipRun& run, RenderStats* stats, std::vector<double>* cpu) {
         const double c0 = ProcessCpuMs();
-        RenderResult r;
+        RenderResult& r = frame;
         if (run.custom) r = run.custom();
         else if (run.selection) RenderTrace(run.scene, run.options, *run.selection, &r);
-        else r = Render(run.scene, run.options);
+        else RenderInto(run.scene, run.options, r);
         if (stats) *stats = r.stats;
         if (cpu) cpu->push_back(ProcessCpuMs() - c0);
         return r.stats.ms;

@@ -189,6 +189,16 @@ Framebuffer Framebuffer::Uninitialized(int w, int h) {
     return fb;
 }
 
+Framebuffer Framebuffer::Uninitialized(int w, int h, Framebuffer&& reuse) {
+    const size_t n = size_t(w) * size_t(h);
+    if (reuse.color.pixels.size() != n || reuse.depth.size() != n || reuse.polygon.size() != n)
+        return Uninitialized(w, h);  // (resizing would copy the old pixels)
+    Framebuffer fb = std::move(reuse);
+    fb.color.width = w;
+    fb.color.height = h;
+    return fb;
+}
+
 Mask Framebuffer::CoverageMask() const {
     Mask m(polygon.size());
     for (size_t i = 0; i < polygon.size(); ++i) m[i] = polygon[i] >= 0;

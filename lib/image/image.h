@@ -77,6 +77,10 @@ struct Framebuffer {
     Framebuffer(int w, int h, Color background);
     // Nothing written: the caller clears (the rasterizer clears each band on its own thread).
     static Framebuffer Uninitialized(int w, int h);
+    // The same in `reuse`'s memory when it holds w x h pixels (otherwise fresh memory): a frame
+    // rendered after another keeps the last one's 20 MB (at 1024 x 1024) in the cache, where a
+    // fresh block elsewhere in the heap is not (docs/bench.md, "A frame's framebuffer").
+    static Framebuffer Uninitialized(int w, int h, Framebuffer&& reuse);
     int width() const { return color.width; }
     int height() const { return color.height; }
     Mask CoverageMask() const;

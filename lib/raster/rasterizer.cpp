@@ -90,7 +90,7 @@ void StableSortByOwner(std::vector<T>& items, const std::vector<int64_t>& owner)
 
 template <class Rec>
 RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& rec,
-                         const Selection* selection) {
+                         const Selection* selection, Framebuffer&& reuse) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     FrameData f;
@@ -116,7 +116,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     // The framebuffer (20 MB: colour, depth, polygon id) is allocated unwritten; each band's
     // rows are cleared by the thread that renders the band, just before it does, so the clear
     // is parallel and the band's pixels are still in the cache when its polygons write them.
-    fb = Framebuffer::Uninitialized(f.width, f.height);
+    // In the last frame's memory when the caller hands it back (RenderInto): most of it is
+    // still in the cache.
+    fb = Framebuffer::Uninitialized(f.width, f.height, std::move(reuse));
 
     // Per-object tables; per-vertex transform and Gouraud vertex intensities.
     const size_t objects = scene.objects.size();
@@ -488,10 +490,10 @@ void CheckOptions(const Scene& scene, const RenderOptions& o) {
 
 }  // namespace
 
-RenderResult RasterRender(const Scene& scene, const RenderOptions& options) {
+RenderResult RasterRender(const Scene& scene, const RenderOptions& options, Framebuffer&& reuse) {
     CheckOptions(scene, options);
     NullRecorder rec;
-    return RasterFrame(scene, options, rec, nullptr);
+    return RasterFrame(scene, options, rec, nullptr, std::move(reuse));
 }
 
 Trace RasterTrace(const Scene& scene, const RenderOptions& options, const Selection& selection,
@@ -500,7 +502,8 @@ Trace RasterTrace(const Scene& scene, const RenderOptions& options, const Select
     TraceRecorder rec(selection);
     rec.trace().events.reserve(4096);  // no reallocation (and moving) of events for a scanline
     rec.trace().polygons.reserve(64);  // nor of the polygons it crosses
-    RenderResult r = RasterFrame(scene, options, rec, &selection);
+    RenderResult r = RasterFrame(scene, options, rec, &selection,
+                                 result ? std::move(result->framebuffer) : Framebuffer{});
     Trace trace = rec.Take();
     trace.scene = scene.source.empty() ? scene.name : scene.source;
     trace.shading = std::string(ShadingName(options.shading));

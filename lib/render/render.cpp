@@ -73,6 +73,11 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     return IsScanline(o.shading) ? RasterRender(scene, o) : RayRender(scene, o);
 }
 
+void RenderInto(const Scene& scene, const RenderOptions& options, RenderResult& frame) {
+    RenderOptions o = ResolveOptions(scene, options, scene.source);
+    frame = IsScanline(o.shading) ? RasterRender(scene, o, std::move(frame.framebuffer)) : RayRender(scene, o);
+}
+
 Trace RenderTrace(const Scene& scene, const RenderOptions& options, const Selection& selection,
                   RenderResult* result) {
     RenderOptions o = ResolveOptions(scene, options, scene.source);
