@@ -590,6 +590,7 @@ struct Scanner {
                 [[maybe_unused]] const float A[3] = {Aq[0], Aq[1], Aq[2]}, Bc[3] = {Bq[0], Bq[1], Bq[2]},
                                              Cc[3] = {Cq[0], Cq[1], Cq[2]};
                 const float As = Aq[3], Bs = Bq[3], Cs = Cq[3];
+                [[maybe_unused]] std::span<const Operand> fast_span_ops;  // trace: the span's constants
                 int i = 0;
                 if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
                     const I4 ids = I4{id, id, id, id};
@@ -631,23 +632,34 @@ struct Scanner {
                     if constexpr (Record) {
                         const int x = x0 + i;
                         if (rec.WantsPixel(x, y)) {
-                            // The forward-difference state this pixel would have (f, delta, 2T5),
-                            // then the polynomial's coefficients actually used.
+                            // The span's constants (2T5, the polynomial's coefficients actually
+                            // used, the scanline centre) laid out once in the trace's arena and
+                            // shared by its pixels' events (Event::shared), as a Gouraud span's
+                            // are: each pixel writes its own seven operands instead of twelve.
+                            if (fast_span_ops.empty()) {
+                                const Operand ops[] = {{"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
+                                                       {"a", Vec3(A[0], A[1], A[2])},
+                                                       {"b", Vec3(Bc[0], Bc[1], Bc[2])},
+                                                       {"c", Vec3(Cc[0], Cc[1], Cc[2])},
+                                                       {"yp", yc},
+                                                       {"spec_a", double(As)},
+                                                       {"spec_b", double(Bs)},
+                                                       {"spec_c", double(Cs)}};
+                                fast_span_ops = rec.Share(std::span(ops, ft.has_spec ? 8 : 5));
+                            }
+                            // The forward-difference state this pixel would have (f, delta).
                             const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
                                              Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
-                            Event& step = RecordFastPhongStep(
-                                p, x, y, c, pass,
-                                {{"i", double(i)}, {"f", f_i}, {"delta", delta},
-                                 {"2T5", Vec3(2.0f * Cc[0], 2.0f * Cc[1], 2.0f * Cc[2])},
-                                 {"a", Vec3(A[0], A[1], A[2])},
-                                 {"b", Vec3(Bc[0], Bc[1], Bc[2])}, {"c", Vec3(Cc[0], Cc[1], Cc[2])},
-                                 {"xp", x + 0.5}, {"yp", yc}, {"z", double(z)},
-                                 {"zbuffer", double(zbuf)}, {"colour", c}},
-                                5);
+                            Event& step = RecordFastPhongStep(p, x, y, c, pass, ft.has_spec ? 9 : 7);
+                            step.shared = fast_span_ops;
+                            step.operands.emplace_back("i", double(i));
+                            step.operands.emplace_back("f", f_i);
+                            step.operands.emplace_back("delta", delta);
+                            step.operands.emplace_back("xp", x + 0.5);
+                            step.operands.emplace_back("z", double(z));
+                            step.operands.emplace_back("zbuffer", double(zbuf));
+                            step.operands.emplace_back("colour", c);
                             if (ft.has_spec) {
-                                step.operands.emplace_back("spec_a", double(As));
-                                step.operands.emplace_back("spec_b", double(Bs));
-                                step.operands.emplace_back("spec_c", double(Cs));
                                 step.operands.emplace_back("spec_base", double(sb));
                                 step.operands.emplace_back("spec", double(pw));
                             }
@@ -667,10 +679,13 @@ struct Scanner {
                 shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
                 if constexpr (Record) {
                     if (rec.WantsPixel(x0 + i, y)) {
-                        Event& step = RecordFastPhongStep(
-                            p, x0 + i, y, c, pass,
-                            {{"i", double(i)}, {"f", Vec3(fr, fg, fb)}, {"delta", Vec3(dr, dg, db)},
-                             {"2T5", Vec3(ddr, ddg, ddb)}, {"xp", x0 + i + 0.5}, {"yp", yc}}, 1);
+                        Event& step = RecordFastPhongStep(p, x0 + i, y, c, pass, ft.has_spec ? 7 : 6);
+                        step.operands.emplace_back("i", double(i));
+                        step.operands.emplace_back("f", Vec3(fr, fg, fb));
+                        step.operands.emplace_back("delta", Vec3(dr, dg, db));
+                        step.operands.emplace_back("2T5", Vec3(ddr, ddg, ddb));
+                        step.operands.emplace_back("xp", x0 + i + 0.5);
+                        step.operands.emplace_back("yp", yc);
                         if (ft.has_spec) step.operands.emplace_back("spec_base", double(fs));
                         Event& px = rec.NewEvent();
                         px.kind = EventKind::Pixel;
@@ -956,11 +971,11 @@ struct Scanner {
         counters.pixels_shaded += shaded;
     }
 
-    // [Eq 14-48] at pixel (x, y) of fast-Phong polygon p: its operands, the result c, and the
-    // triangle's quadratic evaluated directly beside it.
-    // Returns the event (valid until the next one), with room for `more` operands after these.
-    Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
-                               std::initializer_list<Operand> operands, size_t more = 0) {
+    // [Eq 14-48] at pixel (x, y) of fast-Phong polygon p: the result c and the triangle's
+    // quadratic evaluated directly beside it. Returns the event (valid until the next one), with
+    // room for `operands` operands, which the caller adds in place.
+    SHADELAB_FLATTEN Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
+                                                size_t operands) {
         Event& e = rec.NewEvent();
         e.kind = EventKind::FastPhongStep;
         e.eq = Eq::Eq14_48;
@@ -968,7 +983,7 @@ struct Scanner {
         e.x = x;
         e.y = y;
         e.label = "I";
-        SetOps(e.operands, operands, more);
+        e.operands.reserve(operands);
         e.result = c;
         e.has_direct = true;
         e.direct = p.fast_info->Evaluate(x + 0.5, y + 0.5);
