@@ -208,6 +208,23 @@ Checked CheckTrace(const Trace& t, const Scene& scene, const Framebuffer& fb, bo
                     const Event* setup = fast_setup;
                     EXPECT_NE(setup, nullptr) << "fast-phong step before its polygon's set-up";
                     if (!setup) break;
+                    // `direct`: the set-up's quadratics [Eq 14-48] at the pixel centre (xp, yp),
+                    // from the set-up event's own T0..T5, plus its per-pixel term if it has one.
+                    {
+                        const double dx = Scalar(e, "xp") - Scalar(*setup, "ox"), dy = Scalar(e, "yp") - Scalar(*setup, "oy");
+                        const double m[6] = {1.0, dy, dx, dy * dy, dx * dy, dx * dx};
+                        auto quadratic = [&](const char* stem) {
+                            double q = 0.0;
+                            for (int k = 0; k < 6; ++k) q += Scalar(*setup, (stem + std::to_string(k)).c_str()) * m[k];
+                            return q;
+                        };
+                        DVec3 want(quadratic("Ir_T"), quadratic("Ig_T"), quadratic("Ib_T"));
+                        if (setup->Find("S_T0")) {
+                            const double g = std::pow(std::max(quadratic("S_T"), 0.0), Scalar(*setup, "n"));
+                            want += Vector(*setup, "spec_scale") * g;
+                        }
+                        EXPECT_LT(MaxDiff(AsVec(e.direct), want), 1e-6) << "(" << e.x << ", " << e.y << ")";
+                    }
                     for (int k = 0; k < 3; ++k) {
                         EXPECT_EQ(float(f[k]), float(a[k]) + i * (float(b[k]) + i * float(c[k])));
                         float want = float(f[k]);

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <unordered_map>
 #include <string>
 #include <vector>
@@ -591,6 +592,7 @@ struct Scanner {
                                              Cc[3] = {Cq[0], Cq[1], Cq[2]};
                 const float As = Aq[3], Bs = Bq[3], Cs = Cq[3];
                 [[maybe_unused]] std::span<const Operand> fast_span_ops;  // trace: the span's constants
+                [[maybe_unused]] std::optional<DirectAlongSpan> direct;   // trace: the quadratics along it
                 int i = 0;
                 if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
                     const I4 ids = I4{id, id, id, id};
@@ -646,11 +648,12 @@ struct Scanner {
                                                        {"spec_b", double(Bs)},
                                                        {"spec_c", double(Cs)}};
                                 fast_span_ops = rec.Share(std::span(ops, ft.has_spec ? 8 : 5));
+                                direct.emplace(*p.fast_info, xc, yc);
                             }
                             // The forward-difference state this pixel would have (f, delta).
                             const Vec3 delta(Bc[0] + Cc[0] * (2.0f * fi + 1.0f), Bc[1] + Cc[1] * (2.0f * fi + 1.0f),
                                              Bc[2] + Cc[2] * (2.0f * fi + 1.0f));
-                            Event& step = RecordFastPhongStep(p, x, y, c, pass, ft.has_spec ? 9 : 7);
+                            Event& step = RecordFastPhongStep(p, x, y, c, pass, ft.has_spec ? 9 : 7, (*direct)(i));
                             step.shared = fast_span_ops;
                             step.operands.emplace_back("i", double(i));
                             step.operands.emplace_back("f", f_i);
@@ -990,6 +993,51 @@ struct Scanner {
         e.note = pass ? "z test passed" : "z test failed";
         return e;
     }
+    // The same with the direct value given: along a direct-mode span, the triangle's quadratics
+    // restricted to the scanline in double (DirectAlongSpan), instead of Evaluate's six
+    // monomials per channel at every pixel.
+    SHADELAB_FLATTEN Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
+                                                size_t operands, const Color& direct) {
+        Event& e = rec.NewEvent();
+        e.kind = EventKind::FastPhongStep;
+        e.eq = Eq::Eq14_48;
+        e.polygon = p.id;
+        e.x = x;
+        e.y = y;
+        e.label = "I";
+        e.operands.reserve(operands);
+        e.result = c;
+        e.has_direct = true;
+        e.direct = direct;
+        e.note = pass ? "z test passed" : "z test failed";
+        return e;
+    }
+
+    // A fast-Phong triangle's quadratics (its recorded set-up's, FastPhongTriangle::Evaluate's)
+    // along one scanline from the pixel centre xc, in double: q(xc + i, yc) = a + i (b + i c)
+    // (SpanPolynomial), the specular term, when the triangle has one, raised per pixel.
+    struct DirectAlongSpan {
+        SpanPoly I[3];
+        bool has_spec = false;
+        SpanPoly S{};
+        Color scale{0.0f};
+        double n = 1.0;
+        DirectAlongSpan(const FastPhongTriangle& t, double xc, double yc)
+            : I{SpanPolynomial(t.I[0], xc, yc), SpanPolynomial(t.I[1], xc, yc), SpanPolynomial(t.I[2], xc, yc)},
+              has_spec(t.has_spec), S(t.has_spec ? SpanPolynomial(t.spec_base, xc, yc) : SpanPoly{0, 0, 0}),
+              scale(t.spec_scale), n(double(t.n)) {}
+        Color operator()(int i) const {
+            const double di = double(i);
+            double v[3] = {I[0](di), I[1](di), I[2](di)};
+            if (has_spec) {
+                const double spec = std::pow(std::max(S(di), 0.0), n);
+                v[0] += scale.r * spec;
+                v[1] += scale.g * spec;
+                v[2] += scale.b * spec;
+            }
+            return Color(float(v[0]), float(v[1]), float(v[2]));
+        }
+    };
 
     // A recorded span's pixel events share most of their operands (x4, x5, I4, I5, dI/dx, I0 ...):
     // they are laid out once per span in the trace's arena (Event::shared), and each pixel's event
