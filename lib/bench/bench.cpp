@@ -438,16 +438,20 @@ std::vector<SkipRecord> RunSkips(const BenchConfig& config, const BenchProgress&
                                   reps, warm, r, &sb);
                          r.note = Count("rejected outside", sb.polygons_outside);
                      }});
+    // The recording rows measure differences of a few percent (their targets are 2% and 5%):
+    // five times the pairs, so that their medians move by less than that from run to run (with
+    // 21 pairs one recorded scanline measured +2.5% in one run and +8.3% in the next).
+    const int fine = 5 * reps;
     items.push_back({"recorder present, nothing selected (gouraud)", "RenderTrace, empty selection",
                      "Render (NullRecorder)", [&](SkipRecord& r) {
                          SkipRun before = Traced(sphere, with(Shading::Gouraud), Selection{});
-                         TimePair(before, Plain(sphere, with(Shading::Gouraud)), reps, warm, r);
+                         TimePair(before, Plain(sphere, with(Shading::Gouraud)), fine, warm, r);
                      }});
     for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong}) {
         items.push_back({"one recorded scanline (" + std::string(ShadingName(s)) + ")", "RenderTrace Scanline(512)",
                          "Render (NullRecorder)", [&, s](SkipRecord& r) {
                              SkipRun before = Traced(sphere, with(s), Selection::Scanline(512));
-                             TimePair(before, Plain(sphere, with(s)), reps, warm, r);
+                             TimePair(before, Plain(sphere, with(s)), fine, warm, r);
                          }});
     }
     for (Shading s : {Shading::Gouraud, Shading::Phong, Shading::Raytrace}) {
