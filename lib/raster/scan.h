@@ -974,28 +974,9 @@ struct Scanner {
         counters.pixels_shaded += shaded;
     }
 
-    // [Eq 14-48] at pixel (x, y) of fast-Phong polygon p: the result c and the triangle's
-    // quadratic evaluated directly beside it. Returns the event (valid until the next one), with
-    // room for `operands` operands, which the caller adds in place.
-    SHADELAB_FLATTEN Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
-                                                size_t operands) {
-        Event& e = rec.NewEvent();
-        e.kind = EventKind::FastPhongStep;
-        e.eq = Eq::Eq14_48;
-        e.polygon = p.id;
-        e.x = x;
-        e.y = y;
-        e.label = "I";
-        e.operands.reserve(operands);
-        e.result = c;
-        e.has_direct = true;
-        e.direct = p.fast_info->Evaluate(x + 0.5, y + 0.5);
-        e.note = pass ? "z test passed" : "z test failed";
-        return e;
-    }
-    // The same with the direct value given: along a direct-mode span, the triangle's quadratics
-    // restricted to the scanline in double (DirectAlongSpan), instead of Evaluate's six
-    // monomials per channel at every pixel.
+    // [Eq 14-48] at pixel (x, y) of fast-Phong polygon p: the result c and, beside it, `direct`:
+    // the triangle's quadratic evaluated directly there. Returns the event (valid until the next
+    // one), with room for `operands` operands, which the caller adds in place.
     SHADELAB_FLATTEN Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass,
                                                 size_t operands, const Color& direct) {
         Event& e = rec.NewEvent();
@@ -1011,6 +992,11 @@ struct Scanner {
         e.direct = direct;
         e.note = pass ? "z test passed" : "z test failed";
         return e;
+    }
+    // The same with the direct value from the set-up at the pixel centre (incremental spans;
+    // along a direct-mode span, DirectAlongSpan gives it without six monomials a channel).
+    Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass, size_t operands) {
+        return RecordFastPhongStep(p, x, y, c, pass, operands, p.fast_info->Evaluate(x + 0.5, y + 0.5));
     }
 
     // A fast-Phong triangle's quadratics (its recorded set-up's, FastPhongTriangle::Evaluate's)
