@@ -141,8 +141,9 @@ TEST(EquationText, MissingOperandFallsBackToTheOperandList) {
     EXPECT_EQ(t.symbolic, "Ip = 14-39(q)");
 }
 
-// A fast-Phong pixel with a term per pixel shows it beside the quadratic; without one, the
-// quadratic's forward difference.
+// A fast-Phong pixel with a term per pixel shows it beside the quadratic; without one, in direct
+// mode the span's polynomial in the pixel index, in incremental mode the value the forward
+// differences reached (f) and the two additions that take it to the next pixel.
 TEST(EquationText, FastPhongStepShowsItsTermPerPixel) {
     Event e;
     e.kind = EventKind::FastPhongStep;
@@ -156,7 +157,38 @@ TEST(EquationText, FastPhongStepShowsItsTermPerPixel) {
     EXPECT_EQ(t.numeric, "= 0.25 + s·0.125");
     e.operands = {{"f", Vec3(0.25f)}, {"delta", Vec3(0.5f)}, {"2T5", Vec3(0.0f)}};
     t = FormatEquation(e);
-    EXPECT_EQ(t.symbolic, "I = f + delta;  then Δ += 2T5");
+    EXPECT_EQ(t.symbolic, "I = f;  then f += delta, Δ += 2T5");
+    EXPECT_EQ(t.numeric, "= 0.25;  then f += 0.5, Δ += 0");
+    // Direct mode: f = a + i (b + i c), here 0.25 = 0.1 + 3 (0.02 + 3 * (-0.0033...)) read off the
+    // operands as the rasterizer records them (the span's constants shared, the pixel's own).
+    e.operands = {{"i", 3.0}, {"f", Vec3(0.25f)}, {"delta", Vec3(0.5f)}, {"a", Vec3(0.1f)}, {"b", Vec3(0.02f)},
+                  {"c", Vec3(-0.005f)}, {"2T5", Vec3(-0.01f)}};
+    t = FormatEquation(e);
+    EXPECT_EQ(t.symbolic, "I = a + i·(b + i·c)");
+    EXPECT_EQ(t.numeric, "= 0.1 + 3·(0.02 + 3·-0.005)");
+}
+
+// In a real fast-Phong trace every direct-mode step reads as the polynomial it evaluated, and the
+// numbers in the text give its value: a + i (b + i c) = the recorded f, in float, per channel.
+TEST(EquationText, FastPhongDirectStepsReadAsTheirPolynomial) {
+    const Scene scene = BenchSphere(16);
+    RenderOptions o;
+    o.shading = Shading::FastPhong;
+    o.width = o.height = 400;
+    const Trace t = RenderTrace(scene, o, Selection::Scanline(200));
+    int steps = 0;
+    for (const Event& e : t.events) {
+        if (e.kind != EventKind::FastPhongStep || e.Find("spec")) continue;
+        const EquationText text = FormatEquation(e);
+        EXPECT_EQ(text.symbolic, "I = a + i·(b + i·c)");
+        const float i = float(e.Find("i")->value[0]);
+        for (int k = 0; k < 3; ++k) {
+            const float a = float(e.Find("a")->value[k]), b = float(e.Find("b")->value[k]), c = float(e.Find("c")->value[k]);
+            EXPECT_EQ(a + i * (b + i * c), float(e.result[k])) << "(" << e.x << ", " << e.y << ")";
+        }
+        ++steps;
+    }
+    EXPECT_GT(steps, 50);
 }
 
 // Incremental spans: a recorded edge value past the band's first scanline, and a pixel past the

@@ -63,7 +63,11 @@ constexpr Template kTemplates[] = {
     // (A triangle with a term per pixel, s = its set-up's spec_scale: the Taylor forms' specular,
     // or the Quadratic form's terminator clamped, n = 1, or highlight raised to n.)
     {Eq::Eq14_48, "", "{label} = {f} + s·max({spec_base}, 0)ⁿ = {f} + s·{spec}"},
-    {Eq::Eq14_48, "", "{label} = {f} + {delta};  then Δ += {2T5}"},
+    // Along a span: direct mode (the default) evaluates the span's polynomial in the pixel index
+    // i; incremental mode keeps the lecture's two additions a pixel, so this pixel's value is f
+    // and the next one's f + delta, delta growing by 2T5.
+    {Eq::Eq14_48, "", "{label} = {a} + {i}·({b} + {i}·{c})"},
+    {Eq::Eq14_48, "", "{label} = {f};  then f += {delta}, Δ += {2T5}"},
     // The illumination model at a vertex or a pixel
     {Eq::Illumination, "", "{label} = k_a·I_a + I_l·(k_d·N·L + k_s·spec) = {ambient} + {diffuse0} + {specular0}"},
     {Eq::Illumination, "", "{label} = {ka}·{Ia} + {Il}·({kd}·{NdotL} + {ks}·{spec})"},
