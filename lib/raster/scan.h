@@ -678,18 +678,25 @@ struct Scanner {
                 const float zbuf = drow[x0 + i];
                 const bool pass = z < zbuf;
                 Color c(fr, fg, fb);
-                if (ft.has_spec) c += sc * spec_power(fs);
+                [[maybe_unused]] float pw = 0.0f;  // the per-pixel term's power, max(spec_base, 0)^n
+                if (ft.has_spec) {
+                    pw = spec_power(fs);
+                    c += sc * pw;
+                }
                 shaded += WriteIfPassed(pass, drow, crow, prow, x0 + i, z, c, id);
                 if constexpr (Record) {
                     if (rec.WantsPixel(x0 + i, y)) {
-                        Event& step = RecordFastPhongStep(p, x0 + i, y, c, pass, ft.has_spec ? 7 : 6);
+                        Event& step = RecordFastPhongStep(p, x0 + i, y, c, pass, ft.has_spec ? 8 : 6);
                         step.operands.emplace_back("i", double(i));
                         step.operands.emplace_back("f", Vec3(fr, fg, fb));
                         step.operands.emplace_back("delta", Vec3(dr, dg, db));
                         step.operands.emplace_back("2T5", Vec3(ddr, ddg, ddb));
                         step.operands.emplace_back("xp", x0 + i + 0.5);
                         step.operands.emplace_back("yp", yc);
-                        if (ft.has_spec) step.operands.emplace_back("spec_base", double(fs));
+                        if (ft.has_spec) {
+                            step.operands.emplace_back("spec_base", double(fs));
+                            step.operands.emplace_back("spec", double(pw));
+                        }
                         Event& px = rec.NewEvent();
                         px.kind = EventKind::Pixel;
                         px.eq = Eq::DepthTest;
