@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "numeric_line.h"
 #include "export.h"
 #include "figures.h"
 #include "lesson.h"
@@ -123,6 +125,42 @@ TEST(LessonFigures, IncrementalStepIsTheRasterizersAddition) {
         const std::string svg = ToSvg(fig.drawing, fig.title);
         EXPECT_NE(svg.find("rasterizer made it"), std::string::npos) << (quick ? "quick" : "full");
     }
+}
+
+// Every equation a lesson figure prints with its numbers ("= (300.5 − 73.65)/(416.9 − 73.65) ×
+// 0.1779 + … = 0.3696") adds up at the digits it prints: each side evaluated in interval
+// arithmetic (tests/numeric_line.h), the two must meet. All figures of all lessons, quick size.
+TEST(LessonFigures, EveryPrintedEquationAddsUp) {
+    int evaluated = 0;
+    for (const char* name : {"01-illumination", "02-flat-shading", "03-gouraud", "04-phong", "05-fast-phong",
+                             "06-ray-tracing", "07-speed-vs-error"}) {
+        const Lesson l = LoadLesson(name);
+        FigureOptions o;
+        o.quick = true;
+        for (const FigureSpec& spec : l.figures) {
+            const FigureResult fig = BuildFigure(l, spec, o);
+            // The printed lines, a wrapped line's continuations (indented) joined to it.
+            std::vector<std::string> lines;
+            for (const Primitive& p : fig.drawing.primitives()) {
+                if (p.kind != Primitive::Kind::Text || p.text.empty()) continue;
+                const size_t indent = p.text.find_first_not_of(' ');
+                if (!lines.empty() && indent >= 4 && indent != std::string::npos)
+                    lines.back() += " " + p.text.substr(indent);
+                else
+                    lines.push_back(p.text);
+            }
+            for (const std::string& line : lines) {
+                const auto sides = shadelab::testing::NumericLine(line).Sides();
+                if (!sides) continue;
+                ++evaluated;
+                for (int k = 0; k < 3; ++k)
+                    EXPECT_TRUE(sides->first.Meets(sides->second, k))
+                        << name << " " << spec.name << ": \"" << line << "\" gives [" << sides->first.lo[k] << ", "
+                        << sides->first.hi[k] << "] (channel " << k << ")";
+            }
+        }
+    }
+    EXPECT_GE(evaluated, 4);  // at least Fig 14-45's three equations and Fig 14-46's step
 }
 
 // The lecture's kd figure: ka = 0, so kd = 0 is black and brightness rises with kd.

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "../numeric_line.h"
 #include "app/actions.h"
 #include "app/equation_text.h"
 #include "app/replay.h"
@@ -285,151 +286,6 @@ TEST(Script, RayFrameWords) {
     EXPECT_TRUE(s.orbit.frame_rays);
 }
 
-namespace {
-
-// A small evaluator for the equation panel's numeric lines ("= (300.5 − 73.65)/(416.9 −
-// 73.65)·0.1779 + …"): numbers, RGB triples "(r, g, b)", + − · / ( ) and ², per channel, in
-// interval arithmetic: each number stands for every value that prints as it does (five
-// significant digits, as the panel prints them). A line with anything else in it (words, √, Σ,
-// max, "then") is not evaluated (nullopt).
-struct Span3 {
-    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-};
-class NumericLine {
-public:
-    explicit NumericLine(std::string s) {
-        // The UTF-8 operators as single ASCII characters.
-        auto replace_all = [&s](const std::string& from, const std::string& to) {
-            for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
-        };
-        replace_all("−", "-");
-        replace_all("·", "*");
-        replace_all("²", "^");
-        // "I = f;  then f += delta, …": the equation is what comes before the semicolon.
-        text_ = s.substr(0, s.find(';'));
-    }
-    std::optional<Span3> Evaluate() {
-        pos_ = 0;
-        Skip();
-        if (pos_ < text_.size() && text_[pos_] == '=') ++pos_;
-        std::optional<Span3> r = Expr();
-        Skip();
-        if (!r || pos_ != text_.size()) return std::nullopt;
-        return r;
-    }
-
-private:
-    void Skip() {
-        while (pos_ < text_.size() && text_[pos_] == ' ') ++pos_;
-    }
-    bool Eat(char c) {
-        Skip();
-        if (pos_ < text_.size() && text_[pos_] == c) {
-            ++pos_;
-            return true;
-        }
-        return false;
-    }
-    // Channel by channel: f gives the interval of two intervals.
-    template <class F>
-    static Span3 Map(const Span3& a, const Span3& b, F f) {
-        Span3 r;
-        for (int k = 0; k < 3; ++k) f(a.lo[k], a.hi[k], b.lo[k], b.hi[k], r.lo[k], r.hi[k]);
-        return r;
-    }
-    static void Add(double a, double b, double c, double d, double& lo, double& hi) { lo = a + c, hi = b + d; }
-    static void Sub(double a, double b, double c, double d, double& lo, double& hi) { lo = a - d, hi = b - c; }
-    static void Mul(double a, double b, double c, double d, double& lo, double& hi) {
-        lo = std::min({a * c, a * d, b * c, b * d});
-        hi = std::max({a * c, a * d, b * c, b * d});
-    }
-    static void Div(double a, double b, double c, double d, double& lo, double& hi) {
-        if (c <= 0.0 && d >= 0.0) {  // a divisor that may be zero: no bound
-            lo = -INFINITY, hi = INFINITY;
-            return;
-        }
-        Mul(a, b, 1.0 / d, 1.0 / c, lo, hi);
-    }
-    std::optional<Span3> Expr() {
-        std::optional<Span3> a = Term();
-        while (a) {
-            const bool plus = Eat('+');
-            if (!plus && !Eat('-')) break;
-            const std::optional<Span3> b = Term();
-            if (!b) return std::nullopt;
-            a = Map(*a, *b, plus ? Add : Sub);
-        }
-        return a;
-    }
-    std::optional<Span3> Term() {
-        std::optional<Span3> a = Power();
-        while (a) {
-            const bool times = Eat('*');
-            if (!times && !Eat('/')) break;
-            const std::optional<Span3> b = Power();
-            if (!b) return std::nullopt;
-            a = Map(*a, *b, times ? Mul : Div);
-        }
-        return a;
-    }
-    std::optional<Span3> Power() {
-        std::optional<Span3> a = Unary();
-        if (a && Eat('^')) {
-            Span3 sq = Map(*a, *a, Mul);
-            for (int k = 0; k < 3; ++k)
-                if (a->lo[k] <= 0.0 && a->hi[k] >= 0.0) sq.lo[k] = 0.0;  // x^2 >= 0
-            a = sq;
-        }
-        return a;
-    }
-    std::optional<Span3> Unary() {
-        if (Eat('-')) {
-            std::optional<Span3> a = Unary();
-            if (a)
-                for (int k = 0; k < 3; ++k) {
-                    const double lo = a->lo[k];
-                    a->lo[k] = -a->hi[k];
-                    a->hi[k] = -lo;
-                }
-            return a;
-        }
-        return Primary();
-    }
-    std::optional<Span3> Primary() {
-        Skip();
-        if (Eat('(')) {
-            std::optional<Span3> a = Expr();
-            if (!a) return std::nullopt;
-            if (Eat(',')) {  // a triple: its channels are the first channel of each part
-                std::optional<Span3> g = Expr();
-                if (!g || !Eat(',')) return std::nullopt;
-                std::optional<Span3> b = Expr();
-                if (!b) return std::nullopt;
-                Span3 t = *a;
-                t.lo[1] = g->lo[0], t.hi[1] = g->hi[0];
-                t.lo[2] = b->lo[0], t.hi[2] = b->hi[0];
-                a = t;
-            }
-            if (!Eat(')')) return std::nullopt;
-            return a;
-        }
-        const char* begin = text_.c_str() + pos_;
-        char* end = nullptr;
-        const double x = std::strtod(begin, &end);
-        if (end == begin || !std::isfinite(x)) return std::nullopt;
-        pos_ += size_t(end - begin);
-        // Printed to five significant digits: within half a unit of the fifth.
-        const double half = x == 0.0 ? 0.0 : 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(x))) - 4.0);
-        Span3 r;
-        for (int k = 0; k < 3; ++k) r.lo[k] = x - half, r.hi[k] = x + half;
-        return r;
-    }
-    std::string text_;
-    size_t pos_ = 0;
-};
-
-}  // namespace
-
 // The equation panel's promise: each equation written out with the step's numbers, and those
 // numbers give the step's result. Every event of real traces (four scanline shadings, direct and
 // incremental spans, screen-space and perspective-correct, two scenes) whose numeric line is
@@ -455,13 +311,13 @@ TEST(EquationText, EveryNumericLineEvaluatesToItsResult) {
                     for (const Event& e : t.events) {
                         const EquationText text = FormatEquation(e);
                         if (!text.templated || text.numeric.empty()) continue;
-                        const std::optional<Span3> v = NumericLine(text.numeric).Evaluate();
+                        const std::optional<shadelab::testing::Span3> v = shadelab::testing::NumericLine(text.numeric).Evaluate();
                         if (!v) continue;
                         ++evaluated[std::string(EqName(e.eq)) + " " + e.label.substr(0, 1)];
                         for (int k = 0; k < e.result.dim; ++k) {
                             const double want = e.result[k];
                             const double slack = 1e-9 * std::max(1.0, std::abs(want));
-                            if (!(want >= v->lo[k] - slack && want <= v->hi[k] + slack) && ++mismatched <= 10)
+                            if (!v->Contains(k, want, slack) && ++mismatched <= 10)
                                 ADD_FAILURE() << scene_name << " " << ShadingName(s) << ": " << text.symbolic << "  "
                                               << text.numeric << "  gives [" << v->lo[k] << ", " << v->hi[k]
                                               << "], recorded " << want << " (channel " << k << ")";
