@@ -91,28 +91,21 @@ private:
             }
             Mul(a, b, 1.0 / d, 1.0 / c, lo, hi);
         }
-        std::optional<Span3> Expr() {
-            std::optional<Span3> a = Term();
-            while (a) {
-                const bool plus = Eat('+');
-                if (!plus && !Eat('-')) break;
-                const std::optional<Span3> b = Term();
-                if (!b) return std::nullopt;
-                a = Map(*a, *b, plus ? Add : Sub);
+        // operand (op operand)* for two operators of one precedence, left to right.
+        template <class Operand, class OpA, class OpB>
+        std::optional<Span3> Chain(Operand operand, char a, OpA fa, char b, OpB fb) {
+            std::optional<Span3> left = (this->*operand)();
+            while (left) {
+                const bool first = Eat(a);
+                if (!first && !Eat(b)) break;
+                const std::optional<Span3> right = (this->*operand)();
+                if (!right) return std::nullopt;
+                left = first ? Map(*left, *right, fa) : Map(*left, *right, fb);
             }
-            return a;
+            return left;
         }
-        std::optional<Span3> Term() {
-            std::optional<Span3> a = Power();
-            while (a) {
-                const bool times = Eat('*');
-                if (!times && !Eat('/')) break;
-                const std::optional<Span3> b = Power();
-                if (!b) return std::nullopt;
-                a = Map(*a, *b, times ? Mul : Div);
-            }
-            return a;
-        }
+        std::optional<Span3> Expr() { return Chain(&Parser::Term, '+', Add, '-', Sub); }
+        std::optional<Span3> Term() { return Chain(&Parser::Power, '*', Mul, '/', Div); }
         std::optional<Span3> Power() {
             std::optional<Span3> a = Unary();
             if (a && Eat('^')) {

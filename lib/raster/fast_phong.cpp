@@ -463,13 +463,18 @@ Color FastPhongTriangle::Evaluate(double x, double y) const {
     } else {
         for (int c = 0; c < 3; ++c) v[c] = I[c](x, y);
     }
+    return WithSpecular(v, has_spec ? spec_base(x, y) : 0.0);
+}
+
+Color FastPhongTriangle::WithSpecular(const double v[3], double base) const {
+    double w[3] = {v[0], v[1], v[2]};
     if (has_spec) {
-        const double spec = std::pow(std::max(spec_base(x, y), 0.0), double(n));
-        v[0] += spec_scale.r * spec;
-        v[1] += spec_scale.g * spec;
-        v[2] += spec_scale.b * spec;
+        const double spec = std::pow(std::max(base, 0.0), double(n));
+        w[0] += spec_scale.r * spec;
+        w[1] += spec_scale.g * spec;
+        w[2] += spec_scale.b * spec;
     }
-    return Color(float(v[0]), float(v[1]), float(v[2]));
+    return Color(float(w[0]), float(w[1]), float(w[2]));
 }
 
 bool SolveNormalPlane(const FastPhongVertex v[3], double ox, double oy, DVec3& A, DVec3& B,

@@ -121,6 +121,9 @@ struct FastPhongTriangle {
     FastPhongSetupInfo info;
     // pixel(x,y)[c] = I[c](x,y) + (has_spec ? spec_scale[c] * pow(max(spec_base(x,y), 0), n) : 0)
     Color Evaluate(double x, double y) const;
+    // The quadratics' values v (per channel, in double) plus, with has_spec, the term per pixel
+    // spec_scale max(base, 0)^n for the specular base's value `base`: the pixel's colour.
+    Color WithSpecular(const double v[3], double base) const;
 };
 
 // The exact function at many points at once: out[k] = the illumination model at world point P[k]
@@ -228,6 +231,25 @@ inline SpanPoly SpanPolynomial(const Quadratic& q, double x0, double y) {
     // [Eq 14-48] on scanline y about x0: T5 (dx + i)^2 + T4 (dx + i) dy + T2 (dx + i) + ...
     return {q(x0, y), q.T[2] + q.T[4] * dy + 2.0 * q.T[5] * dx, q.T[5]};
 }
+
+// A triangle's value along one scanline from the pixel centre (xc, yc), in double, the quadratics
+// restricted to it once (SpanPolynomial) and evaluated at the pixel index i: what Evaluate gives
+// at (xc + i, yc), without six monomials a channel at every pixel. (The trace's direct value beside
+// a direct-mode span's forward differences.)
+struct FastPhongAlongSpan {
+    const FastPhongTriangle& t;
+    SpanPoly I[3];
+    SpanPoly S;
+    FastPhongAlongSpan(const FastPhongTriangle& tri, double xc, double yc)
+        : t(tri),
+          I{SpanPolynomial(tri.I[0], xc, yc), SpanPolynomial(tri.I[1], xc, yc), SpanPolynomial(tri.I[2], xc, yc)},
+          S(tri.has_spec ? SpanPolynomial(tri.spec_base, xc, yc) : SpanPoly{0.0, 0.0, 0.0}) {}
+    Color operator()(int i) const {
+        const double di = double(i);
+        const double v[3] = {I[0](di), I[1](di), I[2](di)};
+        return t.WithSpecular(v, S(di));
+    }
+};
 
 // x^n for x in [0, 1] by a table with linear interpolation (Bishop & Weimer's "one memory
 // reference"), for the per-pixel specular power of has_spec triangles when n is not an integer

@@ -592,7 +592,7 @@ struct Scanner {
                                              Cc[3] = {Cq[0], Cq[1], Cq[2]};
                 const float As = Aq[3], Bs = Bq[3], Cs = Cq[3];
                 [[maybe_unused]] std::span<const Operand> fast_span_ops;  // trace: the span's constants
-                [[maybe_unused]] std::optional<DirectAlongSpan> direct;   // trace: the quadratics along it
+                [[maybe_unused]] std::optional<FastPhongAlongSpan> direct;  // trace: the quadratics along it
                 int i = 0;
                 if constexpr (!Record) {  // four pixels at a time, the same arithmetic per lane
                     const I4 ids = I4{id, id, id, id};
@@ -1001,36 +1001,10 @@ struct Scanner {
         return e;
     }
     // The same with the direct value from the set-up at the pixel centre (incremental spans;
-    // along a direct-mode span, DirectAlongSpan gives it without six monomials a channel).
+    // along a direct-mode span, FastPhongAlongSpan gives it without six monomials a channel).
     Event& RecordFastPhongStep(const RasterPolygon& p, int x, int y, const Color& c, bool pass, size_t operands) {
         return RecordFastPhongStep(p, x, y, c, pass, operands, p.fast_info->Evaluate(x + 0.5, y + 0.5));
     }
-
-    // A fast-Phong triangle's quadratics (its recorded set-up's, FastPhongTriangle::Evaluate's)
-    // along one scanline from the pixel centre xc, in double: q(xc + i, yc) = a + i (b + i c)
-    // (SpanPolynomial), the specular term, when the triangle has one, raised per pixel.
-    struct DirectAlongSpan {
-        SpanPoly I[3];
-        bool has_spec = false;
-        SpanPoly S{};
-        Color scale{0.0f};
-        double n = 1.0;
-        DirectAlongSpan(const FastPhongTriangle& t, double xc, double yc)
-            : I{SpanPolynomial(t.I[0], xc, yc), SpanPolynomial(t.I[1], xc, yc), SpanPolynomial(t.I[2], xc, yc)},
-              has_spec(t.has_spec), S(t.has_spec ? SpanPolynomial(t.spec_base, xc, yc) : SpanPoly{0, 0, 0}),
-              scale(t.spec_scale), n(double(t.n)) {}
-        Color operator()(int i) const {
-            const double di = double(i);
-            double v[3] = {I[0](di), I[1](di), I[2](di)};
-            if (has_spec) {
-                const double spec = std::pow(std::max(S(di), 0.0), n);
-                v[0] += scale.r * spec;
-                v[1] += scale.g * spec;
-                v[2] += scale.b * spec;
-            }
-            return Color(float(v[0]), float(v[1]), float(v[2]));
-        }
-    };
 
     // A recorded span's pixel events share most of their operands (x4, x5, I4, I5, dI/dx, I0 ...):
     // they are laid out once per span in the trace's arena (Event::shared), and each pixel's event

@@ -69,8 +69,9 @@ RenderOptions ResolveOptions(const Scene& scene, RenderOptions o, const std::str
 }
 
 RenderResult Render(const Scene& scene, const RenderOptions& options) {
-    RenderOptions o = ResolveOptions(scene, options, scene.source);
-    return IsScanline(o.shading) ? RasterRender(scene, o) : RayRender(scene, o);
+    RenderResult frame;  // (no framebuffer yet: a fresh one)
+    RenderInto(scene, options, frame);
+    return frame;
 }
 
 void RenderInto(const Scene& scene, const RenderOptions& options, RenderResult& frame) {

@@ -94,8 +94,9 @@ RenderResult Render(const Scene& scene, const RenderOptions& options);
 // The same into `frame`, in its framebuffer's memory when that has the size asked for (the
 // scanline methods; the ray tracer makes its own): for a viewer or a benchmark rendering frame
 // after frame. The last frame's framebuffer is still largely in the cache; a fresh block
-// elsewhere in the heap is not, and at 1024 x 1024 clearing it took 0.35 ms more per Gouraud
-// frame on the project's machines (docs/bench.md, "A frame's framebuffer"). The image is
+// elsewhere in the heap is not, and at 1024 x 1024 clearing it took about 0.2 ms more per
+// Gouraud frame on the project's machines, 0.51-0.55 ms against 0.33-0.35 (docs/bench.md, "A
+// frame's framebuffer"). The image is
 // Render's, bit for bit, whatever the framebuffer held.
 void RenderInto(const Scene& scene, const RenderOptions& options, RenderResult& frame);
 
