@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 
+#include "core/error.h"
 #include "raster/pixel_shader.h"
 #include "raster/raster_internal.h"  // SpecPower
 #include "raster_test_scenes.h"
@@ -290,6 +291,17 @@ TEST(RasterDeterminism, RenderIntoReusesTheFramebufferAndDrawsTheSameImage) {
         EXPECT_EQ(frame.framebuffer.color.pixels.data(), memory) << what;
         EXPECT_TRUE(SameFramebuffer(frame.framebuffer, fresh.framebuffer)) << what;
         EXPECT_GT(t.events.size(), 50u) << what;
+    }
+    // Bad options: the one-line InputError Render gives, and the frame is left as it was.
+    {
+        RenderResult kept;
+        RenderInto(sphere, Opts(Shading::Gouraud, 64, 48), kept);
+        const Color* memory = kept.framebuffer.color.pixels.data();
+        RenderOptions bad = Opts(Shading::Gouraud, 64, 48);
+        bad.threads = 1000;
+        EXPECT_THROW(RenderInto(sphere, bad, kept), InputError);
+        EXPECT_EQ(kept.framebuffer.color.pixels.data(), memory);
+        EXPECT_TRUE(SameFramebuffer(kept.framebuffer, Render(sphere, Opts(Shading::Gouraud, 64, 48)).framebuffer));
     }
     // The ray tracer makes its own framebuffer: RenderInto gives Render's image all the same.
     RenderResult frame;
