@@ -18,6 +18,7 @@
 #include "figures.h"
 #include "lesson.h"
 #include "render/render.h"
+#include "scene/scene_loader.h"
 #include "svg.h"
 
 namespace shadelab::lessons {
@@ -265,6 +266,41 @@ TEST(LessonFigures, RayTreeGivesWhittedsSplit) {
         const double sum = v["whitted_local" + ch] + v["whitted_reflected" + ch] + v["whitted_refracted" + ch];
         EXPECT_NEAR(sum, v["pixel" + ch], 2e-6) << ch;
         EXPECT_GT(v["whitted_refracted" + ch], v["whitted_reflected" + ch]) << "the glass passes more than it reflects";
+    }
+}
+
+// Lesson 06's ray diagrams explain the pixel its steps show: the same pixel of the same render
+// (480 x 360, the steps' size, in the figures' `frame`), whatever their own layout's size. Both
+// give that pixel's value, and it is the ray tracer's value there (rendered here on its own).
+TEST(LessonFigures, RayDiagramsShowTheStepsPixel) {
+    const Lesson l = LoadLesson("06-ray-tracing");
+    const LessonStep* step = nullptr;
+    for (const LessonStep& s : l.steps)
+        if (s.title == "The ray tree") step = &s;
+    ASSERT_NE(step, nullptr);
+    ASSERT_TRUE(step->pixel);
+    std::map<std::string, double> paths = QuickFigureValues("06-ray-tracing", "ray-paths");
+    std::map<std::string, double> tree = QuickFigureValues("06-ray-tracing", "ray-tree");
+    // The quick figures are half size: the step's pixel and size halved.
+    const FigureSpec& spec = Figure(l, "ray-tree");
+    ASSERT_TRUE(spec.frame);
+    EXPECT_EQ((*spec.frame)[0], step->width);
+    EXPECT_EQ((*spec.frame)[1], step->height);
+    EXPECT_EQ((*spec.pixel)[0], (*step->pixel)[0]);
+    EXPECT_EQ((*spec.pixel)[1], (*step->pixel)[1]);
+    Scene scene = LoadScene(spec.scene, spec.scene_options);
+    RenderOptions o;
+    o.shading = Shading::Raytrace;
+    o.width = step->width / 2;
+    o.height = step->height / 2;
+    o = ResolveOptions(scene, o, spec.scene);
+    const RenderResult r = Render(scene, o);
+    const Color& c = r.framebuffer.color.at((*step->pixel)[0] / 2, (*step->pixel)[1] / 2);
+    const char* ch[3] = {"pixel.r", "pixel.g", "pixel.b"};
+    for (int k = 0; k < 3; ++k) {
+        ASSERT_TRUE(paths.count(ch[k]) && tree.count(ch[k])) << ch[k];
+        EXPECT_EQ(paths[ch[k]], tree[ch[k]]) << ch[k];
+        EXPECT_NEAR(tree[ch[k]], double(c[k]), 1e-6) << ch[k];
     }
 }
 

@@ -181,6 +181,24 @@ TEST(LessonModel, UnknownKeysAndWrongTypes) {
               "a.json: figures[0].scanline: missing (required for scanline-interpolation)");
 }
 
+// A ray diagram's `frame`: the render its pixel belongs to, which the pixel must lie in; only ray
+// diagrams have one.
+TEST(LessonModel, RayDiagramFrameHoldsItsPixel) {
+    const std::string ray = R"("name": "f", "kind": "diagram", "diagram": "ray-tree", "scene": "glass-sphere", )";
+    const Lesson l = ParseLesson(Minimal(ray + R"("width": 960, "height": 420, "pixel": [398, 245], "frame": [480, 360])"), "a.json");
+    ASSERT_TRUE(l.figures[0].frame);
+    EXPECT_EQ((*l.figures[0].frame)[0], 480);
+    EXPECT_EQ((*l.figures[0].frame)[1], 360);
+    // Inside the 960 x 420 layout, outside the 480 x 360 frame.
+    EXPECT_EQ(ErrorOf(Minimal(ray + R"("width": 960, "height": 420, "pixel": [500, 245], "frame": [480, 360])"), "a.json"),
+              "a.json: figures[0].pixel: [500, 245] is outside the 480x360 image");
+    EXPECT_EQ(ErrorOf(Minimal(ray + R"("width": 960, "height": 420, "pixel": [1, 1], "frame": [480])"), "a.json"),
+              "a.json: figures[0].frame: expected an array of two integers [x, y]");
+    EXPECT_EQ(ErrorOf(Minimal(R"("name": "f", "kind": "diagram", "diagram": "raster-vs-ray", "scene": "glass-sphere", "width": 64, "height": 64, "pixel": [1, 1], "frame": [64, 64])"),
+                      "a.json"),
+              "a.json: figures[0].frame: only ray-paths and ray-tree diagrams have a frame");
+}
+
 TEST(LessonModel, ErrorsAreOneLine) {
     for (const std::string& text :
          {std::string("not json"), Minimal(R"("name": "f", "kind": "pie", "width": 64, "height": 64)"),

@@ -765,7 +765,10 @@ struct RayData {
     std::vector<bool> keep;  // nodes worth drawing (weight large enough)
 };
 
-RayData TraceRays(const FigureSpec& spec, const FigureOptions& o, int W, int H) {
+// The ray tree of spec.pixel, traced in a render of the figure's size or of its `frame`.
+RayData TraceRays(const FigureSpec& spec, const FigureOptions& o) {
+    const int W = Scaled(spec.frame ? (*spec.frame)[0] : spec.width, o);
+    const int H = Scaled(spec.frame ? (*spec.frame)[1] : spec.height, o);
     RayData r;
     Params params = spec.set;
     params["shading"] = ParamValue{false, 0.0, "raytrace"};
@@ -817,7 +820,7 @@ void RayLegend(Drawing& d, Vec2 at) {
 FigureResult RayPaths(const FigureSpec& spec, const FigureOptions& o) {
     FigureResult out;
     int W = Scaled(spec.width, o), H = Scaled(spec.height, o);
-    RayData rd = TraceRays(spec, o, W, H);
+    RayData rd = TraceRays(spec, o);
     const Scene& s = rd.traced.setup.scene;
     const RayTree& tree = *rd.tree;
     // Two orthographic views: from above (camera right, camera forward) and from the side
@@ -935,7 +938,7 @@ FigureResult RayPaths(const FigureSpec& spec, const FigureOptions& o) {
 FigureResult RayTreeDiagram(const FigureSpec& spec, const FigureOptions& o) {
     FigureResult out;
     int W = Scaled(spec.width, o), H = Scaled(spec.height, o);
-    RayData rd = TraceRays(spec, o, W, H);
+    RayData rd = TraceRays(spec, o);
     const Scene& s = rd.traced.setup.scene;
     const RayTree& tree = *rd.tree;
     const auto& nodes = tree.nodes;

@@ -335,7 +335,7 @@ FigureSpec ReadFigure(const Reader& r, const json& j, const std::string& field) 
     r.OneOf(f.kind, Reader::Join(field, "kind"), {"render", "grid", "diagram", "plot"}, "figure kind");
     r.CheckKeys(j, field, {"name", "kind", "width", "height", "formats", "title", "caption", "scene", "slices",
                            "weighting", "shading", "set", "overlays", "compare", "heat_scale", "rows", "cols",
-                           "diagram", "plot", "scanline", "pixel", "polygon", "vertex", "x_range", "series",
+                           "diagram", "plot", "scanline", "pixel", "frame", "polygon", "vertex", "x_range", "series",
                            "derivative", "log_x", "log_y", "bench", "tessellations", "steps"});
     f.name = r.String(j, "name", field, true);
     if (f.name.empty() || f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos)
@@ -389,11 +389,15 @@ FigureSpec ReadFigure(const Reader& r, const json& j, const std::string& field) 
     if (f.scanline && *f.scanline >= f.height)
         r.Fail(Reader::Join(field, "scanline"),
                std::to_string(*f.scanline) + " is outside the image (height " + std::to_string(f.height) + ")");
+    f.frame = r.IntPair(j, "frame", field, 16, 4096);
+    if (f.frame && !(f.diagram == "ray-paths" || f.diagram == "ray-tree"))
+        r.Fail(Reader::Join(field, "frame"), "only ray-paths and ray-tree diagrams have a frame");
+    const int frame_w = f.frame ? (*f.frame)[0] : f.width, frame_h = f.frame ? (*f.frame)[1] : f.height;
     f.pixel = r.IntPair(j, "pixel", field, 0, 8191);
-    if (f.pixel && ((*f.pixel)[0] >= f.width || (*f.pixel)[1] >= f.height))
+    if (f.pixel && ((*f.pixel)[0] >= frame_w || (*f.pixel)[1] >= frame_h))
         r.Fail(Reader::Join(field, "pixel"), "[" + std::to_string((*f.pixel)[0]) + ", " +
                                                  std::to_string((*f.pixel)[1]) + "] is outside the " +
-                                                 std::to_string(f.width) + "x" + std::to_string(f.height) + " image");
+                                                 std::to_string(frame_w) + "x" + std::to_string(frame_h) + " image");
     f.polygon = r.OptInt(j, "polygon", field, 0, 1 << 30);
     f.vertex = r.OptInt(j, "vertex", field, 0, 1 << 30);
     f.x_range = r.IntPair(j, "x_range", field, 0, 8191);

@@ -107,6 +107,10 @@ struct FigureSpec {
 
     std::optional<int> scanline;   // diagrams and profile plots: the scanline
     std::optional<std::array<int, 2>> pixel;  // the pixel (ray diagrams, raster-vs-ray)
+    // Ray diagrams: the size of the render `pixel` is a pixel of, when it is not the figure's own
+    // (a ray-paths or ray-tree layout is wider than the image whose pixel it explains): the same
+    // pixel as a lesson step's at that step's width and height.
+    std::optional<std::array<int, 2>> frame;
     std::optional<int> polygon;    // the polygon a diagram shows (default: the one under the scanline's middle)
     std::optional<int> vertex;     // vertex-normals: the mesh vertex (default: the one nearest the view centre)
     std::optional<std::array<int, 2>> x_range;  // profile plots: columns [x0, x1]
