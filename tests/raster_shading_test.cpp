@@ -461,6 +461,58 @@ TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
     }
 }
 
+// Short Phong spans are shaded sixteen lanes at a time together on AVX-512 (PhongPack: a pack
+// of spans from one polygon or several, each on its own lanes), where AVX2 shades each on its own
+// and SSE2 queues them: the same image and the same pixel counts. The hard case for a pack is
+// two waiting spans on one pixel: here two finely tessellated spheres overlap (different
+// materials, so different shaders) and back faces are drawn too, so that spans of later polygons
+// cover pixels of spans still waiting, and depth tests must come in the polygons' order. In trace
+// mode the pixels a polygon wrote (its PolygonEnd event) count its packed spans. (Dropping the
+// pack's overlap test fails it.)
+TEST(RasterDeterminism, PackedShortPhongSpansAgreeWithSpansShadedOneByOne) {
+    Scene scene = BenchSphere(160);
+    Object second = scene.objects[0];
+    for (Vec3& P : second.mesh.positions) P = 0.7f * P + Vec3(0.35f, 0.2f, 0.3f);
+    second.material.color = Color(0.3f, 0.8f, 0.4f);
+    second.material.n = 7.0f;
+    scene.objects.push_back(second);
+    for (Interpolation in : {Interpolation::Screen, Interpolation::Perspective}) {
+        for (bool cull : {true, false}) {
+            RenderOptions o = Opts(Shading::Phong, 190, 150);
+            o.cull_backfaces = cull;
+            o.interpolation = in;
+            const std::string what = std::string(InterpolationName(in)) + (cull ? " culled" : " back faces drawn");
+            unsetenv("SHADELAB_NO_AVX2");
+            unsetenv("SHADELAB_NO_AVX512");
+            RenderResult packed = Render(scene, o);
+            RenderResult traced;
+            Trace t = RenderTrace(scene, o, Selection::Scanline(75), &traced);
+            setenv("SHADELAB_NO_AVX512", "1", 1);
+            RenderResult eight = Render(scene, o);
+            setenv("SHADELAB_NO_AVX2", "1", 1);
+            RenderResult queued = Render(scene, o);
+            Trace t4 = RenderTrace(scene, o, Selection::Scanline(75));
+            unsetenv("SHADELAB_NO_AVX2");
+            unsetenv("SHADELAB_NO_AVX512");
+            EXPECT_TRUE(SameFramebuffer(packed.framebuffer, eight.framebuffer)) << what;
+            EXPECT_TRUE(SameFramebuffer(packed.framebuffer, queued.framebuffer)) << what;
+            EXPECT_TRUE(SameFramebuffer(packed.framebuffer, traced.framebuffer)) << what;
+            EXPECT_EQ(packed.stats.pixels_shaded, eight.stats.pixels_shaded) << what;
+            EXPECT_EQ(packed.stats.pixels_shaded, queued.stats.pixels_shaded) << what;
+            EXPECT_EQ(packed.stats.pixels_tested, eight.stats.pixels_tested) << what;
+            if (!cull) EXPECT_GT(packed.stats.pixels_tested, packed.stats.pixels_shaded + 2000) << "spans must overlap";
+            // Each polygon's pixel count, with its packed spans, as the four-lane queue counts it.
+            std::map<int32_t, double> pixels, pixels4;
+            for (const Event& e : t.events)
+                if (e.kind == EventKind::PolygonEnd) pixels[e.polygon] = e.result[0];
+            for (const Event& e : t4.events)
+                if (e.kind == EventKind::PolygonEnd) pixels4[e.polygon] = e.result[0];
+            EXPECT_GT(pixels.size(), 20u) << what;
+            EXPECT_EQ(pixels, pixels4) << what;
+        }
+    }
+}
+
 // Fast Phong's per-pixel power for an exponent that is not an integer comes from PowTable: on
 // sixteen lanes by two gathers from the table, on four lanes (and in the scalar loop) by
 // PowTable::operator(). The two must give the table's bits. bench-sphere's n = 32 takes repeated

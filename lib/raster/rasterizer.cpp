@@ -337,17 +337,21 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                         bool header = true;
                         plain.Polygon(*f.polygons[pi], y0, y1, header);
                     }
+                    // (The pixels it wrote: its packed spans too. The two scanners' waiting
+                    // pixels never share a row, so either may wait while the other writes.)
+                    scanner.FlushAll();
+                    plain.FlushAll();
                     polygon_pixels[pi] += counters_t.pixels_shaded - pixels_before;
                 } else {
                     bool header = true;
                     scanner.Polygon(*f.polygons[pi], y0, y1, header);
                 }
             }
-            // The band's last deferred Phong pixels. (In trace mode the two scanners keep their
+            // The band's last deferred Phong pixels and packed spans. (In trace mode the two scanners keep their
             // own queues; they never hold the same pixel: each row of the band goes to the same
             // one of them for every polygon.)
-            scanner.FlushPhong();
-            if constexpr (Rec::kEnabled) plain.FlushPhong();
+            scanner.FlushAll();
+            if constexpr (Rec::kEnabled) plain.FlushAll();
         }
         phase.bands = ms_since(band_phase_start);
     };

@@ -387,6 +387,109 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
 #endif
 
 #if SHADELAB_HAS_AVX2_PATH
+// Short Phong spans of one polygon shaded together, on AVX-512. A span of 5 pixels shaded in place
+// leaves 11 of its 16 lanes idle, and a polygon a few pixels wide (a sliver at a silhouette, the
+// small triangles fast Phong hands to exact Phong, every polygon of a finely tessellated mesh)
+// is made of such spans: on bench-sphere 256 the spans average 7 pixels, 46% of the lanes
+// working. PhongPack takes plain Phong spans shorter than sixteen pixels, one after another on
+// consecutive lanes (span j on lanes o_j .. o_j + n_j - 1), and shades a full group at once: each
+// lane with its own span's values, so every pixel gets the arithmetic it gets in place, lane for
+// lane (the same bits). Their depth tests run together, so no two waiting spans may share a
+// pixel: a span that overlaps a waiting one, any other kind of span and the band's end empty the
+// pack first (Scanner::FlushPack), and the image is the one the spans make one by one.
+struct PhongPack {
+    static constexpr int kLanes = 16;
+    struct Item {
+        float* d;       // the span's first pixel's depth, polygon id and colour
+        int32_t* pid;
+        float* rgb;
+        int n, first;   // its pixels, and the lane its first pixel is on
+        int y, x0;      // where it is
+        int32_t id;     // its polygon
+        float z0, dzdx;
+        float a0[7], dadx[7];
+    };
+    Item item[kLanes];
+    int items = 0, lanes = 0;
+    bool Fits(int n) const { return lanes + n <= kLanes; }
+    // Whether pixels x0 .. x0 + n - 1 of row y are in a waiting span: a span that covers one of
+    // them must wait until the pack is shaded (its depth test comes after theirs).
+    bool Overlaps(int y, int x0, int n) const {
+        for (int j = 0; j < items; ++j)
+            if (item[j].y == y && item[j].x0 < x0 + n && x0 < item[j].x0 + item[j].n) return true;
+        return false;
+    }
+    void Add(const Span& s, int nattr, int n, int32_t id, float* d, int32_t* pid, float* rgb) {
+        Item& it = item[items++];
+        it.d = d, it.pid = pid, it.rgb = rgb;
+        it.n = n, it.first = lanes;
+        it.y = s.y, it.x0 = s.x_begin;
+        it.id = id;
+        it.z0 = s.z0, it.dzdx = s.dzdx;
+        for (int k = 0; k < nattr; ++k) { it.a0[k] = s.a0[k]; it.dadx[k] = s.dadx[k]; }
+        lanes += n;
+    }
+};
+
+// The pack's spans as one group of sixteen lanes: PhongSpanInPlaceAvx512's steps with each lane's
+// span values (a0, dI/dx, z0, dz/dx) and its index in its span; the depth buffer read into each
+// span's lanes (expand-load) and every result written back from them (compress, masked store).
+// Returns the pixels written.
+template <bool Persp, LaneModel M>
+SHADELAB_AVX512 inline size_t PhongPackShadeAvx512(const PhongPack& pk, const PixelShader& shader) {
+    constexpr int NA = 6 + (Persp ? 1 : 0);
+    using L = LaneOps<F16>;
+    const F16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    __mmask16 mask[PhongPack::kLanes];
+    const PhongPack::Item& i0 = pk.item[0];
+    F16 a0[NA], dadx[NA], Z0 = L::Splat(i0.z0), DZ = L::Splat(i0.dzdx), first = L::Splat(0.0f);
+    for (int k = 0; k < NA; ++k) { a0[k] = L::Splat(i0.a0[k]); dadx[k] = L::Splat(i0.dadx[k]); }
+    F16 zbuf = L::Splat(0.0f);
+    for (int j = 0; j < pk.items; ++j) {
+        const PhongPack::Item& it = pk.item[j];
+        const __mmask16 m = mask[j] = __mmask16(((1u << it.n) - 1u) << it.first);
+        zbuf = _mm512_mask_expandloadu_ps(zbuf, m, it.d);
+        if (j == 0) continue;
+        Z0 = _mm512_mask_mov_ps(Z0, m, L::Splat(it.z0));
+        DZ = _mm512_mask_mov_ps(DZ, m, L::Splat(it.dzdx));
+        first = _mm512_mask_mov_ps(first, m, L::Splat(float(it.first)));
+        for (int k = 0; k < NA; ++k) {
+            a0[k] = _mm512_mask_mov_ps(a0[k], m, L::Splat(it.a0[k]));
+            dadx[k] = _mm512_mask_mov_ps(dadx[k], m, L::Splat(it.dadx[k]));
+        }
+    }
+    const F16 idx = lane - first;  // each pixel's index in its span (exact)
+    const __mmask16 inside = __mmask16(pk.lanes >= 16 ? 0xFFFFu : (1u << pk.lanes) - 1u);
+    const F16 z = Z0 + idx * DZ;
+    const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, zbuf, _CMP_LT_OS);
+    if (!pass) return 0;
+    F16 a[NA];
+    for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // I0 + i dI/dx
+    if constexpr (Persp) {  // (a/w) / (1/w), as in place
+        const F16 w = F16(_mm512_div_ps(_mm512_set1_ps(1.0f), __m512(a[NA - 1])));
+        for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
+    }
+    F16 ch[3];
+    if constexpr (M == LaneModel::General)
+        shader.ShadeChunkLanesAvx512GeneralGroup<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+    else
+        shader.ShadeChunkLanesAvx512Group<F16, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5],
+                                                                              ch[0], ch[1], ch[2]);
+    for (int j = 0; j < pk.items; ++j) {
+        const PhongPack::Item& it = pk.item[j];
+        const __mmask16 written = __mmask16((pass & mask[j]) >> it.first);  // on the span's own lanes 0 .. n - 1
+        if (!written) continue;
+        _mm512_mask_storeu_ps(it.d, written, _mm512_maskz_compress_ps(mask[j], z));
+        _mm512_mask_storeu_epi32(it.pid, written, _mm512_set1_epi32(it.id));
+        const F16 c[3] = {F16(_mm512_maskz_compress_ps(mask[j], ch[0])), F16(_mm512_maskz_compress_ps(mask[j], ch[1])),
+                          F16(_mm512_maskz_compress_ps(mask[j], ch[2]))};
+        StoreColours16(it.rgb, written, c);
+    }
+    return size_t(__builtin_popcount(unsigned(pass)));
+}
+#endif
+
+#if SHADELAB_HAS_AVX2_PATH
 // The same eight pixels at a time on AVX2 (processors without AVX-512): masked loads and stores
 // (vmaskmov) at the span's end, the four-lane queue's arithmetic lane for lane, so the same bits.
 // bench-sphere 64 at 1024 x 1024 with SHADELAB_NO_AVX512 (the frame harness): Phong 3.75 -> 3.08 ms.
@@ -492,6 +595,43 @@ struct Scanner {
     Counters& counters;
     Rec& rec;
     PhongQueue phong{};
+#if SHADELAB_HAS_AVX2_PATH
+    PhongPack pack{};                 // short Phong spans of the polygon being scanned (AVX-512)
+    const PixelShader* pack_shader = nullptr;
+    bool pack_persp = false;
+    // The pack's spans shaded and written (PhongPackShadeAvx512): before any span that is not
+    // packed writes a pixel one of them may cover, when the next one does not fit or has another
+    // shader, and at the band's end.
+    void FlushPack() {
+        if (pack.items == 0) return;
+        const PixelShader& sh = *pack_shader;
+        size_t written = 0;
+        switch (LaneModelOf(sh)) {
+            case LaneModel::OnePassOneLight:
+                written = pack_persp ? PhongPackShadeAvx512<true, LaneModel::OnePassOneLight>(pack, sh)
+                                     : PhongPackShadeAvx512<false, LaneModel::OnePassOneLight>(pack, sh);
+                break;
+            case LaneModel::OnePass:
+                written = pack_persp ? PhongPackShadeAvx512<true, LaneModel::OnePass>(pack, sh)
+                                     : PhongPackShadeAvx512<false, LaneModel::OnePass>(pack, sh);
+                break;
+            case LaneModel::General:
+                written = pack_persp ? PhongPackShadeAvx512<true, LaneModel::General>(pack, sh)
+                                     : PhongPackShadeAvx512<false, LaneModel::General>(pack, sh);
+                break;
+        }
+        counters.pixels_shaded += written;
+        pack.items = pack.lanes = 0;
+    }
+#endif
+    // Every waiting pixel written: the Phong queue's, then the pack's (a packed span came after
+    // the queued pixels it may cover). Before a span that is neither writes, and at a band's end.
+    void FlushAll() {
+        FlushPhong();
+#if SHADELAB_HAS_AVX2_PATH
+        FlushPack();
+#endif
+    }
 
     // The waiting Phong pixels: shaded, and their colours written. Called before any other colour
     // write (so a later polygon's colour is never overwritten by an earlier one's) and at the
@@ -544,7 +684,7 @@ struct Scanner {
         // colours now, so the queue goes first.
         bool queued = false;
         if constexpr (K == Kind::Phong && !Record) queued = shader->vectorizable();
-        if (!queued) FlushPhong();
+        if (!queued) FlushAll();
 
         if (f.options.coverage_count) {  // watertightness test: count every covered sample
             for (int i = 0; i < n; ++i) crow[x0 + i].r += 1.0f;
@@ -729,12 +869,25 @@ struct Scanner {
                 if constexpr (!Incr) {
                     if (shader->avx512 || shader->avx2) {  // shaded in place, sixteen or eight pixels at a time
                         FlushPhong();  // (the queue's pixels are older: their colours go first)
+                        if (shader->avx512 && n < PhongPack::kLanes) {  // short: with other short spans
+                            if (!pack.Fits(n) || pack_shader != shader || pack_persp != Persp || pack.Overlaps(y, x0, n))
+                                FlushPack();
+                            pack_shader = shader;
+                            pack_persp = Persp;
+                            pack.Add(s, NA, n, id, drow + x0, prow + x0, &crow[x0].x);
+                            counters.pixels_tested += size_t(n);
+                            return;
+                        }
+                        if (pack.Overlaps(y, x0, n)) FlushPack();
                         shaded += PhongSpanInPlace<Persp>(s, n, id, drow + x0, prow + x0, &crow[x0].x, *shader);
                         counters.pixels_tested += size_t(n);
                         counters.pixels_shaded += shaded;
                         return;
                     }
                 }
+#endif
+#if SHADELAB_HAS_AVX2_PATH
+                FlushPack();  // (the pack's spans are older: they go first)
 #endif
                 PhongQueue& q = phong;
                 if (q.shader != shader) FlushPhong();
@@ -1177,7 +1330,7 @@ struct Scanner {
     }
 
     void QuadraticSpan(const RasterPolygon& p, const Span& s) {
-        FlushPhong();
+        FlushAll();
         const FastQuads& ft = *p.quads;
         const int y = s.y, x0 = s.x_begin, n = s.x_end - s.x_begin;
         Color* crow = t.color + size_t(y) * t.width;
