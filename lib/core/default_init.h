@@ -4,12 +4,34 @@
 // renders the band (raster/rasterizer.cpp), instead of once more serially at allocation.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <new>
 #include <utility>
 #include <vector>
 
 namespace shadelab {
+
+// Memory aligned to kCacheAlign bytes (a pair of 64-byte cache lines, what the processors'
+// adjacent-line prefetchers fetch together). A framebuffer's rows are split between threads (the
+// ray tracer's 32 x 32 tiles, the rasterizer's bands): on a block from malloc, whose large
+// blocks start 16 bytes into a page, the lines at each tile's edge held pixels of two tiles, and
+// two threads writing neighbouring tiles took them from each other: a ray-traced frame on two
+// threads took 92-94 ms where 82 was possible (docs/bench.md, the sixteenth session).
+inline constexpr size_t kCacheAlign = 128;
+template <class T>
+struct CacheAlignedAllocator {
+    using value_type = T;
+    CacheAlignedAllocator() = default;
+    template <class U>
+    CacheAlignedAllocator(const CacheAlignedAllocator<U>&) noexcept {}  // NOLINT: implicit on purpose
+    T* allocate(size_t n) {
+        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{kCacheAlign}));
+    }
+    void deallocate(T* p, size_t) noexcept { ::operator delete(p, std::align_val_t{kCacheAlign}); }
+    template <class U>
+    bool operator==(const CacheAlignedAllocator<U>&) const noexcept { return true; }
+};
 
 template <class T, class Base = std::allocator<T>>
 struct DefaultInitAllocator : Base {
@@ -28,8 +50,9 @@ struct DefaultInitAllocator : Base {
     }
 };
 
-// A vector whose sized constructor and resize() leave the values unwritten.
+// A vector whose sized constructor and resize() leave the values unwritten, in memory aligned to
+// kCacheAlign bytes.
 template <class T>
-using UninitVector = std::vector<T, DefaultInitAllocator<T>>;
+using UninitVector = std::vector<T, DefaultInitAllocator<T, CacheAlignedAllocator<T>>>;
 
 }  // namespace shadelab
