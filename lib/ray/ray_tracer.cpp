@@ -2,7 +2,7 @@
 // point, shadow rays, reflection and refraction (Whitted 1980; Hearn & Baker ch. 14 end).
 //
 // Reading order: CameraRays (the rasterizer's camera, backwards), PixelTracer::TraceRay (the
-// readable recursive "ray colour"), then RenderImage (tiles over threads) and the two entry points.
+// readable recursive "ray colour"), then RenderImage (bands of rows over threads) and the two entry points.
 #include "ray/ray_tracer.h"
 
 #include <unistd.h>
@@ -47,7 +47,11 @@ float SchlickFresnel(float cos_i, float eta_i, float eta_t) {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr int kTile = 32;
+// Threads take the image in bands of kBandRows whole rows. (In 32 x 32 tiles two threads wrote
+// neighbouring tiles of the same rows, and each one's prefetched lines were the other's: on two
+// threads a bench-sphere frame took 89-90 ms in tiles, 82-85 in bands, against 152-158 on one;
+// docs/bench.md, the sixteenth session.)
+constexpr int kBandRows = 8;
 // Offset of secondary and shadow ray origins along the geometric normal, relative to the size
 // of the scene: far above float rounding of the hit point (~1e-7 relative), far below any
 // feature the scenes have.
@@ -474,7 +478,7 @@ void CheckOptions(const Scene& scene, const RenderOptions& o) {
                                            " is out of range (1..16)");
 }
 
-// Renders every pixel over `threads` threads, tile by tile. Each pixel depends only on its own
+// Renders every pixel over `threads` threads, band by band. Each pixel depends only on its own
 // coordinates, so the image is bit-identical for any thread count.
 RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOptions& ray,
                          const TraceGeometry& geo) {
@@ -482,8 +486,7 @@ RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOp
     const Frame f = MakeFrame(scene, o, ray, geo);
     result.framebuffer = Framebuffer(o.width, o.height, scene.background);
     Framebuffer& fb = result.framebuffer;
-    const int tiles_x = (o.width + kTile - 1) / kTile, tiles_y = (o.height + kTile - 1) / kTile;
-    const size_t tiles = size_t(tiles_x) * size_t(tiles_y);
+    const size_t bands = size_t((o.height + kBandRows - 1) / kBandRows);
     std::atomic<size_t> next{0}, done{0};
     std::atomic<size_t> shaded{0};
     std::mutex mutex;
@@ -493,11 +496,10 @@ RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOp
         RayCounters counters;
         NullRecorder rec;
         size_t covered = 0;
-        for (size_t t = next++; t < tiles; t = next++) {
-            const int x0 = int(t % size_t(tiles_x)) * kTile, y0 = int(t / size_t(tiles_x)) * kTile;
-            const int x1 = std::min(o.width, x0 + kTile), y1 = std::min(o.height, y0 + kTile);
+        for (size_t b = next++; b < bands; b = next++) {
+            const int y0 = int(b) * kBandRows, y1 = std::min(o.height, y0 + kBandRows);
             for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) {
+                for (int x = 0; x < o.width; ++x) {
                     const PixelResult p = TracePixel(f, x, y, counters, rec);
                     const size_t i = size_t(y) * size_t(o.width) + size_t(x);
                     fb.color.pixels[i] = p.color;
@@ -523,12 +525,12 @@ RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOp
     } else {
         std::vector<std::thread> pool;
         for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-        while (o.progress && done.load() < tiles) {
-            bar.Update(done.load(), tiles);
+        while (o.progress && done.load() < bands) {
+            bar.Update(done.load(), bands);
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
         for (std::thread& th : pool) th.join();
-        bar.Update(tiles, tiles);
+        bar.Update(bands, bands);
         bar.Finish();
     }
     const double ms =
@@ -538,7 +540,7 @@ RenderResult RenderImage(const Scene& scene, const RenderOptions& o, const RayOp
     st.shading = std::string(ShadingName(o.shading));
     st.width = o.width;
     st.height = o.height;
-    st.threads = st.threads_used = st.threads_in_setup = threads;  // every thread takes its tiles
+    st.threads = st.threads_used = st.threads_in_setup = threads;  // every thread takes its bands
     st.triangles = scene.TriangleCount();
     st.polygons = scene.PolygonCount();
     st.pixels_shaded = shaded.load();
