@@ -16,8 +16,8 @@ namespace shadelab {
 // adjacent-line prefetchers fetch together). A framebuffer's rows are split between threads (the
 // ray tracer's 32 x 32 tiles, the rasterizer's bands): on a block from malloc, whose large
 // blocks start 16 bytes into a page, the lines at each tile's edge held pixels of two tiles, and
-// two threads writing neighbouring tiles took them from each other: a ray-traced frame on two
-// threads took 92-94 ms where 82 was possible (docs/bench.md, the sixteenth session).
+// two threads writing neighbouring tiles took them from each other: aligned, a ray-traced frame
+// on two threads went from 92-94 to 89-90 ms (docs/bench.md, the sixteenth session).
 inline constexpr size_t kCacheAlign = 128;
 template <class T>
 struct CacheAlignedAllocator {
