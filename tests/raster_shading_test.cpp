@@ -500,7 +500,9 @@ TEST(RasterDeterminism, PackedShortPhongSpansAgreeWithSpansShadedOneByOne) {
             EXPECT_EQ(packed.stats.pixels_shaded, eight.stats.pixels_shaded) << what;
             EXPECT_EQ(packed.stats.pixels_shaded, queued.stats.pixels_shaded) << what;
             EXPECT_EQ(packed.stats.pixels_tested, eight.stats.pixels_tested) << what;
-            if (!cull) EXPECT_GT(packed.stats.pixels_tested, packed.stats.pixels_shaded + 2000) << "spans must overlap";
+            if (!cull) {
+                EXPECT_GT(packed.stats.pixels_tested, packed.stats.pixels_shaded + 2000) << "spans must overlap";
+            }
             // Each polygon's pixel count, with its packed spans, as the four-lane queue counts it.
             std::map<int32_t, double> pixels, pixels4;
             for (const Event& e : t.events)

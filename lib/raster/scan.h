@@ -342,6 +342,27 @@ inline LaneModel LaneModelOf(const PixelShader& s) {
     return s.one_pass ? (s.lights.size() == 1 ? LaneModel::OnePassOneLight : LaneModel::OnePass) : LaneModel::General;
 }
 
+// Sixteen Phong pixels' colours from their spans' values: N and P by [Eq 14-39] at each lane's
+// index idx in its span (I0 + i dI/dx; divided by q when perspective-correct, as the queue's),
+// then the illumination model by the shader's lane group. (PhongSpanInPlaceAvx512's and
+// PhongPackShadeAvx512's groups.)
+template <bool Persp, LaneModel M>
+SHADELAB_AVX512 [[gnu::always_inline]] inline void PhongGroupAvx512(const F16* a0, const F16* dadx, F16 idx,
+                                                                    const PixelShader& shader, F16 ch[3]) {
+    constexpr int NA = 6 + (Persp ? 1 : 0);
+    F16 a[NA];
+    for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];
+    if constexpr (Persp) {  // (a/w) / (1/w)
+        const F16 w = F16(_mm512_div_ps(_mm512_set1_ps(1.0f), __m512(a[NA - 1])));
+        for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
+    }
+    if constexpr (M == LaneModel::General)
+        shader.ShadeChunkLanesAvx512GeneralGroup<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
+    else
+        shader.ShadeChunkLanesAvx512Group<F16, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5],
+                                                                              ch[0], ch[1], ch[2]);
+}
+
 // A plain Phong span shaded in place, sixteen pixels at a time on AVX-512: the depth test and the
 // depth and id writes where it passes, N and P ([Eq 14-39], divided by q when perspective-correct)
 // in registers, the illumination model on them in registers (the shader's lane groups: the same
@@ -367,18 +388,8 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
         const F16 idx = L::Splat(float(i)) + lane;  // i .. i + 15 (exact)
         const __mmask16 pass = DepthTestAndWrite16(n - i, idx, Z0, DZ, d + i, pid + i, ids);
         if (!pass) continue;
-        F16 a[NA];
-        for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // I0 + i dI/dx
-        if constexpr (Persp) {  // (a/w) / (1/w), as the queue's
-            const F16 w = F16(_mm512_div_ps(_mm512_set1_ps(1.0f), __m512(a[NA - 1])));
-            for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
-        }
         F16 ch[3];
-        if constexpr (M == LaneModel::General)
-            shader.ShadeChunkLanesAvx512GeneralGroup<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
-        else
-            shader.ShadeChunkLanesAvx512Group<F16, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5],
-                                                                                  ch[0], ch[1], ch[2]);
+        PhongGroupAvx512<Persp, M>(a0, dadx, idx, shader, ch);
         StoreColours16(rgb + 3 * i, pass, ch);
         written += size_t(__builtin_popcount(unsigned(pass)));
     }
@@ -463,18 +474,8 @@ SHADELAB_AVX512 inline size_t PhongPackShadeAvx512(const PhongPack& pk, const Pi
     const F16 z = Z0 + idx * DZ;
     const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, zbuf, _CMP_LT_OS);
     if (!pass) return 0;
-    F16 a[NA];
-    for (int k = 0; k < NA; ++k) a[k] = a0[k] + idx * dadx[k];  // I0 + i dI/dx
-    if constexpr (Persp) {  // (a/w) / (1/w), as in place
-        const F16 w = F16(_mm512_div_ps(_mm512_set1_ps(1.0f), __m512(a[NA - 1])));
-        for (int k = 0; k < 6; ++k) a[k] = a[k] * w;
-    }
     F16 ch[3];
-    if constexpr (M == LaneModel::General)
-        shader.ShadeChunkLanesAvx512GeneralGroup<F16>(a[0], a[1], a[2], a[3], a[4], a[5], ch[0], ch[1], ch[2]);
-    else
-        shader.ShadeChunkLanesAvx512Group<F16, M == LaneModel::OnePassOneLight>(a[0], a[1], a[2], a[3], a[4], a[5],
-                                                                              ch[0], ch[1], ch[2]);
+    PhongGroupAvx512<Persp, M>(a0, dadx, idx, shader, ch);
     for (int j = 0; j < pk.items; ++j) {
         const PhongPack::Item& it = pk.item[j];
         const __mmask16 written = __mmask16((pass & mask[j]) >> it.first);  // on the span's own lanes 0 .. n - 1
