@@ -398,7 +398,7 @@ SHADELAB_AVX512 inline size_t PhongSpanInPlaceAvx512(const Span& s, int n, int32
 #endif
 
 #if SHADELAB_HAS_AVX2_PATH
-// Short Phong spans of one polygon shaded together, on AVX-512. A span of 5 pixels shaded in place
+// Short Phong spans shaded together, on AVX-512. A span of 5 pixels shaded in place
 // leaves 11 of its 16 lanes idle, and a polygon a few pixels wide (a sliver at a silhouette, the
 // small triangles fast Phong hands to exact Phong, every polygon of a finely tessellated mesh)
 // is made of such spans: on bench-sphere 256 the spans average 7 pixels, 46% of the lanes
