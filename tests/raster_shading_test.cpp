@@ -461,6 +461,18 @@ TEST(RasterDeterminism, SixteenAndFourLaneSpansAgreeBitForBit) {
     }
 }
 
+// A framebuffer's arrays start on 128-byte boundaries (two cache lines), whatever the size: the
+// ray tracer's threads write neighbouring bands of rows, and a line holding pixels of two bands
+// would pass between them (docs/bench.md, the sixteenth session).
+TEST(RasterDeterminism, FramebufferArraysAreCacheLineAligned) {
+    for (const auto& [w, h] : {std::pair{1024, 1024}, std::pair{33, 17}, std::pair{1, 1}}) {
+        const Framebuffer fb = Framebuffer::Uninitialized(w, h);
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(fb.color.pixels.data()) % 128, 0u) << w << "x" << h;
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(fb.depth.data()) % 128, 0u) << w << "x" << h;
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(fb.polygon.data()) % 128, 0u) << w << "x" << h;
+    }
+}
+
 // Short Phong spans are shaded sixteen lanes at a time together on AVX-512 (PhongPack: a pack
 // of spans from one polygon or several, each on its own lanes), where AVX2 shades each on its own
 // and SSE2 queues them: the same image and the same pixel counts. The hard case for a pack is

@@ -50,9 +50,14 @@ struct DefaultInitAllocator : Base {
     }
 };
 
-// A vector whose sized constructor and resize() leave the values unwritten, in memory aligned to
-// kCacheAlign bytes.
+// A vector whose sized constructor and resize() leave the values unwritten.
 template <class T>
-using UninitVector = std::vector<T, DefaultInitAllocator<T, CacheAlignedAllocator<T>>>;
+using UninitVector = std::vector<T, DefaultInitAllocator<T>>;
+// The same in memory aligned to kCacheAlign bytes: a framebuffer's arrays, which threads share.
+// (Not every array: an aligned block costs more to allocate than malloc's, and a frame's per-band
+// and per-vertex arrays are allocated every frame: Gouraud's set-up at 256 slices took 1.5% longer
+// with all of them aligned.)
+template <class T>
+using AlignedUninitVector = std::vector<T, DefaultInitAllocator<T, CacheAlignedAllocator<T>>>;
 
 }  // namespace shadelab

@@ -14,7 +14,7 @@ namespace shadelab {
 
 struct Image {
     int width = 0, height = 0;
-    UninitVector<Color> pixels;  // row-major, top row first
+    AlignedUninitVector<Color> pixels;  // row-major, top row first (128-byte aligned)
 
     Image() = default;
     Image(int w, int h, Color fill = Color(0.0f)) : width(w), height(h), pixels(size_t(w) * h, fill) {}
@@ -70,8 +70,8 @@ Image ErrorHeatMap(const Image& a, const Image& b, float scale);
 // Colour + depth + the polygon covering each pixel (-1: none). What the rasterizer writes.
 struct Framebuffer {
     Image color;
-    UninitVector<float> depth;      // window-space z in [0, 1]; 1 = far (cleared)
-    UninitVector<int32_t> polygon;  // global polygon id of the visible surface, -1 = background
+    AlignedUninitVector<float> depth;      // window-space z in [0, 1]; 1 = far (cleared)
+    AlignedUninitVector<int32_t> polygon;  // global polygon id of the visible surface, -1 = background
 
     Framebuffer() = default;
     Framebuffer(int w, int h, Color background);

@@ -685,7 +685,13 @@ struct Scanner {
         // colours now, so the queue goes first.
         bool queued = false;
         if constexpr (K == Kind::Phong && !Record) queued = shader->vectorizable();
-        if (!queued) FlushAll();
+        if (!queued) {
+            FlushPhong();
+#if SHADELAB_HAS_AVX2_PATH
+            // (Only Phong and fast-Phong frames have Phong polygons, whose spans the pack holds.)
+            if constexpr (K == Kind::Phong || K == Kind::Quadratic) FlushPack();
+#endif
+        }
 
         if (f.options.coverage_count) {  // watertightness test: count every covered sample
             for (int i = 0; i < n; ++i) crow[x0 + i].r += 1.0f;
