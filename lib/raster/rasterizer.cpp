@@ -337,10 +337,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                         bool header = true;
                         plain.Polygon(*f.polygons[pi], y0, y1, header);
                     }
-                    // (The pixels it wrote: its packed spans too. The two scanners' waiting
-                    // pixels never share a row, so either may wait while the other writes.)
-                    scanner.FlushAll();
-                    plain.FlushAll();
+                    // (The pixels it wrote: its packed spans too. Only Phong polygons leave
+                    // pixels waiting, and the two scanners' waiting pixels never share a row, so
+                    // either may wait while the other writes.)
+                    if (f.polygons[pi]->kind == Kind::Phong) {
+                        scanner.FlushAll();
+                        plain.FlushAll();
+                    }
                     polygon_pixels[pi] += counters_t.pixels_shaded - pixels_before;
                 } else {
                     bool header = true;
