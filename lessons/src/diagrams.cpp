@@ -767,8 +767,7 @@ struct RayData {
 
 // The ray tree of spec.pixel, traced in a render of the figure's size or of its `frame`.
 RayData TraceRays(const FigureSpec& spec, const FigureOptions& o) {
-    const int W = Scaled(spec.frame ? (*spec.frame)[0] : spec.width, o);
-    const int H = Scaled(spec.frame ? (*spec.frame)[1] : spec.height, o);
+    const int W = Scaled(spec.PixelFrame()[0], o), H = Scaled(spec.PixelFrame()[1], o);
     RayData r;
     Params params = spec.set;
     params["shading"] = ParamValue{false, 0.0, "raytrace"};

@@ -392,7 +392,7 @@ FigureSpec ReadFigure(const Reader& r, const json& j, const std::string& field) 
     f.frame = r.IntPair(j, "frame", field, 16, 4096);
     if (f.frame && !(f.diagram == "ray-paths" || f.diagram == "ray-tree"))
         r.Fail(Reader::Join(field, "frame"), "only ray-paths and ray-tree diagrams have a frame");
-    const int frame_w = f.frame ? (*f.frame)[0] : f.width, frame_h = f.frame ? (*f.frame)[1] : f.height;
+    const auto [frame_w, frame_h] = f.PixelFrame();
     f.pixel = r.IntPair(j, "pixel", field, 0, 8191);
     if (f.pixel && ((*f.pixel)[0] >= frame_w || (*f.pixel)[1] >= frame_h))
         r.Fail(Reader::Join(field, "pixel"), "[" + std::to_string((*f.pixel)[0]) + ", " +

@@ -111,6 +111,8 @@ struct FigureSpec {
     // (a ray-paths or ray-tree layout is wider than the image whose pixel it explains): the same
     // pixel as a lesson step's at that step's width and height.
     std::optional<std::array<int, 2>> frame;
+    // The size of the render `pixel` is in: `frame`, or the figure's own.
+    std::array<int, 2> PixelFrame() const { return frame ? *frame : std::array<int, 2>{width, height}; }
     std::optional<int> polygon;    // the polygon a diagram shows (default: the one under the scanline's middle)
     std::optional<int> vertex;     // vertex-normals: the mesh vertex (default: the one nearest the view centre)
     std::optional<std::array<int, 2>> x_range;  // profile plots: columns [x0, x1]

@@ -14,10 +14,11 @@ namespace shadelab {
 
 // Memory aligned to kCacheAlign bytes (a pair of 64-byte cache lines, what the processors'
 // adjacent-line prefetchers fetch together). A framebuffer's rows are split between threads (the
-// ray tracer's 32 x 32 tiles, the rasterizer's bands): on a block from malloc, whose large
-// blocks start 16 bytes into a page, the lines at each tile's edge held pixels of two tiles, and
-// two threads writing neighbouring tiles took them from each other: aligned, a ray-traced frame
-// on two threads went from 92-94 to 89-90 ms (docs/bench.md, the sixteenth session).
+// ray tracer's and the rasterizer's bands of rows). malloc's large blocks start 16 bytes into a
+// page, so a line at a band's edge holds pixels of two bands, which two threads then take from
+// each other: when the ray tracer still cut its image into 32 x 32 tiles, aligning its
+// framebuffer took a two-thread frame from 92-94 to 89-90 ms (docs/bench.md, the sixteenth
+// session).
 inline constexpr size_t kCacheAlign = 128;
 template <class T>
 struct CacheAlignedAllocator {

@@ -422,7 +422,13 @@ struct PhongPack {
     };
     Item item[kLanes];
     int items = 0, lanes = 0;
-    bool Fits(int n) const { return lanes + n <= kLanes; }
+    const PixelShader* shader = nullptr;  // every waiting span's (one lane group shades them all)
+    bool persp = false;                   // perspective-correct spans (seven values, q last)
+    // Whether a span of n pixels of row y from x0, shaded by `sh`, may wait with the others: it
+    // fits in the lanes left, takes the same lane group, and covers no waiting pixel.
+    bool Takes(const PixelShader* sh, bool p, int y, int x0, int n) const {
+        return lanes + n <= kLanes && (items == 0 || (sh == shader && p == persp)) && !Overlaps(y, x0, n);
+    }
     // Whether pixels x0 .. x0 + n - 1 of row y are in a waiting span: a span that covers one of
     // them must wait until the pack is shaded (its depth test comes after theirs).
     bool Overlaps(int y, int x0, int n) const {
@@ -430,7 +436,10 @@ struct PhongPack {
             if (item[j].y == y && item[j].x0 < x0 + n && x0 < item[j].x0 + item[j].n) return true;
         return false;
     }
-    void Add(const Span& s, int nattr, int n, int32_t id, float* d, int32_t* pid, float* rgb) {
+    void Add(const PixelShader* sh, bool p, const Span& s, int nattr, int n, int32_t id, float* d, int32_t* pid,
+             float* rgb) {
+        shader = sh;
+        persp = p;
         Item& it = item[items++];
         it.d = d, it.pid = pid, it.rgb = rgb;
         it.n = n, it.first = lanes;
@@ -487,6 +496,17 @@ SHADELAB_AVX512 inline size_t PhongPackShadeAvx512(const PhongPack& pk, const Pi
         StoreColours16(it.rgb, written, c);
     }
     return size_t(__builtin_popcount(unsigned(pass)));
+}
+// The pack with its shader's lane model (as PhongSpanInPlace chooses it for a span).
+template <bool Persp>
+inline size_t PhongPackShade(const PhongPack& pk) {
+    const PixelShader& sh = *pk.shader;
+    switch (LaneModelOf(sh)) {
+        case LaneModel::OnePassOneLight: return PhongPackShadeAvx512<Persp, LaneModel::OnePassOneLight>(pk, sh);
+        case LaneModel::OnePass: return PhongPackShadeAvx512<Persp, LaneModel::OnePass>(pk, sh);
+        case LaneModel::General: break;
+    }
+    return PhongPackShadeAvx512<Persp, LaneModel::General>(pk, sh);
 }
 #endif
 
@@ -597,31 +617,13 @@ struct Scanner {
     Rec& rec;
     PhongQueue phong{};
 #if SHADELAB_HAS_AVX2_PATH
-    PhongPack pack{};                 // short Phong spans of the polygon being scanned (AVX-512)
-    const PixelShader* pack_shader = nullptr;
-    bool pack_persp = false;
+    PhongPack pack{};  // short Phong spans waiting to be shaded together (AVX-512)
     // The pack's spans shaded and written (PhongPackShadeAvx512): before any span that is not
     // packed writes a pixel one of them may cover, when the next one does not fit or has another
     // shader, and at the band's end.
     void FlushPack() {
         if (pack.items == 0) return;
-        const PixelShader& sh = *pack_shader;
-        size_t written = 0;
-        switch (LaneModelOf(sh)) {
-            case LaneModel::OnePassOneLight:
-                written = pack_persp ? PhongPackShadeAvx512<true, LaneModel::OnePassOneLight>(pack, sh)
-                                     : PhongPackShadeAvx512<false, LaneModel::OnePassOneLight>(pack, sh);
-                break;
-            case LaneModel::OnePass:
-                written = pack_persp ? PhongPackShadeAvx512<true, LaneModel::OnePass>(pack, sh)
-                                     : PhongPackShadeAvx512<false, LaneModel::OnePass>(pack, sh);
-                break;
-            case LaneModel::General:
-                written = pack_persp ? PhongPackShadeAvx512<true, LaneModel::General>(pack, sh)
-                                     : PhongPackShadeAvx512<false, LaneModel::General>(pack, sh);
-                break;
-        }
-        counters.pixels_shaded += written;
+        counters.pixels_shaded += pack.persp ? PhongPackShade<true>(pack) : PhongPackShade<false>(pack);
         pack.items = pack.lanes = 0;
     }
 #endif
@@ -877,11 +879,8 @@ struct Scanner {
                     if (shader->avx512 || shader->avx2) {  // shaded in place, sixteen or eight pixels at a time
                         FlushPhong();  // (the queue's pixels are older: their colours go first)
                         if (shader->avx512 && n < PhongPack::kLanes) {  // short: with other short spans
-                            if (!pack.Fits(n) || pack_shader != shader || pack_persp != Persp || pack.Overlaps(y, x0, n))
-                                FlushPack();
-                            pack_shader = shader;
-                            pack_persp = Persp;
-                            pack.Add(s, NA, n, id, drow + x0, prow + x0, &crow[x0].x);
+                            if (!pack.Takes(shader, Persp, y, x0, n)) FlushPack();
+                            pack.Add(shader, Persp, s, NA, n, id, drow + x0, prow + x0, &crow[x0].x);
                             counters.pixels_tested += size_t(n);
                             return;
                         }
