@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
     c_view->add_option("--script", view.script, "Play a list of actions from FILE");
     c_view->add_option("--dump-state", view.dump_state, "Write what the panels show to FILE.json at exit");
     c_view->add_option("--size", view.size, "Window size WxH");
+    c_view->add_option("--text-size", view.text_size, "Text size, 0.5 to 3 (1 = 100%; 1.5 or 2 for a projector)");
     c_view->add_flag("--headless-fallback", view.headless_fallback,
                      "With no display, export the lesson's figures to ./figures instead");
 

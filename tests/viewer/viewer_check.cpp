@@ -15,6 +15,9 @@
 //       Phong on bench-sphere 64 with positive times; llvmpipe's errors fall flat > Gouraud >
 //       Phong, its Phong error is a float GL rasterizer's (0.0012 within a third), and flat
 //       (the same model at the same centroids) has the same error for both
+//   viewer_check menubar A.png B.png RATIO
+//       the menu bar (its background's rows at the window's left edge, from the top) is RATIO
+//       times as tall in B as in A, within 12%: the text size scaled the fonts and the style
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -81,6 +84,31 @@ int CheckPng(const std::string& path, int width, int height) {
                 colours.size());
     if (sd < 8.0) Fail(path + ": blank (luminance standard deviation " + std::to_string(sd) + ")");
     if (colours.size() <= 16) Fail(path + ": only " + std::to_string(colours.size()) + " colours");
+    return failures ? 1 : 0;
+}
+
+// The menu bar's height in a screenshot: the rows from the top whose pixel at x = 2 has the menu
+// bar's background (ApplyStyle's MenuBarBg, (0.14, 0.15, 0.18): bytes 36, 38, 46), after the
+// window's one-pixel border.
+int MenuBarRows(const std::string& path) {
+    const Image img = ReadPng(path);
+    int rows = 0;
+    for (int y = 0; y < img.height; ++y) {
+        const Color& c = img.pixels[size_t(y) * size_t(img.width) + 2];
+        const bool bar = std::abs(ToByte(c.x) - 36) <= 2 && std::abs(ToByte(c.y) - 38) <= 2 && std::abs(ToByte(c.z) - 46) <= 2;
+        if (bar) ++rows;
+        else if (rows > 0) break;
+    }
+    return rows;
+}
+
+int CheckMenuBar(const std::string& a, const std::string& b, double ratio) {
+    const int ha = MenuBarRows(a), hb = MenuBarRows(b);
+    std::printf("viewer_check: menu bar %d rows in %s, %d in %s (%.3fx, expected %.3gx)\n", ha, a.c_str(), hb,
+                b.c_str(), ha > 0 ? double(hb) / ha : 0.0, ratio);
+    if (ha < 10) Fail(a + ": no menu bar found (" + std::to_string(ha) + " rows)");
+    else if (std::fabs(double(hb) / ha - ratio) > 0.12 * ratio)
+        Fail("the menu bar is " + std::to_string(double(hb) / ha) + "x as tall, not " + std::to_string(ratio) + "x");
     return failures ? 1 : 0;
 }
 
@@ -237,6 +265,7 @@ int main(int argc, char** argv) {
     try {
         const std::string mode = argc > 1 ? argv[1] : "";
         if (mode == "png" && argc == 5) return CheckPng(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
+        if (mode == "menubar" && argc == 5) return CheckMenuBar(argv[2], argv[3], std::atof(argv[4]));
         if (mode == "step" && argc == 4) return CheckStep(argv[2], argv[3]);
         if (mode == "pixel" && (argc == 4 || argc == 5)) return CheckPixel(argv[2], argv[3], argc == 5 ? argv[4] : nullptr);
         if (mode == "llvmpipe-bench" && argc == 3) return CheckLlvmpipeBench(argv[2]);

@@ -127,6 +127,29 @@ void SetStatus(AppState& s, const std::string& message) {
     s.status_frames = 0;
 }
 
+void SetTextSize(AppState& s, float size, const std::string& what) {
+    if (!(size >= kMinTextSize && size <= kMaxTextSize))
+        throw InputError(what, "must be in [0.5, 3] (1 = 100%)");
+    s.text_size = size;
+    s.last_change_frame = s.frame_index;  // (a script waits for the frame drawn at the new size)
+    SetStatus(s, "text size " + std::to_string(int(std::lround(size * 100.0f))) + "%");
+}
+
+void StepTextSize(AppState& s, int direction) {
+    // The steps a browser's zoom takes: 50% ... 100%, 110%, 125%, 150%, 175%, 200%, 250%, 300%.
+    static constexpr float kSteps[] = {0.5f, 0.67f, 0.75f, 0.8f, 0.9f, 1.0f, 1.1f, 1.25f,
+                                       1.5f, 1.75f, 2.0f, 2.5f, 3.0f};
+    float next = s.text_size;
+    if (direction > 0) {
+        for (float v : kSteps)
+            if (v > s.text_size + 1e-3f) { next = v; break; }
+    } else {
+        for (float v : kSteps)
+            if (v < s.text_size - 1e-3f) next = v;
+    }
+    SetTextSize(s, next);
+}
+
 void MarkSceneChanged(AppState& s) {
     MarkTraceChanged(s);
     s.methods_dirty = true;
@@ -384,6 +407,8 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
         s.zoom = z;
         s.fit_pending = false;
         s.pan_x = s.pan_y = std::nanf("");  // centre on the pick
+    } else if (key == "text-size") {  // set text-size 1.5 (150%)
+        SetTextSize(s, ParseFloat(key, one()));
     } else if (key == "speed") {
         const float x = ParseFloat(key, one());
         if (!(x > 0.0f && x <= 10000.0f)) throw InputError("set speed", "must be in (0, 10000] events per second");

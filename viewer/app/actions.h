@@ -22,9 +22,16 @@ void SeekReplay(AppState& s, int index);
 
 // A scene or render parameter by name, as the script's `set` writes it: shading, size, slices,
 // ka, kd, ks, n, color, specular, interpolation, span, weighting, light, intensity, scanline,
-// zoom, speed, tab, classroom, grid, edges, wireframe, dim, error-view, heat-scale.
+// zoom, speed, text-size, tab, classroom, grid, edges, wireframe, dim, error-view, heat-scale.
 // Throws InputError("set KEY: problem") on an unknown key or a bad value.
 void SetParam(AppState& s, const std::string& key, const std::vector<std::string>& values);
+
+// Text size (1 = 100%, 15 px text), for a projector: from kMinTextSize to kMaxTextSize; the
+// fonts and the panels' widths follow on the next frame. Throws InputError(what, "must be in
+// [0.5, 3]") for a value outside. StepTextSize: one step larger (+1) or smaller (-1), kept in range.
+inline constexpr float kMinTextSize = 0.5f, kMaxTextSize = 3.0f;
+void SetTextSize(AppState& s, float size, const std::string& what = "set text-size");
+void StepTextSize(AppState& s, int direction);
 
 void AddLight(AppState& s, Vec3 position);
 void RemoveLight(AppState& s, int index);

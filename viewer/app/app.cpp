@@ -92,18 +92,27 @@ RenderRequest RequestFor(const AppState& s, uint64_t id, Clock::time_point submi
     return req;
 }
 
-// The fixed layout for a display of w x h.
+// The fixed layout for a display of w x h, the text at `scale` (the side panels' least widths
+// and the bars' heights grow with it).
 struct Layout {
     PanelRect scene, raster, timeline, equation, side, status;
 };
-Layout ComputeLayout(float w, float h, float menu) {
+Layout ComputeLayout(float w, float h, float menu, float scale) {
     Layout l;
-    const float status = 30.0f;
-    const float left = std::max(260.0f, std::round(w * 0.219f));
-    const float right = std::max(380.0f, std::round(w * 0.328f));
+    const float status = std::round(30.0f * scale);
+    float left = std::max(std::round(260.0f * scale), std::round(w * 0.219f));
+    float right = std::max(std::round(380.0f * scale), std::round(w * 0.328f));
+    // A large text size on a small window: the image keeps at least 38% of the width (200 px at
+    // least), the two side panels share the rest.
+    const float sides = std::max(0.0f, w - std::max(200.0f, std::round(0.38f * w)));
+    if (left + right > sides) {
+        const float k = sides / (left + right);
+        left = std::round(left * k);
+        right = std::round(right * k);
+    }
     const float centre = std::max(200.0f, w - left - right);
     const float body = h - menu - status;
-    const float timeline = 150.0f;
+    const float timeline = std::round(150.0f * scale);
     const float equation = std::round(body * 0.43f);
     l.scene = {0, menu, left, body};
     l.raster = {left, menu, centre, body - timeline};
@@ -126,6 +135,8 @@ int RunViewerWindow(const cli::ViewArgs& args) {
     const int min_frames = args.frames > 0 ? args.frames : (args.screenshot.empty() ? 0 : 3);
 
     AppState s;
+    SetTextSize(s, args.text_size, "--text-size");
+    s.status.clear();  // (the opened target says what is on screen)
     if (args.scene_options.slices) s.scene_options.slices = args.scene_options.slices;
     if (!args.target.empty()) {
         OpenTarget(s, args.target);  // InputError: the command reports it and exits 1
@@ -159,8 +170,9 @@ int RunViewerWindow(const cli::ViewArgs& args) {
     io.IniFilename = nullptr;  // the layout is fixed; nothing to save (and tests stay deterministic)
     float xscale = 1.0f, yscale = 1.0f;
     glfwGetWindowContentScale(window, &xscale, &yscale);
-    LoadFonts(s, std::max(1.0f, xscale));
-    ApplyStyle();
+    s.display_scale = std::max(1.0f, xscale);
+    LoadFonts(s, s.display_scale * s.text_size);
+    ApplyStyle(UiFonts().scale);
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
 
@@ -247,6 +259,14 @@ int RunViewerWindow(const cli::ViewArgs& args) {
         }
 
         const Clock::time_point t_ui = Clock::now();
+        // A new text size: the fonts again at their new size (between frames, as ImGui asks), the
+        // renderer's font texture from them, the style's sizes to match.
+        if (const float scale = s.display_scale * s.text_size; scale != UiFonts().scale) {
+            ImGui_ImplOpenGL3_DestroyFontsTexture();
+            LoadFonts(s, scale);
+            ImGui_ImplOpenGL3_CreateFontsTexture();
+            ApplyStyle(scale);
+        }
         // The frame
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
@@ -261,7 +281,7 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             }
         }
         DrawMenuBar(s);
-        const Layout l = ComputeLayout(io.DisplaySize.x, io.DisplaySize.y, ImGui::GetFrameHeight());
+        const Layout l = ComputeLayout(io.DisplaySize.x, io.DisplaySize.y, ImGui::GetFrameHeight(), UiFonts().scale);
         DrawScenePanel(s, l.scene);
         DrawRasterView(s, l.raster);
         DrawTimeline(s, l.timeline);

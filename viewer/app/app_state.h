@@ -100,12 +100,19 @@ struct AppState {
     // Raster view
     float zoom = 1.0f, pan_x = 0.0f, pan_y = 0.0f;
     bool fit_pending = true;
+    // The last fit: the panel's size then and the zoom and pan it gave. While the view is as the
+    // fit left it, a panel of another size (a new text size, a resized window) is fitted again.
+    float fit_w = 0.0f, fit_h = 0.0f, fit_zoom = 0.0f, fit_pan_x = 0.0f, fit_pan_y = 0.0f;
     bool show_grid = true, show_edges = true, show_wireframe = false, dim_unreplayed = true;
     bool view_error = false;                 // show the error heat map instead of the image
     float heat_scale = 0.02f;
     std::vector<std::vector<Vec2>> wire;     // every polygon projected (for the wireframe)
 
     // Panels
+    // Text size: 1 = 15 px text. Larger for a projector at the back of a lecture hall (View > Text
+    // size, Ctrl+= / Ctrl+- / Ctrl+0, `set text-size`, --text-size); the panels' widths follow.
+    float text_size = 1.0f;
+    float display_scale = 1.0f;              // the monitor's content scale (HiDPI), from GLFW
     SideTab tab = SideTab::EdgeTable;
     bool show_help = false;
     ClassroomState classroom;

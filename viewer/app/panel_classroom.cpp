@@ -67,7 +67,7 @@ void DrawClassroom(AppState& s) {
         } else {
             ImGui::Text("Predict %s (%s):", e->label.c_str(), std::string(EventKindName(e->kind)).c_str());
         }
-        ImGui::SetNextItemWidth(160);
+        ImGui::SetNextItemWidth(Px(160));
         if (ImGui::InputDouble("##guess", &c.guess, 0.0, 0.0, "%.5f")) c.has_guess = true;
         ImGui::SameLine();
         if (ImGui::Button("Reveal (R)")) RevealStep(s);

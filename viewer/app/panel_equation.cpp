@@ -20,7 +20,7 @@ void OperandTable(const Event& e, bool hide_result) {
     if (!ImGui::BeginTable("operands", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                               ImGuiTableFlags_SizingStretchProp))
         return;
-    ImGui::TableSetupColumn("operand", ImGuiTableColumnFlags_WidthFixed, 90.0f);
+    ImGui::TableSetupColumn("operand", ImGuiTableColumnFlags_WidthFixed, Px(90.0f));
     ImGui::TableSetupColumn("value");
     ImGui::PushFont(UiFonts().mono);
     for (const Operand& o : e.AllOperands()) {
@@ -96,8 +96,8 @@ void WhittedEquation(const AppState& s, const RayTree& tree) {
     if (!ImGui::BeginTable("whitted", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                              ImGuiTableFlags_SizingStretchProp))
         return;
-    ImGui::TableSetupColumn("part", ImGuiTableColumnFlags_WidthFixed, 90.0f);
-    ImGui::TableSetupColumn("rays", ImGuiTableColumnFlags_WidthFixed, 40.0f);
+    ImGui::TableSetupColumn("part", ImGuiTableColumnFlags_WidthFixed, Px(90.0f));
+    ImGui::TableSetupColumn("rays", ImGuiTableColumnFlags_WidthFixed, Px(40.0f));
     ImGui::TableSetupColumn("adds to the pixel");
     ImGui::TableHeadersRow();
     ImGui::PushFont(UiFonts().mono);

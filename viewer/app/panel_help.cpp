@@ -1,6 +1,8 @@
 // Keyboard shortcuts and the help overlay that lists them (F1 or ?).
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
+
 #include "app/actions.h"
 #include "app/panels.h"
 
@@ -20,6 +22,7 @@ constexpr Shortcut kShortcuts[] = {
     {"Home / End", "first / last event of the scanline"},
     {"Space", "play / pause"},
     {"+ / -", "faster / slower playback"},
+    {"Ctrl+= / Ctrl+- / Ctrl+0", "larger / smaller / 100% text (for a projector)"},
     {"F", "fit the image in the view"},
     {"G / W / H", "pixel grid / wireframe / error heat map"},
     {"1 ... 6", "flat, gouraud, phong, fast-phong, raytrace, reference"},
@@ -48,9 +51,16 @@ void HandleShortcuts(AppState& s) {
     if (pressed(GLFW_KEY_HOME)) SeekReplay(s, 0);
     if (pressed(GLFW_KEY_END)) SeekReplay(s, s.replay.size() - 1);
     if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) s.playing = !s.playing;
-    if (pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD)) s.speed = std::min(s.speed * 1.5f, 2000.0f);
-    if (pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT)) s.speed = std::max(s.speed / 1.5f, 1.0f);
-    if (ctrl) return;
+    const bool larger = pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD);
+    const bool smaller = pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT);
+    if (ctrl) {  // the text size, as in a browser
+        if (larger) StepTextSize(s, +1);
+        if (smaller) StepTextSize(s, -1);
+        if (pressed(GLFW_KEY_0) || pressed(GLFW_KEY_KP_0)) SetTextSize(s, 1.0f);
+        return;
+    }
+    if (larger) s.speed = std::min(s.speed * 1.5f, 2000.0f);
+    if (smaller) s.speed = std::max(s.speed / 1.5f, 1.0f);
     if (pressed(GLFW_KEY_F)) s.fit_pending = true;
     if (pressed(GLFW_KEY_G)) s.show_grid = !s.show_grid;
     if (pressed(GLFW_KEY_W)) s.show_wireframe = !s.show_wireframe;
@@ -71,13 +81,13 @@ void DrawHelpOverlay(AppState& s) {
     if (!s.show_help) return;
     const ImVec2 ds = ImGui::GetIO().DisplaySize;
     ImGui::SetNextWindowPos(ImVec2(ds.x * 0.5f, ds.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-    ImGui::SetNextWindowSize(ImVec2(640, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(std::min(Px(640), ds.x - 20.0f), 0), ImGuiCond_Always);
     ImGui::SetNextWindowBgAlpha(0.96f);
     if (ImGui::Begin("Keyboard shortcuts", &s.show_help,
                      ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
                          ImGuiWindowFlags_NoSavedSettings)) {
         if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
-            ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, 230.0f);
+            ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, Px(230.0f));
             ImGui::TableSetupColumn("what", ImGuiTableColumnFlags_WidthStretch);
             for (const Shortcut& k : kShortcuts) {
                 ImGui::TableNextRow();

@@ -1,5 +1,7 @@
 // The menu bar: open a lesson, a built-in scene or a file; export; view toggles; help.
+#include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "app/actions.h"
 #include "app/panels.h"
@@ -38,7 +40,7 @@ void DrawMenuBar(AppState& s) {
         }
         if (ImGui::BeginMenu("Open file")) {
             ImGui::TextDisabled("lesson .json, scene .json, or OBJ / OFF / PLY / STL mesh");
-            ImGui::SetNextItemWidth(320);
+            ImGui::SetNextItemWidth(Px(320));
             const bool enter = ImGui::InputText("##path", s.open_path, sizeof s.open_path,
                                                 ImGuiInputTextFlags_EnterReturnsTrue);
             ImGui::SameLine();
@@ -69,6 +71,18 @@ void DrawMenuBar(AppState& s) {
         if (ImGui::MenuItem("Dim unreplayed pixels", nullptr, &s.dim_unreplayed)) s.image_dirty = true;
         ImGui::MenuItem("Error heat map", "H", &s.view_error);
         if (ImGui::MenuItem("Fit image", "F")) s.fit_pending = true;
+        ImGui::Separator();
+        if (ImGui::BeginMenu("Text size")) {  // for a projector
+            for (float v : {0.75f, 1.0f, 1.25f, 1.5f, 2.0f, 2.5f}) {
+                const std::string label = std::to_string(int(std::lround(v * 100.0f))) + "%";
+                if (ImGui::MenuItem(label.c_str(), v == 1.0f ? "Ctrl+0" : nullptr, std::fabs(s.text_size - v) < 1e-3f))
+                    SetTextSize(s, v);
+            }
+            ImGui::Separator();
+            if (ImGui::MenuItem("Larger", "Ctrl+=")) StepTextSize(s, +1);
+            if (ImGui::MenuItem("Smaller", "Ctrl+-")) StepTextSize(s, -1);
+            ImGui::EndMenu();
+        }
         ImGui::Separator();
         if (ImGui::MenuItem("Classroom mode", "C", &s.classroom.enabled)) ClassroomStartsHere(s);
         ImGui::EndMenu();

@@ -76,7 +76,10 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
     const int W = s.options.width, H = s.options.height;
     ImGuiIO& io = ImGui::GetIO();
 
-    // Fit: the largest zoom that shows the whole image (whole pixels when >= 1).
+    // Fit: the largest zoom that shows the whole image (whole pixels when >= 1). Again when the
+    // panel changed size and the view is still the last fit's.
+    const bool still_fitted = s.zoom == s.fit_zoom && s.pan_x == s.fit_pan_x && s.pan_y == s.fit_pan_y;
+    if (still_fitted && (size.x != s.fit_w || size.y != s.fit_h)) s.fit_pending = true;
     if (s.fit_pending && W > 0 && H > 0) {
         float z = std::min(size.x / W, size.y / H);
         if (z >= 1.0f) z = std::floor(z);
@@ -84,6 +87,11 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
         s.pan_x = std::floor((size.x - W * s.zoom) * 0.5f);
         s.pan_y = std::floor((size.y - H * s.zoom) * 0.5f);
         s.fit_pending = false;
+        s.fit_w = size.x;
+        s.fit_h = size.y;
+        s.fit_zoom = s.zoom;
+        s.fit_pan_x = s.pan_x;
+        s.fit_pan_y = s.pan_y;
     }
     if (std::isnan(s.pan_x) || std::isnan(s.pan_y)) {  // centre on the picked pixel
         const float cx = s.pick_x >= 0 ? s.pick_x + 0.5f : W * 0.5f;
@@ -174,10 +182,10 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
             for (size_t k = 0; k < n; ++k) {
                 const Vec3& a = tp.screen[k];
                 const Vec3& b = tp.screen[(k + 1) % n];
-                dl->AddLine(map(a.x, a.y), map(b.x, b.y), c, cur ? 2.0f : 1.0f);
+                dl->AddLine(map(a.x, a.y), map(b.x, b.y), c, cur ? Px(2.0f) : Px(1.0f));
             }
             if (cur)
-                for (size_t k = 0; k < n; ++k) dl->AddCircleFilled(map(tp.screen[k].x, tp.screen[k].y), 3.5f, c);
+                for (size_t k = 0; k < n; ++k) dl->AddCircleFilled(map(tp.screen[k].x, tp.screen[k].y), Px(3.5f), c);
         }
     }
 
@@ -192,9 +200,9 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
             auto x2 = OperandNumber(*geo, {"x2"}), y2 = OperandNumber(*geo, {"y2"});
             if (!(x1 && y1 && x2 && y2)) break;
             const ImVec2 v1 = map(float(*x1), float(*y1)), v2 = map(float(*x2), float(*y2));
-            dl->AddLine(v1, v2, IM_COL32(255, 140, 60, 255), 3.0f);
+            dl->AddLine(v1, v2, IM_COL32(255, 140, 60, 255), Px(3.0f));
             for (const auto& [v, name] : {std::pair{v1, "1"}, std::pair{v2, "2"}}) {
-                dl->AddCircleFilled(v, 5.0f, IM_COL32(255, 140, 60, 255));
+                dl->AddCircleFilled(v, Px(5.0f), IM_COL32(255, 140, 60, 255));
                 // (The name beside an end point inside the image, drawn past the image's clip.)
                 if (v.x >= i0.x && v.x <= i1.x && v.y >= i0.y && v.y <= i1.y) end_names.push_back({v, name});
             }
@@ -204,29 +212,29 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
 
     dl->PopClipRect();
     for (const auto& [v, name] : end_names)
-        dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + 7, v.y - 20), IM_COL32(255, 180, 110, 255), name);
+        dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + Px(7), v.y - Px(20)), IM_COL32(255, 180, 110, 255), name);
 
     // Current scanline (through the pixel centres) and points 4, 5
     if (trace && !s.replay.empty()) {
         const float yc = float(s.scanline) + 0.5f;
-        dl->AddLine(ImVec2(p0.x, map(0, yc).y), ImVec2(p0.x + size.x, map(0, yc).y), IM_COL32(80, 220, 255, 150), 1.0f);
+        dl->AddLine(ImVec2(p0.x, map(0, yc).y), ImVec2(p0.x + size.x, map(0, yc).y), IM_COL32(80, 220, 255, 150), Px(1.0f));
         char lbl[48];
         std::snprintf(lbl, sizeof lbl, "scanline y = %d", s.scanline);
         // At the panel's left end, or its right end when the current pixel (and its "p") or a
         // span end is under the label there.
         const float label_w = ImGui::CalcTextSize(lbl).x;
         float label_x = p0.x + 6;
-        auto under_label = [&](float x) { return x > label_x - 12 && x < label_x + label_w + 24; };
+        auto under_label = [&](float x) { return x > label_x - Px(12) && x < label_x + label_w + Px(24); };
         bool covered = false;
         if (const Event* e = s.replay.current(); e && e->x >= 0) covered = under_label(map(float(e->x), yc).x);
         for (const auto& [x, name] : SpanEnds(s)) covered = covered || under_label(map(float(x), yc).x);
         if (covered) label_x = p0.x + size.x - label_w - 6;
-        dl->AddText(ImVec2(label_x, map(0, yc).y - 17), IM_COL32(120, 230, 255, 255), lbl);
+        dl->AddText(ImVec2(label_x, map(0, yc).y - Px(17)), IM_COL32(120, 230, 255, 255), lbl);
         auto point = [&](double x, const char* name) {
             const ImVec2 c = map(float(x), yc);
-            dl->AddCircleFilled(c, 5.0f, IM_COL32(80, 220, 255, 255));
-            dl->AddCircle(c, 5.0f, IM_COL32(0, 0, 0, 255));
-            dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(c.x - 5, c.y + 6),
+            dl->AddCircleFilled(c, Px(5.0f), IM_COL32(80, 220, 255, 255));
+            dl->AddCircle(c, Px(5.0f), IM_COL32(0, 0, 0, 255));
+            dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(c.x - Px(5), c.y + Px(6)),
                         IM_COL32(120, 230, 255, 255), name);
         };
         for (const auto& [x, name] : SpanEnds(s)) point(x, name.c_str());
@@ -234,13 +242,13 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
     // Current pixel p (the event under the cursor) and the picked pixel
     auto mark = [&](int x, int y, ImU32 c, const char* name, float thick) {
         const ImVec2 a = map(float(x), float(y)), b = map(float(x + 1), float(y + 1));
-        const float pad = s.zoom < 6.0f ? 3.0f : 0.0f;
+        const float pad = s.zoom < 6.0f ? Px(3.0f) : 0.0f;
         dl->AddRect(ImVec2(a.x - pad, a.y - pad), ImVec2(b.x + pad, b.y + pad), c, 0.0f, 0, thick);
-        if (name) dl->AddText(ImVec2(b.x + pad + 2, a.y - pad - 16), c, name);
+        if (name) dl->AddText(ImVec2(b.x + pad + Px(2), a.y - pad - Px(16)), c, name);
     };
-    if (s.pick_x >= 0) mark(s.pick_x, s.pick_y, IM_COL32(255, 80, 200, 255), nullptr, 1.5f);
+    if (s.pick_x >= 0) mark(s.pick_x, s.pick_y, IM_COL32(255, 80, 200, 255), nullptr, Px(1.5f));
     if (const Event* e = s.replay.current(); e && e->x >= 0 && e->y >= 0)
-        mark(e->x, e->y, IM_COL32(255, 255, 255, 255), "p", 2.0f);
+        mark(e->x, e->y, IM_COL32(255, 255, 255, 255), "p", Px(2.0f));
     dl->PopClipRect();
 
     // Hover read-out

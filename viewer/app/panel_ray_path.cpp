@@ -72,7 +72,7 @@ void OrbitView(AppState& s, const RayTree* tree) {
     ImGui::SameLine();
     if (ImGui::RadioButton("scene", !s.orbit.frame_rays)) { s.orbit.frame_rays = false; s.orbit.distance = 0.0f; }
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    const ImVec2 size(ImGui::GetContentRegionAvail().x, 240.0f);
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, Px(240.0f));
     ImGui::InvisibleButton("orbit", size);
     ImGuiIO& io = ImGui::GetIO();
     if (ImGui::IsItemActive() && ImGui::IsMouseDragging(0, 1.0f)) {
@@ -116,14 +116,14 @@ void OrbitView(AppState& s, const RayTree* tree) {
     // Eye and lights
     ImVec2 q;
     if (project(sc.camera.eye, q)) {
-        dl->AddCircleFilled(q, 4.0f, IM_COL32(255, 255, 255, 255));
-        dl->AddText(ImVec2(q.x + 6, q.y - 8), IM_COL32(230, 230, 230, 255), "eye");
+        dl->AddCircleFilled(q, Px(4.0f), IM_COL32(255, 255, 255, 255));
+        dl->AddText(ImVec2(q.x + Px(6), q.y - Px(8)), IM_COL32(230, 230, 230, 255), "eye");
     }
     for (size_t i = 0; i < sc.lights.size(); ++i) {
         if (sc.lights[i].kind == LightKind::Directional) continue;
         if (project(sc.lights[i].position, q)) {
-            dl->AddCircleFilled(q, 5.0f, IM_COL32(255, 220, 80, 255));
-            dl->AddText(ImVec2(q.x + 6, q.y - 8), IM_COL32(255, 220, 80, 255), ("light " + std::to_string(i)).c_str());
+            dl->AddCircleFilled(q, Px(5.0f), IM_COL32(255, 220, 80, 255));
+            dl->AddText(ImVec2(q.x + Px(6), q.y - Px(8)), IM_COL32(255, 220, 80, 255), ("light " + std::to_string(i)).c_str());
         }
     }
     // The ray tree
@@ -136,24 +136,27 @@ void OrbitView(AppState& s, const RayTree* tree) {
             const bool blocked = n.kind == RayKind::Shadow && n.visibility < 0.5f;
             segment(n.origin, end, blocked ? IM_COL32(255, 70, 70, 255) : RayColor(n.kind),
                     n.kind == RayKind::Primary ? 2.0f : 1.5f);
-            if (n.hit && project(n.point, q)) dl->AddCircleFilled(q, 3.0f, RayColor(n.kind));
+            if (n.hit && project(n.point, q)) dl->AddCircleFilled(q, Px(3.0f), RayColor(n.kind));
             if (blocked && n.hit && project(n.point, q)) {  // an X where the shadow ray is blocked
-                dl->AddLine(ImVec2(q.x - 5, q.y - 5), ImVec2(q.x + 5, q.y + 5), IM_COL32(255, 70, 70, 255), 2.0f);
-                dl->AddLine(ImVec2(q.x - 5, q.y + 5), ImVec2(q.x + 5, q.y - 5), IM_COL32(255, 70, 70, 255), 2.0f);
+                const float r = Px(5.0f);
+                dl->AddLine(ImVec2(q.x - r, q.y - r), ImVec2(q.x + r, q.y + r), IM_COL32(255, 70, 70, 255), Px(2.0f));
+                dl->AddLine(ImVec2(q.x - r, q.y + r), ImVec2(q.x + r, q.y - r), IM_COL32(255, 70, 70, 255), Px(2.0f));
             }
         }
     }
     // Legend
-    float lx = p0.x + 8;
+    float lx = p0.x + Px(8);
+    const float line_h = ImGui::GetTextLineHeight(), legend_y = p0.y + size.y - line_h - Px(2);
     const std::pair<ImU32, const char*> legend[] = {{RayColor(RayKind::Primary), "primary"},
                                                     {RayColor(RayKind::Shadow), "shadow"},
                                                     {RayColor(RayKind::Reflection), "reflect"},
                                                     {RayColor(RayKind::Refraction), "refract"},
                                                     {IM_COL32(255, 70, 70, 255), "blocked"}};
     for (const auto& [col, name] : legend) {
-        dl->AddLine(ImVec2(lx, p0.y + size.y - 10), ImVec2(lx + 12, p0.y + size.y - 10), col, 2.0f);
-        dl->AddText(ImVec2(lx + 15, p0.y + size.y - 18), IM_COL32(200, 200, 200, 255), name);
-        lx += 26 + ImGui::CalcTextSize(name).x;
+        const float mid = legend_y + 0.5f * line_h;
+        dl->AddLine(ImVec2(lx, mid), ImVec2(lx + Px(12), mid), col, Px(2.0f));
+        dl->AddText(ImVec2(lx + Px(15), legend_y), IM_COL32(200, 200, 200, 255), name);
+        lx += Px(26) + ImGui::CalcTextSize(name).x;
     }
     {  // the hint on a dark plate, legible over the wireframe behind it
         const char* hint = "drag: orbit   wheel: zoom";

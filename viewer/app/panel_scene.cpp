@@ -42,7 +42,7 @@ void LessonBox(AppState& s) {
         const ImGuiStyle& style = ImGui::GetStyle();
         const float wrap = std::max(40.0f, ImGui::GetContentRegionAvail().x - 2.0f * style.WindowPadding.x - style.ScrollbarSize);
         const float height = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap).y + 2.0f * style.WindowPadding.y + 4.0f;
-        ImGui::BeginChild("lesson_text", ImVec2(0, std::clamp(height, 60.0f, 260.0f)), true);
+        ImGui::BeginChild("lesson_text", ImVec2(0, std::clamp(height, Px(60.0f), Px(260.0f))), true);
         ImGui::PushTextWrapPos(0.0f);
         ImGui::TextUnformatted(text.c_str());
         ImGui::PopTextWrapPos();
@@ -88,13 +88,13 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
         // Fast Phong: the form of the quadratic (Eq 14-48) and the guard that refuses it.
         const char* form_labels[] = {"vertex (textbook)", "centroid", "quadratic"};  // FastPhongForm order
         int form = int(s.options.fast_phong);
-        ImGui::SetNextItemWidth(150);
+        ImGui::SetNextItemWidth(Px(150));
         if (ImGui::Combo("form", &form, form_labels, 3))
             TrySet(s, "fast-phong", {std::string(FastPhongFormName(FastPhongForm(form)))});
         HelpMarker("Where the Taylor series of Eq 14-46 is expanded: about vertex 0 (the textbook) or the "
                    "centroid; or the quadratic through six exact samples (vertices and edge midpoints).");
         float levels = s.options.fast_phong_tolerance * 255.0f;
-        ImGui::SetNextItemWidth(150);
+        ImGui::SetNextItemWidth(Px(150));
         if (ImGui::SliderFloat("guard", &levels, 0.25f, 255.0f, "%.2f / 255", ImGuiSliderFlags_Logarithmic))
             TrySet(s, "guard-tolerance", {std::to_string(levels)});
         HelpMarker("The guard's tolerance: a triangle whose quadratic it estimates to be further than this from "
@@ -117,7 +117,7 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
     int size_idx = -1;
     for (int i = 0; i < 5; ++i)
         if (std::to_string(s.options.width) == sizes[i] && s.options.width == s.options.height) size_idx = i;
-    ImGui::SetNextItemWidth(120);
+    ImGui::SetNextItemWidth(Px(120));
     char size_label[32];
     std::snprintf(size_label, sizeof size_label, "%dx%d", s.options.width, s.options.height);
     if (ImGui::BeginCombo("image size", size_label)) {
@@ -127,12 +127,12 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
     }
     if (IsBuiltinScene(s.scene_spec)) {
         int slices = s.scene_options.slices.value_or(64);
-        ImGui::SetNextItemWidth(120);
+        ImGui::SetNextItemWidth(Px(120));
         if (ImGui::SliderInt("slices", &slices, 3, 256) ) TrySet(s, "slices", {std::to_string(slices)});
     }
     const char* weights[] = {"unweighted", "area", "angle"};
     int w = int(s.scene_options.weighting);
-    ImGui::SetNextItemWidth(120);
+    ImGui::SetNextItemWidth(Px(120));
     if (ImGui::Combo("normals", &w, weights, 3)) TrySet(s, "weighting", {weights[w]});
     HelpMarker("Vertex normals: unweighted is Eq 14-37 (the normalized sum of the face normals); area and angle "
                "weight each face normal. Built-in spheres keep their analytic normals unless you change this.");
@@ -152,7 +152,7 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
     if (!sc.objects.empty()) {
         Material& m = sc.objects[size_t(std::clamp(s.selected_object, 0, int(sc.objects.size()) - 1))].material;
         bool changed = false;
-        ImGui::PushItemWidth(150);
+        ImGui::PushItemWidth(Px(150));
         changed |= ImGui::SliderFloat("k_a ambient", &m.k_a, 0.0f, 1.0f, "%.3f");
         changed |= ImGui::SliderFloat("k_d diffuse", &m.k_d, 0.0f, 1.0f, "%.3f");
         changed |= ImGui::SliderFloat("k_s specular", &m.k_s, 0.0f, 1.0f, "%.3f");
@@ -171,13 +171,13 @@ void DrawScenePanel(AppState& s, const PanelRect& r) {
         bool changed = false;
         ImGui::Text("%zu", i);
         ImGui::SameLine();
-        ImGui::SetNextItemWidth(170);
+        ImGui::SetNextItemWidth(Px(170));
         if (l.kind == LightKind::Directional) changed |= ImGui::DragFloat3("dir", &l.direction.x, 0.02f, -1.0f, 1.0f, "%.2f");
         else changed |= ImGui::DragFloat3("pos", &l.position.x, 0.05f, -50.0f, 50.0f, "%.2f");
         ImGui::SameLine();
         if (ImGui::SmallButton("x")) remove = int(i);
         float I = (l.intensity.x + l.intensity.y + l.intensity.z) / 3.0f;
-        ImGui::SetNextItemWidth(170);
+        ImGui::SetNextItemWidth(Px(170));
         ImGui::Indent(16);
         if (ImGui::SliderFloat("I_l", &I, 0.0f, 2.0f, "%.3f")) {
             l.intensity = Color(I);

@@ -13,8 +13,8 @@ void DrawStatusBar(AppState& s, const PanelRect& r, const std::string& progress,
         return;
     }
     if (!progress.empty()) {
-        ImGui::SetNextItemWidth(140);
-        ImGui::ProgressBar(fraction, ImVec2(140, 0), "");
+        ImGui::SetNextItemWidth(Px(140));
+        ImGui::ProgressBar(fraction, ImVec2(Px(140), 0), "");
         ImGui::SameLine();
         ImGui::TextUnformatted(progress.c_str());
     } else if (s.frame && s.render_error.empty()) {

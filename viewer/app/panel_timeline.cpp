@@ -27,7 +27,11 @@ ImU32 KindColor(EventKind k) {
     }
 }
 
+// A step button on the row, or on the next one when the row is full (a large text size in a
+// narrow window).
 bool StepButton(const char* label, const char* tip) {
+    const float w = ImGui::CalcTextSize(label).x + 2.0f * ImGui::GetStyle().FramePadding.x;
+    if (w > ImGui::GetContentRegionAvail().x) ImGui::NewLine();
     const bool pressed = ImGui::Button(label);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
     ImGui::SameLine();
@@ -45,8 +49,8 @@ void DrawTimeline(AppState& s, const PanelRect& r) {
     const int cur = s.replay.cursor();
 
     // Row 1: the step buttons, back on the left, forward on the right of play.
-    ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(5, 3));
-    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(4, 5));
+    ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(Px(5), Px(3)));
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(Px(4), Px(5)));
     if (StepButton("|<", "first event (Home)")) SeekReplay(s, 0);
     if (StepButton("<poly", "previous polygon (Shift+PgUp)")) StepReplay(s, StepUnit::Polygon, -1);
     if (StepButton("<span", "previous span (Ctrl+Left)")) StepReplay(s, StepUnit::Span, -1);
@@ -62,7 +66,7 @@ void DrawTimeline(AppState& s, const PanelRect& r) {
     ImGui::NewLine();
 
     // Row 2: scanline and speed
-    ImGui::SetNextItemWidth(110);
+    ImGui::SetNextItemWidth(Px(110));
     int y = s.scanline;
     if (ImGui::InputInt("scanline", &y, 1, 10)) {
         s.after_trace = AppState::AfterTrace::Start;
@@ -70,12 +74,12 @@ void DrawTimeline(AppState& s, const PanelRect& r) {
     }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Up / Down: previous / next scanline");
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(150);
+    ImGui::SetNextItemWidth(Px(150));
     ImGui::SliderFloat("events/s", &s.speed, 1.0f, 2000.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
     ImGui::SameLine();
     const char* units[] = {"event", "pixel", "span", "scanline", "polygon"};
     int u = int(s.play_unit);
-    ImGui::SetNextItemWidth(90);
+    ImGui::SetNextItemWidth(Px(90));
     if (ImGui::Combo("play by", &u, units, 5)) s.play_unit = StepUnit(u);
 
     // Row 3: the seek slider, and the event strip coloured by kind under it
@@ -87,7 +91,7 @@ void DrawTimeline(AppState& s, const PanelRect& r) {
         if (ImGui::SliderInt("##seek", &seek, 0, n - 1, fmt)) SeekReplay(s, seek);
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const ImVec2 a = ImGui::GetCursorScreenPos();
-        const float w = ImGui::GetContentRegionAvail().x, h = 14.0f;
+        const float w = ImGui::GetContentRegionAvail().x, h = Px(14.0f);
         dl->AddRectFilled(a, ImVec2(a.x + w, a.y + h), IM_COL32(30, 33, 40, 255));
         const Trace& t = *s.replay.trace();
         for (int i = 0; i < n; ++i) {  // one column per event, the most important kind wins
@@ -97,9 +101,9 @@ void DrawTimeline(AppState& s, const PanelRect& r) {
             dl->AddLine(ImVec2(x, top), ImVec2(x, a.y + h), KindColor(k));
         }
         const float cx = a.x + (n > 1 ? w * float(cur) / float(n - 1) : 0.0f);
-        dl->AddTriangleFilled(ImVec2(cx - 5, a.y + h + 7), ImVec2(cx + 5, a.y + h + 7), ImVec2(cx, a.y + h),
+        dl->AddTriangleFilled(ImVec2(cx - Px(5), a.y + h + Px(7)), ImVec2(cx + Px(5), a.y + h + Px(7)), ImVec2(cx, a.y + h),
                               IM_COL32(255, 255, 255, 255));
-        ImGui::Dummy(ImVec2(w, h + 8));
+        ImGui::Dummy(ImVec2(w, h + Px(8)));
         if (ImGui::IsItemHovered())
             ImGui::SetTooltip("One tick per event: yellow polygon, orange vertex shading, green edges,\n"
                               "cyan spans, grey pixels, violet fast Phong, red guard decisions.");

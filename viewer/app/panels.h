@@ -40,10 +40,16 @@ struct Fonts {
     ImFont* ui = nullptr;
     ImFont* mono = nullptr;
     ImFont* big = nullptr;
+    float scale = 0.0f;  // what the atlas was built for: the display's scale times the text size
 };
 Fonts& UiFonts();
+// The fonts at `scale` times their base sizes (15 px text) into ImGui's atlas, replacing what was
+// there (between frames: the caller rebuilds the renderer's font texture).
 void LoadFonts(AppState& s, float scale);
-void ApplyStyle();
+// The viewer's style, its sizes (padding, spacing, rounding) times `scale`.
+void ApplyStyle(float scale);
+// A layout length given at text size 100% (a field's width, a column's), at the current size.
+inline float Px(float v) { return v * UiFonts().scale; }
 // Text with the non-ASCII symbols replaced when the font lacks them.
 std::string U(const AppState& s, const std::string& text);
 void ColorSwatch(const char* id, const Color& c, float size = 0.0f);

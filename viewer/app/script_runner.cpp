@@ -48,7 +48,7 @@ int KeyFromName(const std::string& name_in, bool& shift, bool& ctrl) {
         {"space", GLFW_KEY_SPACE}, {"home", GLFW_KEY_HOME}, {"end", GLFW_KEY_END},
         {"pageup", GLFW_KEY_PAGE_UP}, {"pagedown", GLFW_KEY_PAGE_DOWN}, {"escape", GLFW_KEY_ESCAPE},
         {"enter", GLFW_KEY_ENTER}, {"tab", GLFW_KEY_TAB}, {"f1", GLFW_KEY_F1}, {"slash", GLFW_KEY_SLASH},
-        {"?", GLFW_KEY_SLASH}, {"plus", GLFW_KEY_EQUAL}, {"minus", GLFW_KEY_MINUS},
+        {"?", GLFW_KEY_SLASH}, {"plus", GLFW_KEY_EQUAL}, {"=", GLFW_KEY_EQUAL}, {"minus", GLFW_KEY_MINUS},
     };
     for (const Named& k : kKeys)
         if (name == k.name) {

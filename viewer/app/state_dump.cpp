@@ -4,6 +4,7 @@
 
 #include "app/actions.h"
 #include "app/equation_text.h"
+#include "app/panels.h"
 #include "core/atomic_file.h"
 
 namespace shadelab::app {
@@ -30,6 +31,8 @@ std::string DumpState(const AppState& s) {
     j["span_eval"] = std::string(SpanEvalName(s.options.span_eval));
     j["interpolation"] = std::string(InterpolationName(s.options.interpolation));
     j["tab"] = SideTabName(s.tab);
+    j["text_size"] = s.text_size;
+    j["font_px"] = UiFonts().ui ? double(UiFonts().ui->FontSize) : 0.0;  // the text's height in pixels
     j["ray_frame"] = s.orbit.frame_rays ? "rays" : "scene";
     j["scanline"] = s.scanline;
     j["render_error"] = s.render_error;

@@ -28,7 +28,10 @@ bool BeginPanel(const char* title, const PanelRect& r, ImGuiWindowFlags extra) {
 
 void LoadFonts(AppState& s, float scale) {
     ImGuiIO& io = ImGui::GetIO();
+    io.Fonts->Clear();
     Fonts& f = UiFonts();
+    f = Fonts{};
+    f.scale = scale;
     // Latin-1, Greek, punctuation, super/subscripts, arrows and the math operators.
     static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F,
                                       0x2190, 0x21FF, 0x2200, 0x22FF, 0x25A0, 0x25FF, 0};
@@ -51,9 +54,10 @@ void LoadFonts(AppState& s, float scale) {
     io.FontDefault = f.ui;
 }
 
-void ApplyStyle() {
-    ImGui::StyleColorsDark();
+void ApplyStyle(float scale) {
     ImGuiStyle& st = ImGui::GetStyle();
+    st = ImGuiStyle();
+    ImGui::StyleColorsDark();
     st.WindowRounding = 0.0f;
     st.FrameRounding = 3.0f;
     st.GrabRounding = 3.0f;
@@ -82,6 +86,7 @@ void ApplyStyle() {
     c[ImGuiCol_TabActive] = ImVec4(0.25f, 0.36f, 0.52f, 1.0f);
     c[ImGuiCol_TabHovered] = ImVec4(0.30f, 0.42f, 0.58f, 1.0f);
     c[ImGuiCol_PlotHistogram] = ImVec4(0.35f, 0.62f, 0.90f, 1.0f);
+    st.ScaleAllSizes(scale);
 }
 
 std::string U(const AppState& s, const std::string& text) {

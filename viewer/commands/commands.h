@@ -92,6 +92,7 @@ struct ViewArgs {
     std::string script;
     std::string dump_state;
     std::string size = "1280x800";
+    float text_size = 1.0f;    // 1 = 100% (15 px text); larger for a projector
     bool headless_fallback = false;  // no display: export the lesson's figures instead
 };
 
