@@ -79,5 +79,42 @@ TEST(Rasterize, TextLeavesInk) {
     EXPECT_NEAR(TextWidth("I4", 10.0f), 12.0f, 6.0f);  // two 6-unit glyph advances at scale 1
 }
 
+// `shadelab export --scale 2`: the same figure at twice the size, for slides. A render drawn 1:1
+// becomes 2x2 blocks of its exact pixel values, a rectangle on whole pixels covers exactly the
+// doubled pixels, a half-covered pixel becomes one covered and one uncovered pixel, and text
+// leaves about four times the ink.
+TEST(Rasterize, ScaledTwiceIsTheSameFigureAtTwiceTheSize) {
+    auto src = std::make_shared<Image>(3, 2);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x) src->at(x, y) = Color(0.1f * float(x), 0.123f, 0.3f * float(y));
+    Drawing d(40, 20, Color(1.0f));
+    d.Picture(Vec2(0.0f), 3.0f, 2.0f, src);
+    d.Rect(Vec2(4.0f, 0.0f), Vec2(6.5f, 2.0f), Fill(Color(1.0f, 0.0f, 0.0f)));
+    const Image one = Rasterize(d), two = Rasterize(d, 2);
+    ASSERT_EQ(two.width, 80);
+    ASSERT_EQ(two.height, 40);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 6; ++x) EXPECT_EQ(two.at(x, y), src->at(x / 2, y / 2)) << x << "," << y;
+    for (int y = 0; y < 4; ++y) {
+        for (int x = 8; x < 13; ++x) EXPECT_EQ(two.at(x, y), Color(1.0f, 0.0f, 0.0f)) << x << "," << y;
+        // Pixel 6 of the 1x figure is half red: at 2x its halves are pixels 12 (red, above) and 13
+        // (white); at 1x it averages its 3 x 3 samples, one column of which (x = 6.17) is red.
+        EXPECT_EQ(two.at(13, y), Color(1.0f)) << y;
+        EXPECT_NEAR(one.at(6, y / 2).y, 2.0 / 3.0, 1e-6);
+    }
+    Drawing t(60, 20, Color(1.0f));
+    t.Text(Vec2(2.0f, 15.0f), "I4 = 0.5");
+    auto ink = [](const Image& img) {
+        double sum = 0.0;
+        for (const Color& c : img.pixels) sum += 1.0 - c.x;
+        return sum;
+    };
+    const double ink1 = ink(Rasterize(t)), ink2 = ink(Rasterize(t, 2));
+    EXPECT_GT(ink1, 10.0);
+    EXPECT_NEAR(ink2 / ink1, 4.0, 0.4);
+    EXPECT_THROW(Rasterize(t, 0), std::invalid_argument);
+    EXPECT_THROW(Rasterize(t, kMaxPngScale + 1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace shadelab::lessons

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
     c_export->add_option("LESSON", exp.lessons, "Lesson files (lessons/*.json) or names")->required();
     c_export->add_option("--out", exp.out, "Output folder")->required();
     c_export->add_flag("--quick", exp.quick, "Smaller renders");
+    c_export->add_option("--scale", exp.scale, "PNGs at 1 to 4 times the figures' size, for slides (SVGs are vectors)");
 
     // bench
     BenchArgs bench;

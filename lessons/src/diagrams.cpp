@@ -624,7 +624,8 @@ FigureResult NormalInterpolation(const FigureSpec& spec, const FigureOptions& o)
     Tag(d, F(P1 + L * N1.vec3()), Vec2(6.0f, -2.0f), "N1", kBlue, 12.0f);
     Tag(d, F(P2 + L * N2.vec3()), Vec2(6.0f, -2.0f), "N2", kBlue, 12.0f);
     Tag(d, F(P4 + L * n4->result.vec3()), Vec2(-6.0f, -4.0f), "N", kRed, 13.0f);
-    Tag(d, F(P4), Vec2(-10.0f, 16.0f), "scan line y", kOrange, 10.0f, false);
+    // (At the dashed line's right end: below point 4 it crossed edge 1-2 on its way to vertex 2.)
+    Tag(d, F(P5 + dir * ext), Vec2(6.0f, 4.0f), "scan line y", kOrange, 10.0f, false);
     Tag(d, F(P5 + L * n5->result.vec3()), Vec2(6.0f, -2.0f), "N5", kRed, 10.0f, false);
 
     Lines Lt;

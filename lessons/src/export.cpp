@@ -24,17 +24,20 @@ nlohmann::ordered_json NumberJson(double v) {
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> EncodeFigure(const Lesson& lesson, const FigureSpec& spec,
-                                                             const FigureResult& result) {
+                                                             const FigureResult& result, int png_scale) {
     std::vector<std::pair<std::string, std::string>> files;
     for (const std::string& fmt : spec.formats) {
         std::string rel = lesson.id + "/" + spec.name + "." + fmt;
-        if (fmt == "png") files.push_back({rel, EncodePng(Rasterize(result.drawing))});
+        if (fmt == "png") files.push_back({rel, EncodePng(Rasterize(result.drawing, png_scale))});
         else files.push_back({rel, ToSvg(result.drawing, result.title)});
     }
     return files;
 }
 
 ExportResult ExportLessons(const std::vector<std::string>& names, const ExportOptions& options) {
+    if (options.png_scale < 1 || options.png_scale > kMaxPngScale)
+        throw InputError("--scale", std::to_string(options.png_scale) + " is out of range [1, " +
+                                        std::to_string(kMaxPngScale) + "]");
     // 1. Read every lesson: a malformed one stops the export before anything is written.
     std::vector<Lesson> lessons;
     for (const std::string& n : names) lessons.push_back(LoadLesson(n));
@@ -66,7 +69,7 @@ ExportResult ExportLessons(const std::vector<std::string>& names, const ExportOp
             ef.height = fr.drawing.height();
             ef.values = fr.values;
             ef.notes = fr.notes;
-            for (auto& f : EncodeFigure(lesson, spec, fr)) {
+            for (auto& f : EncodeFigure(lesson, spec, fr, options.png_scale)) {
                 ef.files.push_back(f.first);
                 files.push_back(std::move(f));
             }
@@ -78,9 +81,11 @@ ExportResult ExportLessons(const std::vector<std::string>& names, const ExportOp
     nlohmann::ordered_json index;
     index["format_version"] = 1;
     index["quick"] = options.quick;
+    index["png_scale"] = options.png_scale;
     nlohmann::ordered_json jl = nlohmann::ordered_json::array();
     std::string md = "# shadelab lesson figures\n\nMade by `shadelab export`" +
                      std::string(options.quick ? " --quick" : "") +
+                     (options.png_scale > 1 ? " --scale " + std::to_string(options.png_scale) : std::string()) +
                      " from the lesson files; every number in them comes from a render or a trace.\n";
     for (const Lesson& lesson : lessons) {
         nlohmann::ordered_json l;

@@ -14,6 +14,7 @@ namespace shadelab::lessons {
 struct ExportOptions {
     std::string out_dir = "figures";
     bool quick = false;
+    int png_scale = 1;  // PNGs at this many times the figure's size (1 to kMaxPngScale; SVGs are vectors)
 };
 
 struct ExportedFigure {
@@ -32,8 +33,9 @@ struct ExportResult {
 // Loads every lesson first (all errors before any output), then builds and writes.
 ExportResult ExportLessons(const std::vector<std::string>& lessons, const ExportOptions& options);
 
-// The figure files of one figure in memory: {relative path, bytes}.
+// The figure files of one figure in memory: {relative path, bytes}; the PNG at `png_scale` times
+// the figure's size.
 std::vector<std::pair<std::string, std::string>> EncodeFigure(const Lesson& lesson, const FigureSpec& spec,
-                                                             const FigureResult& result);
+                                                             const FigureResult& result, int png_scale = 1);
 
 }  // namespace shadelab::lessons

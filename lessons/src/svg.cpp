@@ -125,8 +125,9 @@ std::vector<std::pair<Vec2, Vec2>> Dashes(const std::vector<Vec2>& pts, float on
 
 struct Canvas {
     int w, h;  // samples
+    float k;   // samples per figure pixel: kSuper times the PNG's scale
     std::vector<Color> c;
-    Canvas(int W, int H, Color bg) : w(W), h(H), c(size_t(W) * H, bg) {}
+    Canvas(int W, int H, float K, Color bg) : w(W), h(H), k(K), c(size_t(W) * H, bg) {}
     void Blend(const Mask& m, Color color, float alpha) {
         for (int y = std::max(0, m.y0); y < std::min(h, m.y1); ++y)
             for (int x = std::max(0, m.x0); x < std::min(w, m.x1); ++x)
@@ -157,14 +158,14 @@ void Bounds(const std::vector<Vec2>& pts, Vec2& lo, Vec2& hi) {
 void DrawStroke(Canvas& cv, const std::vector<Vec2>& pts_in, bool closed, const Style& s) {
     if (s.stroke_width <= 0.0f || pts_in.size() < 2) return;
     std::vector<Vec2> pts;
-    for (Vec2 p : pts_in) pts.push_back(p * float(kSuper));
+    for (Vec2 p : pts_in) pts.push_back(p * cv.k);
     if (closed) pts.push_back(pts.front());
-    float w = std::max(1.0f, s.stroke_width * kSuper);
+    float w = std::max(1.0f, s.stroke_width * cv.k);
     Vec2 lo, hi;
     Bounds(pts, lo, hi);
     Mask m = MaskFor(cv, lo, hi, w);
     if (s.dashed) {
-        for (auto [a, b] : Dashes(pts, 6.0f * kSuper, 4.0f * kSuper)) StrokeSegment(m, a, b, w);
+        for (auto [a, b] : Dashes(pts, 6.0f * cv.k, 4.0f * cv.k)) StrokeSegment(m, a, b, w);
     } else {
         for (size_t i = 0; i + 1 < pts.size(); ++i) {
             StrokeSegment(m, pts[i], pts[i + 1], w);
@@ -178,7 +179,7 @@ void DrawStroke(Canvas& cv, const std::vector<Vec2>& pts_in, bool closed, const 
 void DrawFill(Canvas& cv, const std::vector<Vec2>& pts_in, const Style& s) {
     if (!s.filled || pts_in.size() < 3) return;
     std::vector<Vec2> pts;
-    for (Vec2 p : pts_in) pts.push_back(p * float(kSuper));
+    for (Vec2 p : pts_in) pts.push_back(p * cv.k);
     Vec2 lo, hi;
     Bounds(pts, lo, hi);
     Mask m = MaskFor(cv, lo, hi, 1.0f);
@@ -201,9 +202,9 @@ void DrawText(Canvas& cv, const Primitive& p) {
     std::vector<char> str(text.begin(), text.end());
     str.push_back('\0');
     int quads = stb_easy_font_print(0.0f, 0.0f, str.data(), nullptr, buf.data(), int(buf.size()));
-    float k = scale * kSuper;
-    Vec2 origin = o * float(kSuper);
-    Mask m = MaskFor(cv, origin - Vec2(2.0f), origin + Vec2(width * kSuper + 4.0f, 14.0f * k), 2.0f);
+    float k = scale * cv.k;
+    Vec2 origin = o * cv.k;
+    Mask m = MaskFor(cv, origin - Vec2(2.0f), origin + Vec2(width * cv.k + 4.0f, 14.0f * k), 2.0f);
     float bold = p.text_style.bold ? 0.45f * k : 0.0f;
     for (int q = 0; q < quads; ++q) {
         float v[16];  // the quad's four vertices: x, y, z and a packed colour, 16 bytes each
@@ -218,8 +219,8 @@ void DrawText(Canvas& cv, const Primitive& p) {
 void DrawPicture(Canvas& cv, const Primitive& p) {
     const Image& img = *p.image;
     if (img.width <= 0 || img.height <= 0) return;
-    int x0 = int(std::lround(p.points[0].x * kSuper)), y0 = int(std::lround(p.points[0].y * kSuper));
-    int w = int(std::lround(p.width * kSuper)), h = int(std::lround(p.height * kSuper));
+    int x0 = int(std::lround(p.points[0].x * cv.k)), y0 = int(std::lround(p.points[0].y * cv.k));
+    int w = int(std::lround(p.width * cv.k)), h = int(std::lround(p.height * cv.k));
     for (int y = std::max(0, y0); y < std::min(cv.h, y0 + h); ++y) {
         int sy = std::min(img.height - 1, int((int64_t(y - y0) * img.height) / h));
         for (int x = std::max(0, x0); x < std::min(cv.w, x0 + w); ++x) {
@@ -448,8 +449,10 @@ std::string ToSvg(const Drawing& d, const std::string& title) {
     return s;
 }
 
-Image Rasterize(const Drawing& d) {
-    Canvas cv(d.width() * kSuper, d.height() * kSuper, d.background());
+Image Rasterize(const Drawing& d, int scale) {
+    if (scale < 1 || scale > kMaxPngScale) throw std::invalid_argument("Rasterize: scale out of range");
+    const int W = d.width() * scale, H = d.height() * scale;
+    Canvas cv(W * kSuper, H * kSuper, float(kSuper * scale), d.background());
     for (const Primitive& p : d.primitives()) {
         switch (p.kind) {
             case Primitive::Kind::Polyline: DrawStroke(cv, p.points, false, p.style); break;
@@ -459,7 +462,7 @@ Image Rasterize(const Drawing& d) {
                 break;
             case Primitive::Kind::Circle: {
                 std::vector<Vec2> pts;
-                int n = std::clamp(int(p.radius * 2.0f), 16, 128);
+                int n = std::clamp(int(p.radius * 2.0f * float(scale)), 16, 128);
                 for (int i = 0; i < n; ++i) {
                     double a = 2.0 * M_PI * i / n;
                     pts.push_back(p.points[0] + Vec2(float(p.radius * std::cos(a)), float(p.radius * std::sin(a))));
@@ -473,10 +476,10 @@ Image Rasterize(const Drawing& d) {
         }
     }
     // Box filter down; a pixel whose samples are all equal keeps that exact value, so a render
-    // drawn 1:1 reaches the PNG unchanged.
-    Image out(d.width(), d.height());
-    for (int y = 0; y < d.height(); ++y)
-        for (int x = 0; x < d.width(); ++x) {
+    // drawn 1:1 reaches the PNG unchanged (at scale s, each of its pixels as s x s equal pixels).
+    Image out(W, H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
             const Color first = cv.c[size_t(y * kSuper) * cv.w + size_t(x * kSuper)];
             bool same = true;
             DVec3 sum(0.0);

@@ -75,8 +75,10 @@ private:
 // The SVG document (UTF-8). `title` goes into <title> (may be empty). Pictures are embedded as
 // base64 PNG data URIs.
 std::string ToSvg(const Drawing& drawing, const std::string& title = "");
-// The drawing rasterized at its own size.
-Image Rasterize(const Drawing& drawing);
+// The drawing rasterized at `scale` times its own size (1 to kMaxPngScale: 2 for slides on a
+// high-resolution projector); everything, text and line widths included, scaled alike.
+inline constexpr int kMaxPngScale = 4;
+Image Rasterize(const Drawing& drawing, int scale = 1);
 
 // Helpers shared by the figure code.
 std::string Base64(const std::string& bytes);

@@ -25,6 +25,30 @@ grep -q '^4\. \*\*Incremental steps\.\*\* Moving down one scanline' "$tmp/a/inde
 python3 -c "import json,sys; l=json.load(open(sys.argv[1]))['lessons'][0]; assert len(l['steps']) == 7 and l['steps'][3]['figure'] == 'incremental-step'" \
     "$tmp/a/index.json" || { echo "FAIL export: index.json lacks the lesson's steps"; fail=1; }
 
+# 1b. --scale 2: every PNG at twice its figure's size, the SVGs the same bytes; out of range:
+# one line, nothing written.
+check "export --scale 2" 0 "$bin" export 03-gouraud --quick --scale 2 --out "$tmp/s2"
+python3 - "$tmp/a" "$tmp/s2" <<'PY' || { echo "FAIL export --scale 2: PNG sizes"; fail=1; }
+import json, struct, sys
+a, b = sys.argv[1], sys.argv[2]
+def size(path):
+    d = open(path, "rb").read(24)
+    return struct.unpack(">II", d[16:24])
+figs = json.load(open(a + "/index.json"))["lessons"][0]["figures"]
+assert figs and json.load(open(b + "/index.json"))["png_scale"] == 2
+for f in figs:
+    for rel in f["files"]:
+        if rel.endswith(".png"):
+            w, h = size(a + "/" + rel)
+            assert (w, h) == (f["width"], f["height"]), rel
+            assert size(b + "/" + rel) == (2 * w, 2 * h), rel
+        else:
+            assert open(a + "/" + rel, "rb").read() == open(b + "/" + rel, "rb").read(), rel
+PY
+check "export --scale 5" 1 "$bin" export 03-gouraud --quick --scale 5 --out "$tmp/s5"
+one_line_naming "export --scale 5" "--scale: 5 is out of range [1, 4]"
+[ ! -e "$tmp/s5" ] || { echo "FAIL export --scale 5: wrote output"; fail=1; }
+
 # 2. Malformed lessons: exit 1, one line naming the file and the field, no output folder.
 good="$2/../lessons/03-gouraud.json"
 [ -f "$good" ] || good="$(dirname "$0")/../../lessons/03-gouraud.json"

@@ -12,6 +12,7 @@ int RunExport(const ExportArgs& args) {
         lessons::ExportOptions options;
         options.out_dir = args.out;
         options.quick = args.quick;
+        options.png_scale = args.scale;
         lessons::ExportResult r = lessons::ExportLessons(args.lessons, options);
         std::printf("shadelab: wrote %zu figures (%zu files) of %zu lesson%s to %s/ (index.md, index.json)\n",
                     r.figures.size(), r.files.size(), args.lessons.size(), args.lessons.size() == 1 ? "" : "s",

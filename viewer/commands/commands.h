@@ -54,6 +54,7 @@ struct ExportArgs {
     std::vector<std::string> lessons;
     std::string out = "figures";
     bool quick = false;        // smaller renders (tests)
+    int scale = 1;             // PNGs at this many times the figures' size (slides)
 };
 
 struct BenchArgs {
