@@ -119,21 +119,54 @@ TEST(Replay, DerivedStateAtTheCursor) {
     EXPECT_EQ(r.FindPixel(2, 5), 4);
 }
 
-TEST(EquationText, Eq1438WithTheStepsNumbers) {
+// I4 = (y4 - y2)/(y1 - y2) I1 + (y1 - y4)/(y1 - y2) I2 with y4 = 2.5, y1 = 0, y2 = 10, I1 = 0.2,
+// I2 = 0.6: (-7.5/-10) 0.2 + (-2.5/-10) 0.6 = 0.15 + 0.15 = 0.3
+Event Eq1438Step() {
     Event e;
     e.kind = EventKind::EdgeStep;
     e.eq = Eq::Eq14_38;
     e.label = "I4";
-    // I4 = (y4 - y2)/(y1 - y2) I1 + (y1 - y4)/(y1 - y2) I2 with y4 = 2.5, y1 = 0, y2 = 10,
-    // I1 = 0.2, I2 = 0.6: (-7.5/-10) 0.2 + (-2.5/-10) 0.6 = 0.15 + 0.15 = 0.3
     e.operands = {{"y4", 2.5}, {"y1", 0.0}, {"y2", 10.0}, {"I1", 0.2}, {"I2", 0.6}};
     e.result = 0.3;
-    const EquationText t = FormatEquation(e);
+    return e;
+}
+
+TEST(EquationText, Eq1438WithTheStepsNumbers) {
+    const EquationText t = FormatEquation(Eq1438Step());
     EXPECT_TRUE(t.templated);
     EXPECT_EQ(t.symbolic, "I4 = (y4 − y2)/(y1 − y2)·I1 + (y1 − y4)/(y1 − y2)·I2");
     EXPECT_EQ(t.numeric, "= (2.5 − 10)/(0 − 10)·0.2 + (0 − 2.5)/(0 − 10)·0.6");
     EXPECT_EQ(t.result, "I4 = 0.3");
     EXPECT_EQ(AsciiFallback(t.symbolic), "I4 = (y4 - y2)/(y1 - y2)*I1 + (y1 - y4)/(y1 - y2)*I2");
+}
+
+// The equation panel's "copy LaTeX": the lecture's symbols as LaTeX math, written out by hand.
+TEST(EquationText, LatexForSlides) {
+    EXPECT_EQ(ToLatex("I4 = (y4 − y2)/(y1 − y2)·I1 + (y1 − y4)/(y1 − y2)·I2"),
+              "I_{4} = (y_{4} - y_{2})/(y_{1} - y_{2}) \\cdot I_{1} + (y_{1} - y_{4})/(y_{1} - y_{2}) \\cdot I_{2}");
+    EXPECT_EQ(ToLatex("Ip = I_prev + dIdx"), "I_{p} = I_{\\mathrm{prev}} + \\frac{dI}{dx}");
+    EXPECT_EQ(ToLatex("= (2.5 − 10)/(0 − 10)·0.2 + 1.5e-07"), "= (2.5 - 10)/(0 - 10) \\cdot 0.2 + 1.5e-07");
+    EXPECT_EQ(ToLatex("D = (a·x) / √(d·x² + i)"), "D = (a \\cdot x) / \\sqrt{d \\cdot x^{2} + i}");
+    EXPECT_EQ(ToLatex("I = f + s·max(spec_base, 0)ⁿ"), "I = f + s \\cdot \\max (\\mathrm{spec}_{\\mathrm{base}}, 0)^{n}");
+    EXPECT_EQ(ToLatex("I = k_a·I_a + I_l·(k_d·N·L)"),
+              "I = k_{a} \\cdot I_{a} + I_{l} \\cdot (k_{d} \\cdot N \\cdot L)");
+    EXPECT_EQ(ToLatex("z < z-buffer: 0.5 < 1"), "z < \\text{z-buffer}: 0.5 < 1");
+    EXPECT_EQ(ToLatex("pixels 3 … 9: the centres"), "\\text{pixels }3 \\dots  9: \\text{the }\\text{centres}");
+}
+
+// What the copy buttons put on the clipboard: title, symbols, numbers and result; no result
+// while classroom mode hides it.
+TEST(EquationText, ClipboardTextAndLatex) {
+    const Event e = Eq1438Step();
+    const std::string title = FormatEquation(e).title;
+    EXPECT_EQ(EquationClipboard(e, false, true), title + "\n" +
+                                                    "I4 = (y4 − y2)/(y1 − y2)·I1 + (y1 − y4)/(y1 − y2)·I2\n"
+                                                    "  = (2.5 − 10)/(0 − 10)·0.2 + (0 − 2.5)/(0 − 10)·0.6\n"
+                                                    "  = 0.3\n");
+    EXPECT_EQ(EquationClipboard(e, true, false),
+              "% " + title + "\n" +
+                  "\\[ I_{4} = (y_{4} - y_{2})/(y_{1} - y_{2}) \\cdot I_{1} + (y_{1} - y_{4})/(y_{1} - y_{2}) \\cdot I_{2} \\]\n"
+                  "\\[ = (2.5 - 10)/(0 - 10) \\cdot 0.2 + (0 - 2.5)/(0 - 10) \\cdot 0.6 \\]\n");
 }
 
 TEST(EquationText, MissingOperandFallsBackToTheOperandList) {

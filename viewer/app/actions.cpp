@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/equation_text.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 
@@ -148,6 +149,14 @@ void StepTextSize(AppState& s, int direction) {
             if (v < s.text_size - 1e-3f) next = v;
     }
     SetTextSize(s, next);
+}
+
+void CopyEquation(AppState& s, bool latex) {
+    const Event* e = s.replay.current();
+    if (!e) throw InputError("copy-equation", "no step to copy (no trace on screen)");
+    s.clipboard = EquationClipboard(*e, latex, !StepAnswerHidden(s));
+    s.clipboard_pending = true;
+    SetStatus(s, latex ? "copied the equation as LaTeX" : "copied the equation");
 }
 
 void MarkSceneChanged(AppState& s) {

@@ -267,6 +267,10 @@ int RunViewerWindow(const cli::ViewArgs& args) {
             ImGui_ImplOpenGL3_CreateFontsTexture();
             ApplyStyle(scale);
         }
+        if (s.clipboard_pending) {  // (GLFW's clipboard: the X selection under Xvfb)
+            ImGui::SetClipboardText(s.clipboard.c_str());
+            s.clipboard_pending = false;
+        }
         // The frame
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();

@@ -138,6 +138,8 @@ struct AppState {
     bool unicode_font = false;
     bool quit = false;
     std::string pending_screenshot;          // written after this frame is drawn
+    std::string clipboard;                   // the last text copied (CopyEquation)
+    bool clipboard_pending = false;          // not yet handed to the system clipboard
     std::string screenshot_written;
     FrameTiming timing;
     int frame_index = 0;

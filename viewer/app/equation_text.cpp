@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace shadelab::app {
 
@@ -251,6 +253,128 @@ std::string AsciiFallback(const std::string& text) {
             }
         }
         if (!replaced) out += text[i++];
+    }
+    return out;
+}
+
+namespace {
+
+bool IsAlpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+// One identifier (letters, digits, '_', starting with a letter) in LaTeX.
+std::string LatexIdentifier(const std::string& id) {
+    if (id == "max" || id == "min") return "\\" + id + " ";
+    // dIdx, dNdy, dxdy, dzdx: a derivative
+    if (id.size() == 4 && id[0] == 'd' && id[2] == 'd') return "\\frac{d" + id.substr(1, 1) + "}{d" + id.substr(3, 1) + "}";
+    size_t letters = 0;
+    while (letters < id.size() && IsAlpha(id[letters])) ++letters;
+    const std::string base = id.substr(0, letters), rest = id.substr(letters);
+    bool lower_word = letters >= 3;
+    for (char c : base) lower_word = lower_word && c >= 'a' && c <= 'z';
+    if (rest.empty() && lower_word) return "\\text{" + id + "}";  // a word of the sentence
+    std::string head;
+    if (base.size() == 1) head = base;
+    else if (base.size() == 2 && std::string("xyzIkNP").find(base[0]) != std::string::npos &&
+             base[1] >= 'a' && base[1] <= 'z' && !(base == "xy" || base == "yx"))
+        head = base.substr(0, 1) + "_{" + base.substr(1) + "}";  // xp, Ip, k_a's ka, Il
+    else head = "\\mathrm{" + base + "}";
+    if (rest.empty()) return head;
+    if (rest[0] == '_') {  // I_prev, k_r, N_unit
+        const std::string sub = rest.substr(1);
+        return head + "_{" + (sub.size() > 1 ? "\\mathrm{" + sub + "}" : sub) + "}";
+    }
+    return head + "_{" + rest + "}";  // I4, T5, diffuse0
+}
+
+}  // namespace
+
+std::string ToLatex(const std::string& line) {
+    static const std::pair<std::string_view, std::string_view> kSymbols[] = {
+        {"−", "-"}, {"·", " \\cdot "}, {"Σ", "\\sum "}, {"²", "^{2}"}, {"ⁿ", "^{n}"}, {"…", "\\dots "},
+        {"Δ", "\\Delta "}, {"≤", "\\le "}, {"≥", "\\ge "}, {"×", "\\times "}, {"→", "\\to "},
+        {"°", "^{\\circ}"}, {"{", "\\{"}, {"}", "\\}"}, {"%", "\\%"}, {"#", "\\#"}, {"&", "\\&"}};
+    std::string out;
+    std::vector<int> sqrt_depth;  // parenthesis depths at which a √( was opened
+    int depth = 0;
+    for (size_t i = 0; i < line.size();) {
+        if (line.compare(i, 8, "z-buffer") == 0) {  // (the one hyphenated word the templates use)
+            out += "\\text{z-buffer}";
+            i += 8;
+            continue;
+        }
+        if (line.compare(i, std::string_view("√(").size(), "√(") == 0) {
+            out += "\\sqrt{";
+            i += std::string_view("√(").size();
+            sqrt_depth.push_back(++depth);
+            continue;
+        }
+        const char c = line[i];
+        if (IsAlpha(c)) {
+            size_t j = i;
+            while (j < line.size() && (IsAlpha(line[j]) || IsDigit(line[j]) || line[j] == '_')) ++j;
+            out += LatexIdentifier(line.substr(i, j - i));
+            i = j;
+            continue;
+        }
+        if (IsDigit(c)) {  // a number, or an operand named like 2T5
+            size_t j = i;
+            while (j < line.size() && (IsDigit(line[j]) || line[j] == '.' || line[j] == 'e' ||
+                                       ((line[j] == '-' || line[j] == '+') && line[j - 1] == 'e')))
+                ++j;
+            out += line.substr(i, j - i);
+            i = j;
+            continue;
+        }
+        if (c == '(') ++depth;
+        if (c == ')') {
+            if (!sqrt_depth.empty() && sqrt_depth.back() == depth) {
+                out += '}';
+                sqrt_depth.pop_back();
+                --depth;
+                ++i;
+                continue;
+            }
+            --depth;
+        }
+        bool replaced = false;
+        for (const auto& [from, to] : kSymbols)
+            if (line.compare(i, from.size(), from) == 0) {
+                out += to;
+                i += from.size();
+                replaced = true;
+                break;
+            }
+        if (replaced) continue;
+        if (c == ' ' && !out.empty() && out.back() == '}' && out.size() >= 6) {
+            // a space after a word of the sentence stays a space
+            const size_t open = out.rfind("\\text{");
+            if (open != std::string::npos && out.find('}', open) == out.size() - 1) {
+                out.insert(out.size() - 1, " ");
+                ++i;
+                continue;
+            }
+        }
+        out += c;
+        ++i;
+    }
+    return out;
+}
+
+std::string EquationClipboard(const Event& e, bool latex, bool with_result) {
+    const EquationText t = FormatEquation(e);
+    std::vector<std::string> lines{t.symbolic};
+    if (!t.numeric.empty()) lines.push_back(t.numeric);
+    const bool narrative = e.eq == Eq::None && (e.kind == EventKind::PolygonBegin || e.kind == EventKind::PolygonEnd ||
+                                                e.kind == EventKind::GuardDecision);
+    if (with_result && !narrative) lines.push_back("= " + FormatValueCompact(e.result, 7));
+    std::string out;
+    if (latex) {
+        out = "% " + t.title + "\n";
+        for (const std::string& l : lines) out += "\\[ " + ToLatex(l) + " \\]\n";
+    } else {
+        out = t.title + "\n";
+        for (size_t k = 0; k < lines.size(); ++k) out += (k ? "  " : "") + lines[k] + "\n";
     }
     return out;
 }

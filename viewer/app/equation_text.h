@@ -33,4 +33,13 @@ std::string FormatValueCompact(const Value& value, int digits = 5);
 // The same text with the few non-ASCII symbols replaced (for fonts without them).
 std::string AsciiFallback(const std::string& text);
 
+// One line of equation text as LaTeX math, for slides: I4 -> I_{4}, I_prev -> I_{\mathrm{prev}},
+// dIdx -> \frac{dI}{dx}, · -> \cdot, − -> -, √(…) -> \sqrt{…}, x² -> x^{2}, words -> \text{…}.
+std::string ToLatex(const std::string& line);
+
+// What the equation panel's copy buttons put on the clipboard: the title, the equation with its
+// symbols, with this step's numbers and the result (`with_result` false in classroom mode while
+// the class is to predict it), as plain text or (`latex`) as LaTeX display lines.
+std::string EquationClipboard(const Event& event, bool latex, bool with_result);
+
 }  // namespace shadelab::app

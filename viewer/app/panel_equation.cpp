@@ -185,6 +185,13 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
                                : "");
     ImGui::PopFont();
     ImGui::PopTextWrapPos();
+    // For slides and handouts: the equation as text or LaTeX (without the result while the class
+    // is to predict it).
+    if (ImGui::SmallButton("copy")) CopyEquation(s, false);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the equation, its numbers and its result as plain text");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("copy LaTeX")) CopyEquation(s, true);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the same as LaTeX display math, for slides");
 
     // Incremental against direct [Eq 14-41 vs 14-38/14-39]
     if (e->has_direct && !hide) {

@@ -17,7 +17,7 @@ constexpr Arity kVerbs[] = {
     {"seek", 1, 1},   {"set", 2, 5},         {"add-light", 3, 3}, {"remove-light", 1, 1},
     {"play", 0, 0},   {"pause", 0, 0},       {"key", 1, 1},    {"click", 2, 2},
     {"scroll", 3, 3}, {"wait", 1, 1},        {"screenshot", 1, 1}, {"export", 1, 1},
-    {"dump", 1, 1},   {"quit", 0, 0},
+    {"dump", 1, 1},   {"quit", 0, 0},        {"copy-equation", 0, 1},
 };
 }  // namespace
 

@@ -128,6 +128,10 @@ void ScriptRunner::Run(AppState& s, const ScriptAction& a) {
             s.pending_screenshot = a.args[0];
         } else if (a.verb == "export") {
             ExportImagePng(s, a.args[0]);
+        } else if (a.verb == "copy-equation") {  // copy-equation [text|latex]
+            const std::string form = a.args.empty() ? "text" : a.args[0];
+            if (form != "text" && form != "latex") throw InputError("copy-equation", "text or latex, not '" + form + "'");
+            CopyEquation(s, form == "latex");
         } else if (a.verb == "dump") {
             WriteStateFile(s, a.args[0]);
         } else if (a.verb == "quit") {

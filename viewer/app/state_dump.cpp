@@ -32,6 +32,7 @@ std::string DumpState(const AppState& s) {
     j["interpolation"] = std::string(InterpolationName(s.options.interpolation));
     j["tab"] = SideTabName(s.tab);
     j["text_size"] = s.text_size;
+    j["clipboard"] = s.clipboard;
     j["font_px"] = UiFonts().ui ? double(UiFonts().ui->FontSize) : 0.0;  // the text's height in pixels
     j["ray_frame"] = s.orbit.frame_rays ? "rays" : "scene";
     j["scanline"] = s.scanline;
