@@ -34,6 +34,21 @@ grep -qxF '\[ I_{4} = (y_{4} - y_{2})/(y_{1} - y_{2}) \cdot I_{1} + (y_{1} - y_{
 [ "$(wc -l < hidden.txt)" = 3 ] && [ "$(wc -l < revealed.txt)" = 4 ] && [ "$(head -3 revealed.txt)" = "$(cat hidden.txt)" ] &&
   grep -q '^  = [0-9(]' <(tail -1 revealed.txt) ||
   { echo "FAIL: classroom mode: hidden / revealed copies"; cat hidden.txt revealed.txt; exit 1; }
+# Under ray tracing (lesson 06, step 2: the glass ball's pixel) the copy is Whitted's sum with the
+# ray tree's numbers, the same lines the panel shows (the sum is lesson 06's pixel's value, as in
+# scanline_test.sh's Whitted check).
+cat > ray.txt <<SCRIPT
+open $HERE/../../lessons/06-ray-tracing.json
+lesson-step 1
+copy-equation latex
+dump ray.json
+SCRIPT
+view --script ray.txt
+clip ray.json > ray_clip.txt
+grep -qxF '\[ I = I_{\mathrm{local}} + k_{r} \cdot I_{r} + k_{t} \cdot I_{t} \]' ray_clip.txt &&
+  grep -q '^\\\[ = (0\.[0-9]*, 0\.[0-9]*, 0\.[0-9]*) + 0\.1 \\cdot (' ray_clip.txt &&
+  grep -qxF '\[ = (0.1384939, 0.1692542, 0.3042392) \]' ray_clip.txt ||
+  { echo "FAIL: the ray-traced pixel's copy"; cat ray_clip.txt; exit 1; }
 printf 'open gouraud-demo\ncopy-equation pdf\n' > bad.txt
 if view --script bad.txt 2> err.txt; then echo "FAIL: copy-equation pdf accepted"; exit 1; fi
 grep -q "bad.txt:2: copy-equation: text or latex, not 'pdf'" err.txt || { echo "FAIL: message"; cat err.txt; exit 1; }

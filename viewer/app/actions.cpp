@@ -153,8 +153,15 @@ void StepTextSize(AppState& s, int direction) {
 
 void CopyEquation(AppState& s, bool latex) {
     const Event* e = s.replay.current();
-    if (!e) throw InputError("copy-equation", "no step to copy (no trace on screen)");
-    s.clipboard = EquationClipboard(*e, latex, !StepAnswerHidden(s));
+    if (const RayTree* tree = e ? nullptr : RayQuestion(s)) {  // ray traced: Whitted's sum at the pick
+        const EquationText t = FormatWhitted(*tree);
+        if (!t.templated) throw InputError("copy-equation", "the pixel has more than one primary ray (supersampled)");
+        s.clipboard = ClipboardText(t, RayAnswerHidden(s, *tree) ? "" : t.result, latex);
+    } else if (e) {
+        s.clipboard = EquationClipboard(*e, latex, !StepAnswerHidden(s));
+    } else {
+        throw InputError("copy-equation", "no step to copy (no trace on screen)");
+    }
     s.clipboard_pending = true;
     SetStatus(s, latex ? "copied the equation as LaTeX" : "copied the equation");
 }

@@ -43,7 +43,7 @@ void MarkTraceChanged(AppState& s);
 void SetStatus(AppState& s, const std::string& message);
 
 // The current step's equation (title, symbols, numbers, result; no result while classroom mode
-// hides it) to the clipboard, as plain text or LaTeX (equation_text.h EquationClipboard); the
+// hides it), or under ray tracing the picked pixel's Whitted sum, to the clipboard, as plain text or LaTeX (equation_text.h EquationClipboard); the
 // main loop hands it to the system clipboard. Throws InputError when there is no step.
 void CopyEquation(AppState& s, bool latex);
 

@@ -361,13 +361,28 @@ std::string ToLatex(const std::string& line) {
     return out;
 }
 
-std::string EquationClipboard(const Event& e, bool latex, bool with_result) {
-    const EquationText t = FormatEquation(e);
+std::string FormatWeight(const Color& k) {
+    if (k.r == k.g && k.g == k.b) return FormatValueCompact(Value(double(k.r)), 4);
+    return FormatValueCompact(Value(k), 4);
+}
+
+EquationText FormatWhitted(const RayTree& tree) {
+    const WhittedSplit w = SplitAtPrimaryHit(tree);
+    EquationText t;
+    t.title = "Ray tracing: the pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) + ") from its ray tree";
+    t.symbolic = "I = I_local + k_r·I_r + k_t·I_t";
+    t.numeric = "= " + FormatValueCompact(Value(w.local), 5) + " + " + FormatWeight(w.k_r) + "·" +
+                FormatValueCompact(Value(w.I_r), 5) + " + " + FormatWeight(w.k_t) + "·" +
+                FormatValueCompact(Value(w.I_t), 5);
+    t.result = "= " + FormatValueCompact(Value(w.Sum()), 7);
+    t.templated = w.primaries == 1;
+    return t;
+}
+
+std::string ClipboardText(const EquationText& t, const std::string& result, bool latex) {
     std::vector<std::string> lines{t.symbolic};
     if (!t.numeric.empty()) lines.push_back(t.numeric);
-    const bool narrative = e.eq == Eq::None && (e.kind == EventKind::PolygonBegin || e.kind == EventKind::PolygonEnd ||
-                                                e.kind == EventKind::GuardDecision);
-    if (with_result && !narrative) lines.push_back("= " + FormatValueCompact(e.result, 7));
+    if (!result.empty()) lines.push_back(result);
     std::string out;
     if (latex) {
         out = "% " + t.title + "\n";
@@ -377,6 +392,13 @@ std::string EquationClipboard(const Event& e, bool latex, bool with_result) {
         for (size_t k = 0; k < lines.size(); ++k) out += (k ? "  " : "") + lines[k] + "\n";
     }
     return out;
+}
+
+std::string EquationClipboard(const Event& e, bool latex, bool with_result) {
+    const bool narrative = e.eq == Eq::None && (e.kind == EventKind::PolygonBegin || e.kind == EventKind::PolygonEnd ||
+                                                e.kind == EventKind::GuardDecision);
+    return ClipboardText(FormatEquation(e), with_result && !narrative ? "= " + FormatValueCompact(e.result, 7) : "",
+                         latex);
 }
 
 }  // namespace shadelab::app

@@ -37,6 +37,14 @@ std::string AsciiFallback(const std::string& text);
 // dIdx -> \frac{dI}{dx}, · -> \cdot, − -> -, √(…) -> \sqrt{…}, x² -> x^{2}, words -> \text{…}.
 std::string ToLatex(const std::string& line);
 
+// A ray-traced pixel read as Whitted's sum at its primary hit (one primary ray): its title, the
+// sum in symbols, with the tree's numbers, and the result, as the equation panel shows them.
+EquationText FormatWhitted(const RayTree& tree);
+// A weight as the panel writes it: one number when the channels agree, else the triple.
+std::string FormatWeight(const Color& k);
+// The clipboard text of an EquationText (title, symbols, numbers, then `result` unless empty).
+std::string ClipboardText(const EquationText& t, const std::string& result, bool latex);
+
 // What the equation panel's copy buttons put on the clipboard: the title, the equation with its
 // symbols, with this step's numbers and the result (`with_result` false in classroom mode while
 // the class is to predict it), as plain text or (`latex`) as LaTeX display lines.

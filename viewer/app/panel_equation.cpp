@@ -39,20 +39,24 @@ void OperandTable(const Event& e, bool hide_result) {
     ImGui::EndTable();
 }
 
-// A weight as the panel writes it: one number when the channels agree, else the triple.
-std::string Weight(const Color& k) {
-    if (k.r == k.g && k.g == k.b) return FormatValueCompact(Value(double(k.r)), 4);
-    return FormatValueCompact(Value(k), 4);
+// For slides and handouts: the equation as text or LaTeX (without the result while the class is
+// to predict it).
+void CopyButtons(AppState& s) {
+    if (ImGui::SmallButton("copy")) CopyEquation(s, false);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the equation, its numbers and its result as plain text");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("copy LaTeX")) CopyEquation(s, true);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the same as LaTeX display math, for slides");
 }
 
 // Ray tracing has no scanline steps: for the picked pixel, Whitted's recursion at the primary
 // ray's hit, I = I_local + k_r I_r + k_t I_t, with the ray tree's numbers (SplitAtPrimaryHit).
-void WhittedEquation(const AppState& s, const RayTree& tree) {
+void WhittedEquation(AppState& s, const RayTree& tree) {
     const WhittedSplit w = SplitAtPrimaryHit(tree);
+    const EquationText t = FormatWhitted(tree);
     ImGui::PushFont(UiFonts().big);
     ImGui::PushTextWrapPos(0.0f);
-    ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "Ray tracing: the pixel (%d, %d) from its ray tree", tree.x,
-                       tree.y);
+    ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "%s", t.title.c_str());
     ImGui::PopTextWrapPos();
     ImGui::PopFont();
     ImGui::Separator();
@@ -69,13 +73,10 @@ void WhittedEquation(const AppState& s, const RayTree& tree) {
                               : "the primary ray misses: the background";
         ImGui::TextDisabled("%s", hit.c_str());
         ImGui::PushFont(UiFonts().big);
-        ImGui::TextUnformatted(U(s, "I = I_local + k_r\u00b7I_r + k_t\u00b7I_t").c_str());
+        ImGui::TextUnformatted(U(s, t.symbolic).c_str());
         ImGui::PopFont();
         ImGui::PushFont(UiFonts().mono);
-        const std::string numeric = "  = " + FormatValueCompact(Value(w.local), 5) + " + " + Weight(w.k_r) +
-                                    "\u00b7" + FormatValueCompact(Value(w.I_r), 5) + " + " + Weight(w.k_t) +
-                                    "\u00b7" + FormatValueCompact(Value(w.I_t), 5);
-        ImGui::TextUnformatted(U(s, numeric).c_str());
+        ImGui::TextUnformatted(U(s, "  " + t.numeric).c_str());
         ImGui::PopFont();
     }
     const bool hidden = RayAnswerHidden(s, tree);  // classroom mode: the class adds the parts first
@@ -86,6 +87,7 @@ void WhittedEquation(const AppState& s, const RayTree& tree) {
         ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValueCompact(Value(w.Sum()), 7).c_str());
     ImGui::PopFont();
     ImGui::PopTextWrapPos();
+    if (w.primaries == 1) CopyButtons(s);
     if (!hidden) {
         ImGui::PushFont(UiFonts().mono);
         const Color d = w.Sum() - tree.pixel;
@@ -185,13 +187,7 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
                                : "");
     ImGui::PopFont();
     ImGui::PopTextWrapPos();
-    // For slides and handouts: the equation as text or LaTeX (without the result while the class
-    // is to predict it).
-    if (ImGui::SmallButton("copy")) CopyEquation(s, false);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the equation, its numbers and its result as plain text");
-    ImGui::SameLine();
-    if (ImGui::SmallButton("copy LaTeX")) CopyEquation(s, true);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the same as LaTeX display math, for slides");
+    CopyButtons(s);
 
     // Incremental against direct [Eq 14-41 vs 14-38/14-39]
     if (e->has_direct && !hide) {
