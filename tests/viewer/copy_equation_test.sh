@@ -1,14 +1,14 @@
-# The equation panel's copy buttons, by the script's `copy-equation`: lesson 03's I4 step as plain
-# text and as LaTeX with the trace's numbers; in classroom mode, before the reveal, without the
+# The equation panel's copy buttons, by their keys (Ctrl+C, Ctrl+Shift+C) and the script's
+# `copy-equation`: lesson 03's I4 step as plain text and as LaTeX with the trace's numbers; in classroom mode, before the reveal, without the
 # result; a bad form is refused with one line naming the script line.
 source "$3/common.sh"
 
 cat > copy.txt <<SCRIPT
 open $HERE/../../lessons/03-gouraud.json
 lesson-step 1
-copy-equation
+key ctrl+c
 dump text.json
-copy-equation latex
+key ctrl+shift+c
 dump latex.json
 set classroom on
 step event 1

@@ -43,10 +43,10 @@ void OperandTable(const Event& e, bool hide_result) {
 // to predict it).
 void CopyButtons(AppState& s) {
     if (ImGui::SmallButton("copy")) CopyEquation(s, false);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the equation, its numbers and its result as plain text");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the equation, its numbers and its result as plain text (Ctrl+C)");
     ImGui::SameLine();
     if (ImGui::SmallButton("copy LaTeX")) CopyEquation(s, true);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the same as LaTeX display math, for slides");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the same as LaTeX display math, for slides (Ctrl+Shift+C)");
 }
 
 // Ray tracing has no scanline steps: for the picked pixel, Whitted's recursion at the primary

@@ -23,6 +23,7 @@ constexpr Shortcut kShortcuts[] = {
     {"Space", "play / pause"},
     {"+ / -", "faster / slower playback"},
     {"Ctrl+= / Ctrl+- / Ctrl+0", "larger / smaller / 100% text (for a projector)"},
+    {"Ctrl+C / Ctrl+Shift+C", "copy the equation as text / as LaTeX"},
     {"F", "fit the image in the view"},
     {"G / W / H", "pixel grid / wireframe / error heat map"},
     {"1 ... 6", "flat, gouraud, phong, fast-phong, raytrace, reference"},
@@ -57,6 +58,7 @@ void HandleShortcuts(AppState& s) {
         if (larger) StepTextSize(s, +1);
         if (smaller) StepTextSize(s, -1);
         if (pressed(GLFW_KEY_0) || pressed(GLFW_KEY_KP_0)) SetTextSize(s, 1.0f);
+        if (ImGui::IsKeyPressed(GLFW_KEY_C, false)) CopyEquation(s, shift);  // (Shift: as LaTeX)
         return;
     }
     if (larger) s.speed = std::min(s.speed * 1.5f, 2000.0f);
