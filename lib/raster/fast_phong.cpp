@@ -157,30 +157,24 @@ void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material&
     double spec_S[6] = {};
     Color spec_scale(0.0f);
 
-    info.lights = int(scene.lights.size());
     for (size_t li = 0; li < scene.lights.size(); ++li) {
         const LightSample s = SampleLight(scene.lights[li], Pc);
-        const DVec3 L(s.L);
-        FastPhongLightInfo dummy;
-        FastPhongLightInfo& rec = li < size_t(kFastPhongInfoLights) ? info.light[li] : dummy;
-        rec.L = L;
+        const DVec3 L(s.L);  // unit, toward the light, held constant over the triangle
         // A light behind all three vertex normals contributes nothing anywhere on the triangle.
         if (!(glm::dot(DVec3(v[0].N), L) > 0.0 || glm::dot(DVec3(v[1].N), L) > 0.0 ||
               glm::dot(DVec3(v[2].N), L) > 0.0))
             continue;
         const RationalCoeffs k = DotProducts(L, A, B, C);  // [Eq 14-47]
-        rec.a = k.a;
-        rec.b = k.b;
-        rec.c = k.c;
-        TaylorCoefficients(k, rec.T);  // [Eq 14-48] N.L/|N|
-        if (li == 0) {
+        double T[6];
+        TaylorCoefficients(k, T);  // [Eq 14-48] N.L/|N|
+        if (li == 0) {  // (the trace shows the first light's)
             info.a = k.a, info.b = k.b, info.c = k.c, info.d = k.d, info.e = k.e;
             info.f = k.f, info.g = k.g, info.h = k.h, info.i = k.i;
-            std::copy(rec.T, rec.T + 6, info.T);
+            std::copy(T, T + 6, info.T);
         }
-        rec.diffuse_scale = s.I_l * m.k_d * m.color;
+        const Color diffuse_scale = s.I_l * m.k_d * m.color;  // diffuse = diffuse_scale (N.L/|N|)
         for (int c = 0; c < 3; ++c)
-            for (int j = 0; j < 6; ++j) I[c][j] += double(rec.diffuse_scale[c]) * rec.T[j];
+            for (int j = 0; j < 6; ++j) I[c][j] += double(diffuse_scale[c]) * T[j];
 
         if (!specular) continue;
         // The specular base "by the same approach" (the lecture): its Taylor polynomial.
@@ -192,14 +186,12 @@ void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material&
             // V.R = 2 (N.L)(N.V)/|N|^2 - L.V: the product of two Eq 14-48 polynomials.
             double nv[6];
             TaylorCoefficients(DotProducts(V, A, B, C), nv);
-            TruncatedProduct(rec.T, nv, S);
+            TruncatedProduct(T, nv, S);
             for (double& x : S) x *= 2.0;
             S[0] -= glm::dot(L, V);
         }
-        rec.has_spec = true;
-        std::copy(S, S + 6, rec.S);
-        rec.spec_scale = s.I_l * m.k_s * m.specular_color;
-        const double weight = double(rec.spec_scale.r + rec.spec_scale.g + rec.spec_scale.b) *
+        const Color light_spec_scale = s.I_l * m.k_s * m.specular_color;
+        const double weight = double(light_spec_scale.r + light_spec_scale.g + light_spec_scale.b) *
                               PowN(std::max(S[0], 0.0), m.n);
         if (weight > best_spec_weight) {
             // Keep the brightest for the per-pixel pow; the previous one is folded into I.
@@ -207,9 +199,9 @@ void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material&
             best_spec = int(li);
             best_spec_weight = weight;
             std::copy(S, S + 6, spec_S);
-            spec_scale = rec.spec_scale;
+            spec_scale = light_spec_scale;
         } else {
-            FoldSpecular(S, rec.spec_scale, m.n, I);
+            FoldSpecular(S, light_spec_scale, m.n, I);
         }
     }
     for (int c = 0; c < 3; ++c) SetQuadratic(t.I[c], I[c], ox, oy);
@@ -217,7 +209,6 @@ void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material&
         t.has_spec = true;
         SetQuadratic(t.spec_base, spec_S, ox, oy);
         t.spec_scale = spec_scale;
-        if (best_spec < kFastPhongInfoLights) info.light[best_spec].spec_per_pixel = true;
     }
 }
 

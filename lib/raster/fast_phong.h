@@ -60,21 +60,6 @@ const char* FastPhongDecisionName(FastPhongDecision d);  // "accept", "subdivide
 
 // Depth at which the guard stops asking for subdivision and falls back to exact Phong.
 inline constexpr int kFastPhongMaxDepth = 3;
-// Per-light values kept in FastPhongSetupInfo (lights beyond this are used, not recorded).
-inline constexpr int kFastPhongInfoLights = 4;
-
-// What one light contributed to a Vertex / Centroid set-up (for the trace and the viewer).
-struct FastPhongLightInfo {
-    DVec3 L{0.0};          // unit, toward the light, held constant over the triangle
-    double a = 0, b = 0, c = 0;  // [Eq 14-47] L.A, L.B, L.C (|L| = 1)
-    double T[6] = {0, 0, 0, 0, 0, 0};  // [Eq 14-48] of N.L / |N|
-    Color diffuse_scale{0.0f};   // I_l f(d) k_d O_d: diffuse = diffuse_scale * (N.L/|N|)
-    bool has_spec = false;
-    double S[6] = {0, 0, 0, 0, 0, 0};  // Taylor polynomial of the specular base (V.R or N.H)
-    Color spec_scale{0.0f};      // I_l f(d) k_s O_s
-    bool spec_per_pixel = false; // this light's s^n is the triangle's has_spec term
-};
-
 struct FastPhongSetupInfo {
     FastPhongForm form = FastPhongForm::Quadratic;
     DVec3 A{0.0}, B{0.0}, C{0.0};  // [Eq 14-43] N = A dx + B dy + C about `origin`
@@ -91,9 +76,6 @@ struct FastPhongSetupInfo {
     bool unsplit = false;       // refused, but its four pieces would be too small to pay for their
                                 // set-ups: exact Phong instead (set by the rasterizer)
     float tolerance = 0.0f;
-    // Vertex / Centroid: per light (first kFastPhongInfoLights lights).
-    int lights = 0;
-    FastPhongLightInfo light[kFastPhongInfoLights];
     DVec3 V{0.0};               // unit, toward the eye, held constant (Vertex / Centroid)
     // Quadratic: the exact samples. A triangle's six: vertices 0, 1, 2, then midpoints 01, 12, 20.
     // A quad's nine (FitFastPhongQuad): vertices 0, 1, 2, 3, then midpoints 01, 12, 20, 23, 30.

@@ -116,7 +116,7 @@ inline int FirstBand(const RasterPolygon& p) { return p.y_begin / kBandRows; }
 inline int LastBand(const RasterPolygon& p) { return (p.y_end - 1) / kBandRows; }
 
 // What a fast-Phong span needs of its triangle's set-up (FastPhongTriangle without the trace's
-// FastPhongSetupInfo, which is kept only in trace mode: 300 bytes a triangle instead of 2 KB).
+// FastPhongSetupInfo, which is kept only in trace mode: 416 bytes a triangle instead of 776).
 struct FastQuads {
     Quadratic I[3];          // [Eq 14-48] per channel r, g, b
     bool has_spec = false;   // + spec_scale * (spec_base)^n per pixel

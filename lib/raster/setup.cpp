@@ -319,7 +319,7 @@ bool Setup::FastPhongQuad(const RasterPolygon& proto, const uint32_t* idx, bool 
         return SetupFastPhong(tri[t], known ? vI : nullptr, scene, *proto.material, f.options.fast_phong,
                               f.options.fast_phong_tolerance, 0, lanes.get(), keep_this, false);
     };
-    // (Built in place: a set-up is 1.5 KB, and assigning them into a default array zeroed and
+    // (Built in place: a set-up is 776 bytes, and assigning them into a default array zeroed and
     // copied each twice more.)
     FastPhongTriangle ft[2] = {setup(0), setup(1)};
     // The quad's bound on each triangle is at least the triangle's own estimate: with either
