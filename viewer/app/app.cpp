@@ -112,7 +112,7 @@ Layout ComputeLayout(float w, float h, float menu, float scale) {
     }
     const float centre = std::max(200.0f, w - left - right);
     const float body = h - menu - status;
-    const float timeline = std::round(150.0f * scale);
+    const float timeline = std::min(std::round(150.0f * scale), std::round(0.35f * body));  // (the image first)
     const float equation = std::round(body * 0.43f);
     l.scene = {0, menu, left, body};
     l.raster = {left, menu, centre, body - timeline};

@@ -211,8 +211,10 @@ void DrawRasterView(AppState& s, const PanelRect& r) {
     }
 
     dl->PopClipRect();
-    for (const auto& [v, name] : end_names)
-        dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + Px(7), v.y - Px(20)), IM_COL32(255, 180, 110, 255), name);
+    for (const auto& [v, name] : end_names) {  // above the end point, or below it at the view's top
+        const float above = v.y - Px(20), y = above >= p0.y ? above : v.y + Px(4);
+        dl->AddText(UiFonts().big, UiFonts().big->FontSize, ImVec2(v.x + Px(7), y), IM_COL32(255, 180, 110, 255), name);
+    }
 
     // Current scanline (through the pixel centres) and points 4, 5
     if (trace && !s.replay.empty()) {
