@@ -150,8 +150,7 @@ void SetupTaylor(const FastPhongVertex v[3], const Scene& scene, const Material&
     for (int c = 0; c < 3; ++c) I[c][0] = ambient[c];
 
     const bool specular = m.k_s != 0.0f;
-    const DVec3 V(scene.camera.ToEye(Pc));
-    info.V = V;
+    const DVec3 V(scene.camera.ToEye(Pc));  // toward the eye, held constant over the triangle
     int best_spec = -1;
     double best_spec_weight = -1.0;
     double spec_S[6] = {};

@@ -76,7 +76,6 @@ struct FastPhongSetupInfo {
     bool unsplit = false;       // refused, but its four pieces would be too small to pay for their
                                 // set-ups: exact Phong instead (set by the rasterizer)
     float tolerance = 0.0f;
-    DVec3 V{0.0};               // unit, toward the eye, held constant (Vertex / Centroid)
     // Quadratic: the exact samples. A triangle's six: vertices 0, 1, 2, then midpoints 01, 12, 20.
     // A quad's nine (FitFastPhongQuad): vertices 0, 1, 2, 3, then midpoints 01, 12, 20, 23, 30.
     int corners = 3;            // 3: a triangle; 4: a quad fitted as one (FitFastPhongQuad)

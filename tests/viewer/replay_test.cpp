@@ -159,11 +159,11 @@ TEST(EquationText, LatexForSlides) {
 TEST(EquationText, ClipboardTextAndLatex) {
     const Event e = Eq1438Step();
     const std::string title = FormatEquation(e).title;
-    EXPECT_EQ(EquationClipboard(e, false, true), title + "\n" +
+    EXPECT_EQ(ClipboardText(FormatEquation(e), true, false), title + "\n" +
                                                     "I4 = (y4 − y2)/(y1 − y2)·I1 + (y1 − y4)/(y1 − y2)·I2\n"
                                                     "  = (2.5 − 10)/(0 − 10)·0.2 + (0 − 2.5)/(0 − 10)·0.6\n"
                                                     "  = 0.3\n");
-    EXPECT_EQ(EquationClipboard(e, true, false),
+    EXPECT_EQ(ClipboardText(FormatEquation(e), false, true),
               "% " + title + "\n" +
                   "\\[ I_{4} = (y_{4} - y_{2})/(y_{1} - y_{2}) \\cdot I_{1} + (y_{1} - y_{4})/(y_{1} - y_{2}) \\cdot I_{2} \\]\n"
                   "\\[ = (2.5 - 10)/(0 - 10) \\cdot 0.2 + (0 - 2.5)/(0 - 10) \\cdot 0.6 \\]\n");

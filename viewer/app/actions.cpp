@@ -130,11 +130,14 @@ void SetStatus(AppState& s, const std::string& message) {
 
 void SetTextSize(AppState& s, float size, const std::string& what) {
     if (!(size >= kMinTextSize && size <= kMaxTextSize))
-        throw InputError(what, "must be in [0.5, 3] (1 = 100%)");
+        throw InputError(what, "must be in [" + FormatNumber(kMinTextSize) + ", " + FormatNumber(kMaxTextSize) +
+                                   "] (1 = 100%)");
     s.text_size = size;
     s.last_change_frame = s.frame_index;  // (a script waits for the frame drawn at the new size)
-    SetStatus(s, "text size " + std::to_string(int(std::lround(size * 100.0f))) + "%");
+    SetStatus(s, "text size " + TextSizePercent(size));
 }
+
+std::string TextSizePercent(float size) { return std::to_string(int(std::lround(size * 100.0f))) + "%"; }
 
 void StepTextSize(AppState& s, int direction) {
     // The steps a browser's zoom takes: 50% ... 100%, 110%, 125%, 150%, 175%, 200%, 250%, 300%.
@@ -156,9 +159,9 @@ void CopyEquation(AppState& s, bool latex) {
     if (const RayTree* tree = e ? nullptr : RayQuestion(s)) {  // ray traced: Whitted's sum at the pick
         const EquationText t = FormatWhitted(*tree);
         if (!t.templated) throw InputError("copy-equation", "the pixel has more than one primary ray (supersampled)");
-        s.clipboard = ClipboardText(t, RayAnswerHidden(s, *tree) ? "" : t.result, latex);
+        s.clipboard = ClipboardText(t, !RayAnswerHidden(s, *tree), latex);
     } else if (e) {
-        s.clipboard = EquationClipboard(*e, latex, !StepAnswerHidden(s));
+        s.clipboard = ClipboardText(FormatEquation(*e), !StepAnswerHidden(s), latex);
     } else {
         throw InputError("copy-equation", "no step to copy (no trace on screen)");
     }

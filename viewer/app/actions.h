@@ -32,6 +32,7 @@ void SetParam(AppState& s, const std::string& key, const std::vector<std::string
 inline constexpr float kMinTextSize = 0.5f, kMaxTextSize = 3.0f;
 void SetTextSize(AppState& s, float size, const std::string& what = "set text-size");
 void StepTextSize(AppState& s, int direction);
+std::string TextSizePercent(float size);  // "150%"
 
 void AddLight(AppState& s, Vec3 position);
 void RemoveLight(AppState& s, int index);
@@ -43,7 +44,7 @@ void MarkTraceChanged(AppState& s);
 void SetStatus(AppState& s, const std::string& message);
 
 // The current step's equation (title, symbols, numbers, result; no result while classroom mode
-// hides it), or under ray tracing the picked pixel's Whitted sum, to the clipboard, as plain text or LaTeX (equation_text.h EquationClipboard); the
+// hides it), or under ray tracing the picked pixel's Whitted sum, to the clipboard, as plain text or LaTeX (equation_text.h ClipboardText); the
 // main loop hands it to the system clipboard. Throws InputError when there is no step.
 void CopyEquation(AppState& s, bool latex);
 

@@ -186,6 +186,9 @@ EquationText FormatEquation(const Event& e) {
     }
     const std::string label = e.label.empty() ? std::string("value") : e.label;
     t.result = label + " = " + FormatValueCompact(e.result);
+    t.value = FormatValueCompact(e.result, 7);
+    t.narrative = e.eq == Eq::None && (e.kind == EventKind::PolygonBegin || e.kind == EventKind::PolygonEnd ||
+                                       e.kind == EventKind::GuardDecision);
     for (const Template& tpl : kTemplates) {
         if (tpl.eq != e.eq || !LabelMatches(tpl.label, e.label)) continue;
         std::string sym, num;
@@ -236,24 +239,32 @@ EquationText FormatEquation(const Event& e) {
     return t;
 }
 
+namespace {
+
+using SymbolMap = std::pair<std::string_view, std::string_view>;
+
+// If one of `map`'s symbols starts text[i]: its replacement appended, i moved past it, true.
+template <size_t N>
+bool ReplaceSymbolAt(const std::string& text, size_t& i, const SymbolMap (&map)[N], std::string& out) {
+    for (const auto& [from, to] : map)
+        if (text.compare(i, from.size(), from) == 0) {
+            out += to;
+            i += from.size();
+            return true;
+        }
+    return false;
+}
+
+}  // namespace
+
 std::string AsciiFallback(const std::string& text) {
-    static const std::pair<std::string_view, std::string_view> kMap[] = {
+    static const SymbolMap kMap[] = {
         {"−", "-"}, {"·", "*"}, {"Σ", "sum "}, {"√", "sqrt"}, {"²", "^2"}, {"…", "..."},
         {"Δ", "d"}, {"≤", "<="}, {"≥", ">="}, {"×", "x"}, {"→", "->"}, {"°", " deg"}};
     std::string out;
     out.reserve(text.size());
-    for (size_t i = 0; i < text.size();) {
-        bool replaced = false;
-        for (const auto& [from, to] : kMap) {
-            if (text.compare(i, from.size(), from) == 0) {
-                out += to;
-                i += from.size();
-                replaced = true;
-                break;
-            }
-        }
-        if (!replaced) out += text[i++];
-    }
+    for (size_t i = 0; i < text.size();)
+        if (!ReplaceSymbolAt(text, i, kMap, out)) out += text[i++];
     return out;
 }
 
@@ -262,7 +273,15 @@ namespace {
 bool IsAlpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 bool IsDigit(char c) { return c >= '0' && c <= '9'; }
 
-// One identifier (letters, digits, '_', starting with a letter) in LaTeX.
+// A word of a sentence (three or more lower-case letters, not max or min), set as text.
+bool IsWord(const std::string& id) {
+    if (id.size() < 3 || id == "max" || id == "min") return false;
+    for (char c : id)
+        if (!(c >= 'a' && c <= 'z')) return false;
+    return true;
+}
+
+// One identifier (letters, digits, '_', starting with a letter; not a word) in LaTeX.
 std::string LatexIdentifier(const std::string& id) {
     if (id == "max" || id == "min") return "\\" + id + " ";
     // dIdx, dNdy, dxdy, dzdx: a derivative
@@ -270,9 +289,6 @@ std::string LatexIdentifier(const std::string& id) {
     size_t letters = 0;
     while (letters < id.size() && IsAlpha(id[letters])) ++letters;
     const std::string base = id.substr(0, letters), rest = id.substr(letters);
-    bool lower_word = letters >= 3;
-    for (char c : base) lower_word = lower_word && c >= 'a' && c <= 'z';
-    if (rest.empty() && lower_word) return "\\text{" + id + "}";  // a word of the sentence
     std::string head;
     if (base.size() == 1) head = base;
     else if (base.size() == 2 && std::string("xyzIkNP").find(base[0]) != std::string::npos &&
@@ -290,7 +306,7 @@ std::string LatexIdentifier(const std::string& id) {
 }  // namespace
 
 std::string ToLatex(const std::string& line) {
-    static const std::pair<std::string_view, std::string_view> kSymbols[] = {
+    static const SymbolMap kSymbols[] = {
         {"−", "-"}, {"·", " \\cdot "}, {"Σ", "\\sum "}, {"²", "^{2}"}, {"ⁿ", "^{n}"}, {"…", "\\dots "},
         {"Δ", "\\Delta "}, {"≤", "\\le "}, {"≥", "\\ge "}, {"×", "\\times "}, {"→", "\\to "},
         {"°", "^{\\circ}"}, {"{", "\\{"}, {"}", "\\}"}, {"%", "\\%"}, {"#", "\\#"}, {"&", "\\&"}};
@@ -313,7 +329,14 @@ std::string ToLatex(const std::string& line) {
         if (IsAlpha(c)) {
             size_t j = i;
             while (j < line.size() && (IsAlpha(line[j]) || IsDigit(line[j]) || line[j] == '_')) ++j;
-            out += LatexIdentifier(line.substr(i, j - i));
+            const std::string id = line.substr(i, j - i);
+            if (IsWord(id)) {  // the space after a word stays a space (in the \\text)
+                const bool space = j < line.size() && line[j] == ' ';
+                out += "\\text{" + id + (space ? " " : "") + "}";
+                j += space ? 1 : 0;
+            } else {
+                out += LatexIdentifier(id);
+            }
             i = j;
             continue;
         }
@@ -337,24 +360,7 @@ std::string ToLatex(const std::string& line) {
             }
             --depth;
         }
-        bool replaced = false;
-        for (const auto& [from, to] : kSymbols)
-            if (line.compare(i, from.size(), from) == 0) {
-                out += to;
-                i += from.size();
-                replaced = true;
-                break;
-            }
-        if (replaced) continue;
-        if (c == ' ' && !out.empty() && out.back() == '}' && out.size() >= 6) {
-            // a space after a word of the sentence stays a space
-            const size_t open = out.rfind("\\text{");
-            if (open != std::string::npos && out.find('}', open) == out.size() - 1) {
-                out.insert(out.size() - 1, " ");
-                ++i;
-                continue;
-            }
-        }
+        if (ReplaceSymbolAt(line, i, kSymbols, out)) continue;
         out += c;
         ++i;
     }
@@ -374,15 +380,16 @@ EquationText FormatWhitted(const RayTree& tree) {
     t.numeric = "= " + FormatValueCompact(Value(w.local), 5) + " + " + FormatWeight(w.k_r) + "·" +
                 FormatValueCompact(Value(w.I_r), 5) + " + " + FormatWeight(w.k_t) + "·" +
                 FormatValueCompact(Value(w.I_t), 5);
-    t.result = "= " + FormatValueCompact(Value(w.Sum()), 7);
+    t.value = FormatValueCompact(Value(w.Sum()), 7);
+    t.result = "I = " + t.value;
     t.templated = w.primaries == 1;
     return t;
 }
 
-std::string ClipboardText(const EquationText& t, const std::string& result, bool latex) {
+std::string ClipboardText(const EquationText& t, bool with_result, bool latex) {
     std::vector<std::string> lines{t.symbolic};
     if (!t.numeric.empty()) lines.push_back(t.numeric);
-    if (!result.empty()) lines.push_back(result);
+    if (with_result && !t.narrative) lines.push_back("= " + t.value);
     std::string out;
     if (latex) {
         out = "% " + t.title + "\n";
@@ -394,11 +401,5 @@ std::string ClipboardText(const EquationText& t, const std::string& result, bool
     return out;
 }
 
-std::string EquationClipboard(const Event& e, bool latex, bool with_result) {
-    const bool narrative = e.eq == Eq::None && (e.kind == EventKind::PolygonBegin || e.kind == EventKind::PolygonEnd ||
-                                                e.kind == EventKind::GuardDecision);
-    return ClipboardText(FormatEquation(e), with_result && !narrative ? "= " + FormatValueCompact(e.result, 7) : "",
-                         latex);
-}
 
 }  // namespace shadelab::app

@@ -15,7 +15,9 @@ struct EquationText {
     std::string symbolic;  // the equation in the lecture's symbols
     std::string numeric;   // the same with the operands' values ("" when there is no template)
     std::string result;    // "I4 = 0.4125"
+    std::string value;     // the result as the panel's "= ..." line gives it: 7 digits, "0.4125"
     bool templated = false;  // a template for this equation matched the event's operands
+    bool narrative = false;  // a polygon's begin or end, a guard's decision: the sentence says it all
 };
 
 EquationText FormatEquation(const Event& event);
@@ -42,12 +44,10 @@ std::string ToLatex(const std::string& line);
 EquationText FormatWhitted(const RayTree& tree);
 // A weight as the panel writes it: one number when the channels agree, else the triple.
 std::string FormatWeight(const Color& k);
-// The clipboard text of an EquationText (title, symbols, numbers, then `result` unless empty).
-std::string ClipboardText(const EquationText& t, const std::string& result, bool latex);
-
 // What the equation panel's copy buttons put on the clipboard: the title, the equation with its
-// symbols, with this step's numbers and the result (`with_result` false in classroom mode while
-// the class is to predict it), as plain text or (`latex`) as LaTeX display lines.
-std::string EquationClipboard(const Event& event, bool latex, bool with_result);
+// symbols, with this step's numbers and "= value" (unless `with_result` is false, in classroom
+// mode while the class is to predict it, or the text is a narrative's), as plain text or
+// (`latex`) as LaTeX display lines.
+std::string ClipboardText(const EquationText& t, bool with_result, bool latex);
 
 }  // namespace shadelab::app

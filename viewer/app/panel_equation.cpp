@@ -84,7 +84,7 @@ void WhittedEquation(AppState& s, const RayTree& tree) {
     if (hidden)
         ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "  = ?   (classroom: predict, then reveal with R)");
     else
-        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", FormatValueCompact(Value(w.Sum()), 7).c_str());
+        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s", t.value.c_str());
     ImGui::PopFont();
     ImGui::PopTextWrapPos();
     if (w.primaries == 1) CopyButtons(s);
@@ -171,17 +171,14 @@ void DrawEquationPanel(AppState& s, const PanelRect& r) {
         ImGui::TextUnformatted(U(s, "  " + t.numeric).c_str());
         ImGui::PopFont();
     }
-    const bool narrative = e->eq == Eq::None && (e->kind == EventKind::PolygonBegin ||
-                                                 e->kind == EventKind::PolygonEnd ||
-                                                 e->kind == EventKind::GuardDecision);
     ImGui::PushFont(UiFonts().big);
-    if (narrative)
+    if (t.narrative)
         ;  // the sentence above already says it
     else if (hide)
         ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s = ?   (classroom: predict, then reveal with R)",
                            e->label.c_str());
     else
-        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s%s", FormatValueCompact(e->result, 7).c_str(),
+        ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "  = %s%s", t.value.c_str(),
                            e->result.dim == 3 && e->result[0] == e->result[1] && e->result[1] == e->result[2]
                                ? "  (r = g = b)"
                                : "");

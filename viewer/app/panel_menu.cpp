@@ -74,7 +74,7 @@ void DrawMenuBar(AppState& s) {
         ImGui::Separator();
         if (ImGui::BeginMenu("Text size")) {  // for a projector
             for (float v : {0.75f, 1.0f, 1.25f, 1.5f, 2.0f, 2.5f}) {
-                const std::string label = std::to_string(int(std::lround(v * 100.0f))) + "%";
+                const std::string label = TextSizePercent(v);
                 if (ImGui::MenuItem(label.c_str(), v == 1.0f ? "Ctrl+0" : nullptr, std::fabs(s.text_size - v) < 1e-3f))
                     SetTextSize(s, v);
             }
