@@ -1,6 +1,6 @@
 # The equation panel's copy buttons, by their keys (Ctrl+C, Ctrl+Shift+C) and the script's
 # `copy-equation`: lesson 03's I4 step as plain text and as LaTeX with the trace's numbers; in classroom mode, before the reveal, without the
-# result; a bad form is refused with one line naming the script line.
+# result; a bad form, or nothing to copy, is refused with one line naming the script line.
 source "$3/common.sh"
 
 cat > copy.txt <<SCRIPT
@@ -49,6 +49,11 @@ grep -qxF '\[ I = I_{\mathrm{local}} + k_{r} \cdot I_{r} + k_{t} \cdot I_{t} \]'
   grep -q '^\\\[ = (0\.[0-9]*, 0\.[0-9]*, 0\.[0-9]*) + 0\.1 \\cdot (' ray_clip.txt &&
   grep -qxF '\[ = (0.1384939, 0.1692542, 0.3042392) \]' ray_clip.txt ||
   { echo "FAIL: the ray-traced pixel's copy"; cat ray_clip.txt; exit 1; }
+# Nothing to copy: a scanline that crosses no polygon has no step.
+printf 'open gouraud-demo\nset scanline 0\ncopy-equation\ndump none.json\n' > none.txt
+if view --script none.txt 2> err0.txt; then echo "FAIL: copy-equation without a step accepted"; exit 1; fi
+grep -q "none.txt:3: copy-equation: no step to copy (no trace on screen)" err0.txt || { echo "FAIL: message"; cat err0.txt; exit 1; }
+[ ! -e none.json ] || { echo "FAIL: the run went on after the error"; exit 1; }
 printf 'open gouraud-demo\ncopy-equation pdf\n' > bad.txt
 if view --script bad.txt 2> err.txt; then echo "FAIL: copy-equation pdf accepted"; exit 1; fi
 grep -q "bad.txt:2: copy-equation: text or latex, not 'pdf'" err.txt || { echo "FAIL: message"; cat err.txt; exit 1; }
