@@ -157,7 +157,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     const size_t face_block = std::max(kMinFaceBlock, total_faces / kFaceBlocksPerFrame + 1);
     std::vector<SetupChunk> chunks(std::max<size_t>(1, (total_faces + face_block - 1) / face_block));
     const size_t n_face_blocks = chunks.size();
-    std::atomic<size_t> next_vertex_block{0}, next_face_block{0};
+    SharedPieces vertex_pieces(vertex_blocks.size()), face_pieces(n_face_blocks), list_pieces(n_face_blocks);
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
     // Phase times (RenderStats::setup_ms, clear_ms, scan_ms): per thread, in the bands.
@@ -171,12 +171,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::vector<uint8_t> took_part(static_cast<size_t>(threads), 0);
     auto ms_since = [](Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
     Clock::time_point bands_start;
-    std::atomic<int> next_band{0};
-
-    // Each phase claims its blocks one by one and counts each one it finishes in `done`.
+    // Each phase's pieces are claimed through SharedPieces (core/worker_pool.h), so that each
+    // thread runs the same vertex blocks, face blocks and bands from frame to frame, while their
+    // memory is in its core's cache. Each phase counts each piece it finishes in `done`.
+    SharedPieces band_pieces(static_cast<size_t>(nbands));
     auto vertices_phase = [&](int t, std::atomic<size_t>& done) {
-        for (size_t blk = next_vertex_block.fetch_add(1); blk < vertex_blocks.size();
-             blk = next_vertex_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
+        vertex_pieces.Run(t, threads, [&](size_t blk) {
             took_part[size_t(t)] |= kInSetup;
             const size_t o = vertex_blocks[blk].object;
             const Object& obj = scene.objects[o];
@@ -235,13 +235,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                                                                        : Color(0.0f);
                 }
             }
-        }
+            done.fetch_add(1, std::memory_order_release);
+        });
     };
     auto faces_phase = [&](int t, std::atomic<size_t>& done) {
         std::vector<ClipVertex> poly, scratch;  // scratch buffers, from block to block
         std::vector<ScreenVertex> screen;
-        for (size_t blk = next_face_block.fetch_add(1); blk < n_face_blocks;
-             blk = next_face_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
+        face_pieces.Run(t, threads, [&](size_t blk) {
             took_part[size_t(t)] |= kInSetup;
             SetupChunk& out = chunks[blk];
             Setup block{f, out, std::move(poly), std::move(scratch), std::move(screen), Rec::kEnabled};
@@ -274,7 +274,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             poly = std::move(block.poly);
             scratch = std::move(block.scratch);
             screen = std::move(block.screen);
-        }
+            done.fetch_add(1, std::memory_order_release);
+        });
     };
     // Per band: clear its rows, then scan its polygons in polygon order. Trace mode (one thread)
     // also notes, per polygon, whether its header was recorded, how many pixels it wrote, and
@@ -292,7 +293,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         Scanner<NullRecorder> plain{f, target, counters_t, no_recorder};
         PhaseTime& phase = phase_time[size_t(t)];
         const auto band_phase_start = Clock::now();
-        for (int band = next_band.fetch_add(1); band < nbands; band = next_band.fetch_add(1)) {
+        auto scan_band = [&](int band) {
             took_part[size_t(t)] |= kInBands;
             const int y0 = band * kBandRows, y1 = std::min(f.height, y0 + kBandRows);
             const auto clear_start = Clock::now();
@@ -355,7 +356,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             // one of them for every polygon.)
             scanner.FlushAll();
             if constexpr (Rec::kEnabled) plain.FlushAll();
-        }
+        };
+        band_pieces.Run(t, threads, [&](size_t band) { scan_band(int(band)); });
         phase.bands = ms_since(band_phase_start);
     };
 
@@ -386,10 +388,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         f.bands.resize(size_t(nbands));
         for (size_t b = 0; b < size_t(nbands); ++b) f.bands[b].resize(band_total[b]);
     };
-    std::atomic<size_t> next_list_block{0};
-    auto list_phase = [&](std::atomic<size_t>& done) {
-        for (size_t blk = next_list_block.fetch_add(1); blk < n_face_blocks;
-             blk = next_list_block.fetch_add(1), done.fetch_add(1, std::memory_order_release)) {
+    auto list_phase = [&](int t, std::atomic<size_t>& done) {
+        list_pieces.Run(t, threads, [&](size_t blk) {
             SetupChunk& c = chunks[blk];
             uint32_t* at = c.band_at.data();  // (this block's own cursors)
             uint32_t i = uint32_t(c.first_polygon);
@@ -398,7 +398,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                 for (int b = FirstBand(p); b <= LastBand(p); ++b) f.bands[size_t(b)][at[b]++] = i;
                 ++i;
             }
-        }
+            done.fetch_add(1, std::memory_order_release);
+        });
     };
 
     if constexpr (Rec::kEnabled) {
@@ -406,7 +407,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         vertices_phase(0, blocks_done);
         faces_phase(0, blocks_done);
         plan();
-        list_phase(blocks_done);
+        list_phase(0, blocks_done);
         // Trace mode: the same bands in the same order on one thread; then each polygon's events
         // are brought together (in polygon order, each polygon's scanlines top to bottom) and
         // closed by its pixel count. The image is the banded render's.
@@ -444,7 +445,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             } else {
                 SpinUntil([&] { return plan_state.load(std::memory_order_acquire) == 2; });
             }
-            list_phase(list_blocks_done);
+            list_phase(t, list_blocks_done);
             SpinUntil([&] { return list_blocks_done.load(std::memory_order_acquire) == n_face_blocks; });
             // (The first thread through notes when the bands began.)
             bool no = false;
