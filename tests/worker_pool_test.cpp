@@ -115,5 +115,45 @@ TEST(WorkerPoolThread, NestedWorkRunsOnItsOwnThreads) {
     EXPECT_LE(inner_calls.load(), 2);
 }
 
+// SharedPieces: thread t of T first runs its own contiguous share, the pieces
+// [t n / T, (t + 1) n / T) in order; then, from the last piece back, whatever nobody has claimed.
+TEST(WorkerPoolThread, SharedPiecesRunsEachThreadsOwnShareFirst) {
+    // Threads called one after another (no concurrency): thread 0 runs its share, then takes every
+    // other piece from the end back; thread 1, coming after, finds nothing left.
+    SharedPieces pieces(10);
+    std::vector<size_t> order0, order1;
+    pieces.Run(0, 2, [&](size_t i) { order0.push_back(i); });
+    pieces.Run(1, 2, [&](size_t i) { order1.push_back(i); });
+    EXPECT_EQ(order0, (std::vector<size_t>{0, 1, 2, 3, 4, 9, 8, 7, 6, 5}));
+    EXPECT_TRUE(order1.empty());
+    // Thread 2 of 3 first: its share of 10 is [6, 10); then thread 0 takes its [0, 3) and the rest
+    // from the end back (5, 4, 3).
+    SharedPieces three(10);
+    std::vector<size_t> order2, order0b;
+    three.Run(2, 3, [&](size_t i) { order2.push_back(i); });
+    three.Run(0, 3, [&](size_t i) { order0b.push_back(i); });
+    EXPECT_EQ(order2, (std::vector<size_t>{6, 7, 8, 9, 5, 4, 3, 2, 1, 0}));
+    EXPECT_TRUE(order0b.empty());
+    // One thread: the pieces in order (the trace's single-threaded frame relies on it).
+    SharedPieces one(5);
+    std::vector<size_t> order;
+    one.Run(0, 1, [&](size_t i) { order.push_back(i); });
+    EXPECT_EQ(order, (std::vector<size_t>{0, 1, 2, 3, 4}));
+}
+
+TEST(WorkerPoolThread, SharedPiecesRunsEveryPieceOnceWhoeverTakesPart) {
+    for (int threads : {1, 2, 3, 4}) {
+        for (int job = 0; job < 200; ++job) {
+            const size_t n = size_t(job % 41);  // none, fewer pieces than threads, many
+            SharedPieces pieces(n);
+            std::vector<std::atomic<int>> runs(n);
+            ShareWork(threads, [&](int t) {
+                pieces.Run(t, threads, [&](size_t i) { runs[i].fetch_add(1); });
+            });
+            for (size_t i = 0; i < n; ++i) ASSERT_EQ(runs[i].load(), 1) << threads << " threads, piece " << i << " of " << n;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace shadelab
