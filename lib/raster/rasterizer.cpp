@@ -24,7 +24,9 @@
 //
 // Bands are fixed blocks of kBandRows scanlines, whatever the thread count; incremental
 // stepping restarts exactly at the top of each band, so the image is bit-identical for any
-// number of threads. Recording is a template policy (trace/recorder.h): with NullRecorder every
+// number of threads. Each thread takes its own contiguous share of the bands (and of the vertex
+// and face blocks of the set-up), then whatever is left (core/worker_pool.h, SharedPieces), so
+// that a band's rows stay in one core's cache from frame to frame. Recording is a template policy (trace/recorder.h): with NullRecorder every
 // `if constexpr (Rec::kEnabled)` vanishes; with a TraceRecorder only the selected spans take the
 // recording instantiation of the same span code.
 #include "raster/rasterizer.h"
