@@ -117,28 +117,27 @@ TEST(WorkerPoolThread, NestedWorkRunsOnItsOwnThreads) {
 
 // SharedPieces: thread t of T first runs its own contiguous share, the pieces
 // [t n / T, (t + 1) n / T) in order; then, from the last piece back, whatever nobody has claimed.
+// The pieces thread t of `threads` runs, in the order it runs them.
+std::vector<size_t> RunAs(SharedPieces& pieces, int t, int threads) {
+    std::vector<size_t> order;
+    pieces.Run(t, threads, [&](size_t i) { order.push_back(i); });
+    return order;
+}
+
 TEST(WorkerPoolThread, SharedPiecesRunsEachThreadsOwnShareFirst) {
-    // Threads called one after another (no concurrency): thread 0 runs its share, then takes every
-    // other piece from the end back; thread 1, coming after, finds nothing left.
-    SharedPieces pieces(10);
-    std::vector<size_t> order0, order1;
-    pieces.Run(0, 2, [&](size_t i) { order0.push_back(i); });
-    pieces.Run(1, 2, [&](size_t i) { order1.push_back(i); });
-    EXPECT_EQ(order0, (std::vector<size_t>{0, 1, 2, 3, 4, 9, 8, 7, 6, 5}));
-    EXPECT_TRUE(order1.empty());
-    // Thread 2 of 3 first: its share of 10 is [6, 10); then thread 0 takes its [0, 3) and the rest
-    // from the end back (5, 4, 3).
+    // Threads called one after another (no concurrency): thread 0 of 2 runs its share [0, 5), then
+    // the rest from the end back; thread 1, coming after, finds nothing left.
+    SharedPieces two(10);
+    EXPECT_EQ(RunAs(two, 0, 2), (std::vector<size_t>{0, 1, 2, 3, 4, 9, 8, 7, 6, 5}));
+    EXPECT_TRUE(RunAs(two, 1, 2).empty());
+    two.WaitAll();  // (every piece run: returns at once)
+    // Thread 2 of 3 first: its share of 10 is [6, 10), then the rest from the end back.
     SharedPieces three(10);
-    std::vector<size_t> order2, order0b;
-    three.Run(2, 3, [&](size_t i) { order2.push_back(i); });
-    three.Run(0, 3, [&](size_t i) { order0b.push_back(i); });
-    EXPECT_EQ(order2, (std::vector<size_t>{6, 7, 8, 9, 5, 4, 3, 2, 1, 0}));
-    EXPECT_TRUE(order0b.empty());
+    EXPECT_EQ(RunAs(three, 2, 3), (std::vector<size_t>{6, 7, 8, 9, 5, 4, 3, 2, 1, 0}));
+    EXPECT_TRUE(RunAs(three, 0, 3).empty());
     // One thread: the pieces in order (the trace's single-threaded frame relies on it).
     SharedPieces one(5);
-    std::vector<size_t> order;
-    one.Run(0, 1, [&](size_t i) { order.push_back(i); });
-    EXPECT_EQ(order, (std::vector<size_t>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(RunAs(one, 0, 1), (std::vector<size_t>{0, 1, 2, 3, 4}));
 }
 
 TEST(WorkerPoolThread, SharedPiecesRunsEveryPieceOnceWhoeverTakesPart) {
@@ -149,6 +148,7 @@ TEST(WorkerPoolThread, SharedPiecesRunsEveryPieceOnceWhoeverTakesPart) {
             std::vector<std::atomic<int>> runs(n);
             ShareWork(threads, [&](int t) {
                 pieces.Run(t, threads, [&](size_t i) { runs[i].fetch_add(1); });
+                pieces.WaitAll();  // every thread that took part returns only when all are done
             });
             for (size_t i = 0; i < n; ++i) ASSERT_EQ(runs[i].load(), 1) << threads << " threads, piece " << i << " of " << n;
         }

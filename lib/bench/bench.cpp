@@ -338,13 +338,13 @@ void TimePair(const SkipRun& before, const SkipRun& after, int repeats, int warm
     // against 1.16 in a row, before SharedPieces 1.43 against 1.15, which made two threads look
     // 1.7x faster than one when they were 1.3x. So where the thread counts differ, each timed
     // frame follows an untimed one of its own kind: both are timed as they run frame after frame.
-    const int settle = before.options.threads != after.options.threads ? 1 : 0;
+    const bool settle = before.options.threads != after.options.threads;
     for (int i = 0; i < warmups + repeats; ++i) {
         const bool timed = i >= warmups;
-        for (int k = 0; k < settle; ++k) once(before, nullptr, nullptr);
+        if (settle) once(before, nullptr, nullptr);
         const double tb = once(before, before_stats, timed ? &bc : nullptr);
         RenderStats sa;
-        for (int k = 0; k < settle; ++k) once(after, nullptr, nullptr);
+        if (settle) once(after, nullptr, nullptr);
         const double ta = once(after, &sa, timed ? &ac : nullptr);
         if (after_stats) *after_stats = sa;
         if (timed && after_timed) after_timed->push_back(sa);

@@ -31,40 +31,6 @@ inline constexpr std::chrono::microseconds kPoolSpin{5000};
 // all of which run. `work` must not throw.
 void ShareWork(int threads, const std::function<void(int)>& work);
 
-// Pieces of shared work (blocks of vertices, blocks of faces, bands of rows), each run once, by
-// the first thread to claim it. Thread t of T first claims its own share, a contiguous run of
-// pieces (the t-th T-th of them), so that from frame to frame the same thread runs the same
-// pieces and finds the memory they write (a band's rows, a block's set-ups) in its own core's
-// cache from the frame before; and since meshes list neighbouring faces together, the faces a
-// thread sets up are mostly those its bands scan. On these machines the other core's cache is as
-// far away as memory: with the pieces handed out in turn, a two-thread Gouraud frame of
-// bench-sphere took 0.88 ms against one thread's 1.15 (1.3x), its set-up took longer on two
-// threads than on one, and each thread cleared and scanned its rows 1.4x slower than one thread
-// alone; with its own share, 0.57 ms (2.0x; docs/bench.md, "Two threads, steady"). A thread done
-// with its share takes any piece still unclaimed, from the last one back: a pool thread that comes
-// late (or not at all), or an uneven scene, holds nobody up.
-class SharedPieces {
-public:
-    explicit SharedPieces(size_t count) : taken_(count) {}
-    size_t size() const { return taken_.size(); }
-    // Runs work(i) for each piece i that thread t of `threads` claims.
-    template <class Work>
-    void Run(int t, int threads, Work&& work) {
-        const size_t n = taken_.size();
-        for (size_t i = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads); i < e; ++i)
-            if (Claim(i)) work(i);
-        for (size_t i = n; i-- > 0;)
-            if (Claim(i)) work(i);
-    }
-
-private:
-    bool Claim(size_t i) {
-        return taken_[i].load(std::memory_order_relaxed) == 0 &&
-               taken_[i].exchange(1, std::memory_order_acq_rel) == 0;
-    }
-    std::vector<std::atomic<uint8_t>> taken_;
-};
-
 // One step of a busy wait: the processor's pause hint.
 inline void CpuRelax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -85,5 +51,49 @@ void SpinUntil(Done done) {
             std::this_thread::yield();
     }
 }
+
+// Pieces of shared work (blocks of vertices, blocks of faces, bands of rows), each run once, by
+// the first thread to claim it. Thread t of T first claims its own share, a contiguous run of
+// pieces (the t-th T-th of them), so that from frame to frame the same thread runs the same
+// pieces and finds the memory they write (a band's rows, a block's set-ups) in its own core's
+// cache from the frame before; and since meshes list neighbouring faces together, the faces a
+// thread sets up are mostly those its bands scan. On these machines the other core's cache is as
+// far away as memory: with the pieces handed out in turn, a two-thread Gouraud frame of
+// bench-sphere took 0.88 ms against one thread's 1.15 (1.3x), its set-up took longer on two
+// threads than on one, and each thread cleared and scanned its rows 1.4x slower than one thread
+// alone; with its own share, 0.57 ms (2.0x; docs/bench.md, "Two threads, steady"). A thread done
+// with its share takes any piece still unclaimed, from the last one back: a pool thread that comes
+// late (or not at all), or an uneven scene, holds nobody up. WaitAll() waits until every piece
+// has been run (by whichever thread claimed it), the barrier between two phases.
+class SharedPieces {
+public:
+    explicit SharedPieces(size_t count) : taken_(count) {}
+    // Runs work(i) for each piece i that thread t of `threads` claims.
+    template <class Work>
+    void Run(int t, int threads, Work&& work) {
+        const size_t n = taken_.size();
+        for (size_t i = n * size_t(t) / size_t(threads), e = n * size_t(t + 1) / size_t(threads); i < e; ++i)
+            if (Claim(i)) Finish(work, i);
+        for (size_t i = n; i-- > 0;)
+            if (Claim(i)) Finish(work, i);
+    }
+    // Returns when every piece has been run; what the pieces wrote is visible to the caller.
+    void WaitAll() const {
+        SpinUntil([&] { return done_.load(std::memory_order_acquire) == taken_.size(); });
+    }
+
+private:
+    bool Claim(size_t i) {
+        return taken_[i].load(std::memory_order_relaxed) == 0 &&
+               taken_[i].exchange(1, std::memory_order_acq_rel) == 0;
+    }
+    template <class Work>
+    void Finish(Work& work, size_t i) {
+        work(i);
+        done_.fetch_add(1, std::memory_order_release);
+    }
+    std::vector<std::atomic<uint8_t>> taken_;
+    std::atomic<size_t> done_{0};
+};
 
 }  // namespace shadelab

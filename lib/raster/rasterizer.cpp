@@ -26,9 +26,9 @@
 // stepping restarts exactly at the top of each band, so the image is bit-identical for any
 // number of threads. Each thread takes its own contiguous share of the bands (and of the vertex
 // and face blocks of the set-up), then whatever is left (core/worker_pool.h, SharedPieces), so
-// that a band's rows stay in one core's cache from frame to frame. Recording is a template policy (trace/recorder.h): with NullRecorder every
-// `if constexpr (Rec::kEnabled)` vanishes; with a TraceRecorder only the selected spans take the
-// recording instantiation of the same span code.
+// that a band's rows stay in one core's cache from frame to frame. Recording is a template policy
+// (trace/recorder.h): with NullRecorder every `if constexpr (Rec::kEnabled)` vanishes; with a
+// TraceRecorder only the selected spans take the recording instantiation of the same span code.
 #include "raster/rasterizer.h"
 
 #include <algorithm>
@@ -159,8 +159,12 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     const size_t face_block = std::max(kMinFaceBlock, total_faces / kFaceBlocksPerFrame + 1);
     std::vector<SetupChunk> chunks(std::max<size_t>(1, (total_faces + face_block - 1) / face_block));
     const size_t n_face_blocks = chunks.size();
-    SharedPieces vertex_pieces(vertex_blocks.size()), face_pieces(n_face_blocks), list_pieces(n_face_blocks);
     const int nbands = (f.height + kBandRows - 1) / kBandRows;
+    // Each phase's pieces are claimed through SharedPieces (core/worker_pool.h), so that each
+    // thread runs the same vertex blocks, face blocks and bands from frame to frame, while their
+    // memory is in its core's cache.
+    SharedPieces vertex_pieces(vertex_blocks.size()), face_pieces(n_face_blocks), list_pieces(n_face_blocks),
+        band_pieces(static_cast<size_t>(nbands));
     std::vector<Counters> band_counters(static_cast<size_t>(threads));
     // Phase times (RenderStats::setup_ms, clear_ms, scan_ms): per thread, in the bands.
     struct PhaseTime {
@@ -173,11 +177,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
     std::vector<uint8_t> took_part(static_cast<size_t>(threads), 0);
     auto ms_since = [](Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
     Clock::time_point bands_start;
-    // Each phase's pieces are claimed through SharedPieces (core/worker_pool.h), so that each
-    // thread runs the same vertex blocks, face blocks and bands from frame to frame, while their
-    // memory is in its core's cache. Each phase counts each piece it finishes in `done`.
-    SharedPieces band_pieces(static_cast<size_t>(nbands));
-    auto vertices_phase = [&](int t, std::atomic<size_t>& done) {
+    auto vertices_phase = [&](int t) {
         vertex_pieces.Run(t, threads, [&](size_t blk) {
             took_part[size_t(t)] |= kInSetup;
             const size_t o = vertex_blocks[blk].object;
@@ -237,10 +237,9 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                                                                        : Color(0.0f);
                 }
             }
-            done.fetch_add(1, std::memory_order_release);
         });
     };
-    auto faces_phase = [&](int t, std::atomic<size_t>& done) {
+    auto faces_phase = [&](int t) {
         std::vector<ClipVertex> poly, scratch;  // scratch buffers, from block to block
         std::vector<ScreenVertex> screen;
         face_pieces.Run(t, threads, [&](size_t blk) {
@@ -276,7 +275,6 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             poly = std::move(block.poly);
             scratch = std::move(block.scratch);
             screen = std::move(block.screen);
-            done.fetch_add(1, std::memory_order_release);
         });
     };
     // Per band: clear its rows, then scan its polygons in polygon order. Trace mode (one thread)
@@ -390,7 +388,7 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         f.bands.resize(size_t(nbands));
         for (size_t b = 0; b < size_t(nbands); ++b) f.bands[b].resize(band_total[b]);
     };
-    auto list_phase = [&](int t, std::atomic<size_t>& done) {
+    auto list_phase = [&](int t) {
         list_pieces.Run(t, threads, [&](size_t blk) {
             SetupChunk& c = chunks[blk];
             uint32_t* at = c.band_at.data();  // (this block's own cursors)
@@ -400,16 +398,14 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
                 for (int b = FirstBand(p); b <= LastBand(p); ++b) f.bands[size_t(b)][at[b]++] = i;
                 ++i;
             }
-            done.fetch_add(1, std::memory_order_release);
         });
     };
 
     if constexpr (Rec::kEnabled) {
-        std::atomic<size_t> blocks_done{0};  // (one thread: nobody waits on it)
-        vertices_phase(0, blocks_done);
-        faces_phase(0, blocks_done);
+        vertices_phase(0);
+        faces_phase(0);
         plan();
-        list_phase(0, blocks_done);
+        list_phase(0);
         // Trace mode: the same bands in the same order on one thread; then each polygon's events
         // are brought together (in polygon order, each polygon's scanlines top to bottom) and
         // closed by its pixel count. The image is the banded render's.
@@ -432,14 +428,13 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
         // the one before to be finished, not for the threads: a pool thread that wakes late
         // (30-100 us on these machines) finds the blocks taken and does not hold the frame up
         // (core/worker_pool.h).
-        std::atomic<size_t> vertex_blocks_done{0}, face_blocks_done{0}, list_blocks_done{0};
         std::atomic<int> plan_state{0};  // 0: not started, 1: a thread is planning, 2: planned
         std::atomic<bool> listed{false};
         ShareWork(threads, [&](int t) {
-            vertices_phase(t, vertex_blocks_done);
-            SpinUntil([&] { return vertex_blocks_done.load(std::memory_order_acquire) == vertex_blocks.size(); });
-            faces_phase(t, face_blocks_done);
-            SpinUntil([&] { return face_blocks_done.load(std::memory_order_acquire) == n_face_blocks; });
+            vertices_phase(t);
+            vertex_pieces.WaitAll();
+            faces_phase(t);
+            face_pieces.WaitAll();
             int idle = 0;
             if (plan_state.compare_exchange_strong(idle, 1, std::memory_order_acq_rel)) {
                 plan();
@@ -447,8 +442,8 @@ RenderResult RasterFrame(const Scene& scene, const RenderOptions& options, Rec& 
             } else {
                 SpinUntil([&] { return plan_state.load(std::memory_order_acquire) == 2; });
             }
-            list_phase(t, list_blocks_done);
-            SpinUntil([&] { return list_blocks_done.load(std::memory_order_acquire) == n_face_blocks; });
+            list_phase(t);
+            list_pieces.WaitAll();
             // (The first thread through notes when the bands began.)
             bool no = false;
             if (listed.compare_exchange_strong(no, true, std::memory_order_acq_rel)) bands_start = Clock::now();
