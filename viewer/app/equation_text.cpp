@@ -372,8 +372,9 @@ std::string FormatWeight(const Color& k) {
     return FormatValueCompact(Value(k), 4);
 }
 
-EquationText FormatWhitted(const RayTree& tree) {
-    const WhittedSplit w = SplitAtPrimaryHit(tree);
+EquationText FormatWhitted(const RayTree& tree) { return FormatWhitted(tree, SplitAtPrimaryHit(tree)); }
+
+EquationText FormatWhitted(const RayTree& tree, const WhittedSplit& w) {
     EquationText t;
     t.title = "Ray tracing: the pixel (" + std::to_string(tree.x) + ", " + std::to_string(tree.y) + ") from its ray tree";
     t.symbolic = "I = I_local + k_r·I_r + k_t·I_t";

@@ -42,6 +42,8 @@ std::string ToLatex(const std::string& line);
 // A ray-traced pixel read as Whitted's sum at its primary hit (one primary ray): its title, the
 // sum in symbols, with the tree's numbers, and the result, as the equation panel shows them.
 EquationText FormatWhitted(const RayTree& tree);
+// The same from the tree's split at its primary hit, where the caller has it already.
+EquationText FormatWhitted(const RayTree& tree, const WhittedSplit& split);
 // A weight as the panel writes it: one number when the channels agree, else the triple.
 std::string FormatWeight(const Color& k);
 // What the equation panel's copy buttons put on the clipboard: the title, the equation with its

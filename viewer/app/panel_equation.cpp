@@ -53,7 +53,7 @@ void CopyButtons(AppState& s) {
 // ray's hit, I = I_local + k_r I_r + k_t I_t, with the ray tree's numbers (SplitAtPrimaryHit).
 void WhittedEquation(AppState& s, const RayTree& tree) {
     const WhittedSplit w = SplitAtPrimaryHit(tree);
-    const EquationText t = FormatWhitted(tree);
+    const EquationText t = FormatWhitted(tree, w);
     ImGui::PushFont(UiFonts().big);
     ImGui::PushTextWrapPos(0.0f);
     ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "%s", t.title.c_str());
